@@ -1,0 +1,7 @@
+"""``python -m del_core``: the del-check command line."""
+
+import sys
+
+from del_core.cli import main
+
+sys.exit(main())

@@ -1,0 +1,140 @@
+"""Event models: events 0..m-1 with names, preconditions, postconditions (factual change),
+per-agent knowledge and belief relations over events, and designated events.
+
+>>> from del_core.syntax.formula import Atom, Bottom, Top
+>>> from del_core.models.relations import Partition
+>>> flip = EventModel(
+...     agents=("a",),
+...     event_names=("e0",),
+...     preconditions=(Atom("p"),),
+...     postconditions=({"q": Bottom()},),
+...     knowledge={"a": Partition.total(1)},
+...     designated=(0,),
+... )
+>>> flip.event("e0"), sorted(flip.changed_atoms())
+(0, ['q'])
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+from del_core.errors import ModelError, UnknownAgentError
+from del_core.models.relations import Relation, as_relation
+from del_core.syntax.formula import Formula
+
+__all__ = ["EventModel"]
+
+
+@dataclass(frozen=True, eq=False)
+class EventModel:
+    """A (multi-)pointed event model.
+
+    ``preconditions[e]`` must hold at a world for event e to happen there;
+    ``postconditions[e]`` maps atom keys to formulas evaluated in the world before the update
+    (atoms not mentioned keep their value). Relations are over events, as in Kripke models.
+    """
+
+    agents: tuple[str, ...]
+    event_names: tuple[str, ...]
+    preconditions: tuple[Formula, ...]
+    postconditions: tuple[Mapping[str, Formula], ...]
+    knowledge: Mapping[str, Relation]
+    designated: tuple[int, ...]
+    belief: Mapping[str, Relation] = field(default_factory=dict)
+    _event_index: Mapping[str, int] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        agents = tuple(self.agents)
+        names = tuple(self.event_names)
+        pre = tuple(self.preconditions)
+        post = tuple(MappingProxyType(dict(p)) for p in self.postconditions)
+        knowledge = MappingProxyType({a: as_relation(r) for a, r in self.knowledge.items()})
+        belief = MappingProxyType({a: as_relation(r) for a, r in (self.belief or {}).items()})
+        designated = tuple(sorted({int(e) for e in self.designated}))
+        m = len(names)
+        if len(set(names)) != m:
+            raise ModelError("duplicate event names")
+        if len(set(agents)) != len(agents):
+            raise ModelError("duplicate agent names")
+        if len(pre) != m or len(post) != m:
+            raise ModelError("one precondition and one postcondition map are needed per event")
+        if set(knowledge) != set(agents):
+            raise ModelError("every agent needs exactly one knowledge relation over events")
+        if not set(belief) <= set(agents):
+            unknown = sorted(set(belief) - set(agents))
+            raise ModelError(f"belief relations for unknown agents {unknown}")
+        for relations in (knowledge, belief):
+            for agent, relation in relations.items():
+                if relation.n_worlds != m:
+                    raise ModelError(f"relation of {agent!r} has {relation.n_worlds} events, "
+                                     f"the event model has {m}")
+        if not designated:
+            raise ModelError("an event model needs at least one designated event")
+        if any(not 0 <= e < m for e in designated):
+            raise ModelError("designated event out of range")
+        object.__setattr__(self, "agents", agents)
+        object.__setattr__(self, "event_names", names)
+        object.__setattr__(self, "preconditions", pre)
+        object.__setattr__(self, "postconditions", post)
+        object.__setattr__(self, "knowledge", knowledge)
+        object.__setattr__(self, "belief", belief)
+        object.__setattr__(self, "designated", designated)
+        event_index = {e: k for k, e in enumerate(names)}
+        object.__setattr__(self, "_event_index", MappingProxyType(event_index))
+
+    @property
+    def n_events(self) -> int:
+        return len(self.event_names)
+
+    def event(self, name: str) -> int:
+        """The index of the event called ``name``."""
+        try:
+            return self._event_index[name]
+        except KeyError:
+            raise ModelError(f"unknown event {name!r} (events: {', '.join(self.event_names)})"
+                             ) from None
+
+    def changed_atoms(self) -> set[str]:
+        """Every atom some postcondition assigns."""
+        return {atom for post in self.postconditions for atom in post}
+
+    def knowledge_relation(self, agent: str) -> Relation:
+        """The relation over events for ``K_agent``."""
+        try:
+            return self.knowledge[agent]
+        except KeyError:
+            raise UnknownAgentError(f"unknown agent {agent!r} in event model") from None
+
+    def belief_relation(self, agent: str) -> Relation:
+        """The relation over events for ``B_agent`` (its knowledge relation unless given)."""
+        relation = self.belief.get(agent)
+        return relation if relation is not None else self.knowledge_relation(agent)
+
+    def with_designated(self, designated: Iterable[int | str]) -> EventModel:
+        """The same event model with other designated events (indices or names)."""
+        events = tuple(self.event(e) if isinstance(e, str) else int(e) for e in designated)
+        return EventModel(self.agents, self.event_names, self.preconditions,
+                          self.postconditions, self.knowledge, events, self.belief)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, EventModel):
+            return NotImplemented
+        return (
+            self.agents == other.agents
+            and self.event_names == other.event_names
+            and self.preconditions == other.preconditions
+            and tuple(dict(p) for p in self.postconditions)
+            == tuple(dict(p) for p in other.postconditions)
+            and self.designated == other.designated
+            and all(self.knowledge[a] == other.knowledge[a] for a in self.agents)
+            and all(self.belief_relation(a) == other.belief_relation(a) for a in self.agents)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (f"EventModel(agents={list(self.agents)}, events={list(self.event_names)}, "
+                f"designated={[self.event_names[e] for e in self.designated]})")

@@ -1,0 +1,224 @@
+"""Pointed Kripke models: worlds 0..n-1 with names, a read-only valuation matrix, per-agent
+knowledge and belief relations, and designated worlds.
+
+>>> import numpy as np
+>>> from del_core.models.relations import Partition
+>>> model = KripkeModel(
+...     agents=("a",),
+...     world_names=("w0", "w1"),
+...     atoms=("p",),
+...     valuation=np.array([[True], [False]]),
+...     knowledge={"a": Partition.total(2)},
+...     designated=(0,),
+... )
+>>> model.atom_extension("p").tolist(), model.atom_extension("q").tolist()
+([True, False], [False, False])
+>>> model.belief_relation("a") is model.knowledge["a"]
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+from del_core.errors import ModelError, UnknownAgentError
+from del_core.models.relations import Relation, as_relation
+
+__all__ = ["KripkeModel"]
+
+
+def _frozen_mapping(mapping: Mapping[str, Relation] | None) -> Mapping[str, Relation]:
+    return MappingProxyType({agent: as_relation(rel) for agent, rel in (mapping or {}).items()})
+
+
+@dataclass(frozen=True, eq=False)
+class KripkeModel:
+    """A (multi-)pointed Kripke model.
+
+    ``valuation[w, k]`` is whether atom ``atoms[k]`` (a valuation key such as ``p``,
+    ``track(A1,p11_2)`` or ``A1@A2``) holds at world w. ``knowledge[a]`` is the relation ``K_a``
+    quantifies over; ``belief[a]``, where given, the one ``B_a`` and ``CB`` quantify over (an
+    agent missing there believes by its knowledge relation). The model is immutable: arrays are
+    read-only and updates build new models.
+    """
+
+    agents: tuple[str, ...]
+    world_names: tuple[str, ...]
+    atoms: tuple[str, ...]
+    valuation: np.ndarray
+    knowledge: Mapping[str, Relation]
+    designated: tuple[int, ...]
+    belief: Mapping[str, Relation] = field(default_factory=dict)
+    _atom_index: Mapping[str, int] = field(init=False, repr=False)
+    _world_index: Mapping[str, int] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        agents = tuple(self.agents)
+        names = tuple(self.world_names)
+        atoms = tuple(self.atoms)
+        valuation = np.array(self.valuation, dtype=bool, copy=True).reshape(len(names), len(atoms))
+        valuation.setflags(write=False)
+        knowledge = _frozen_mapping(self.knowledge)
+        belief = _frozen_mapping(self.belief)
+        designated = tuple(int(w) for w in self.designated)
+        n = len(names)
+        if len(set(agents)) != len(agents):
+            raise ModelError("duplicate agent names")
+        if len(set(names)) != n:
+            raise ModelError("duplicate world names")
+        if len(set(atoms)) != len(atoms):
+            raise ModelError("duplicate atoms")
+        if set(knowledge) != set(agents):
+            missing = sorted(set(agents) - set(knowledge))
+            extra = sorted(set(knowledge) - set(agents))
+            raise ModelError(f"knowledge relations: missing for {missing}, unknown agents {extra}")
+        if not set(belief) <= set(agents):
+            unknown = sorted(set(belief) - set(agents))
+            raise ModelError(f"belief relations for unknown agents {unknown}")
+        for kind, relations in (("knowledge", knowledge), ("belief", belief)):
+            for agent, relation in relations.items():
+                if relation.n_worlds != n:
+                    raise ModelError(f"{kind} relation of {agent!r} has "
+                                     f"{relation.n_worlds} worlds, the model has {n}")
+        if not designated:
+            raise ModelError("a model needs at least one designated world")
+        if any(not 0 <= w < n for w in designated):
+            raise ModelError("designated world out of range")
+        object.__setattr__(self, "agents", agents)
+        object.__setattr__(self, "world_names", names)
+        object.__setattr__(self, "atoms", atoms)
+        object.__setattr__(self, "valuation", valuation)
+        object.__setattr__(self, "knowledge", knowledge)
+        object.__setattr__(self, "belief", belief)
+        object.__setattr__(self, "designated", tuple(sorted(set(designated))))
+        atom_index = {a: k for k, a in enumerate(atoms)}
+        world_index = {w: k for k, w in enumerate(names)}
+        object.__setattr__(self, "_atom_index", MappingProxyType(atom_index))
+        object.__setattr__(self, "_world_index", MappingProxyType(world_index))
+
+    # -- sizes and lookups ------------------------------------------------------------------
+
+    @property
+    def n_worlds(self) -> int:
+        return len(self.world_names)
+
+    def world(self, name: str) -> int:
+        """The index of the world called ``name``."""
+        try:
+            return self._world_index[name]
+        except KeyError:
+            raise ModelError(f"unknown world {name!r}") from None
+
+    def atom_extension(self, key: str) -> np.ndarray:
+        """The worlds where the atom with valuation key ``key`` holds (false everywhere if the
+        model never mentions it)."""
+        column = self._atom_index.get(key)
+        if column is None:
+            return np.zeros(self.n_worlds, dtype=bool)
+        return self.valuation[:, column]
+
+    def true_atoms(self, world: int) -> tuple[str, ...]:
+        """The atoms true at ``world``, in the model's atom order."""
+        return tuple(a for a, v in zip(self.atoms, self.valuation[world], strict=True) if v)
+
+    def knowledge_relation(self, agent: str) -> Relation:
+        """The relation ``K_agent`` quantifies over."""
+        try:
+            return self.knowledge[agent]
+        except KeyError:
+            raise UnknownAgentError(f"unknown agent {agent!r} (the model's agents: "
+                                    f"{', '.join(self.agents)})") from None
+
+    def belief_relation(self, agent: str) -> Relation:
+        """The relation ``B_agent`` quantifies over (its knowledge relation unless given)."""
+        relation = self.belief.get(agent)
+        return relation if relation is not None else self.knowledge_relation(agent)
+
+    @property
+    def designated_mask(self) -> np.ndarray:
+        """A boolean array over worlds marking the designated ones."""
+        mask = np.zeros(self.n_worlds, dtype=bool)
+        mask[list(self.designated)] = True
+        return mask
+
+    # -- derived models ---------------------------------------------------------------------
+
+    def restrict(self, keep: np.ndarray | Iterable[int], designated: Iterable[int] | None = None
+                 ) -> KripkeModel:
+        """The sub-model on the worlds ``keep`` (indices or a boolean mask), keeping names.
+
+        Designated worlds outside ``keep`` are dropped unless ``designated`` (old indices) is
+        given; a model left with no designated world is an error."""
+        keep_array = np.asarray(list(keep) if not isinstance(keep, np.ndarray) else keep)
+        index = np.flatnonzero(keep_array) if keep_array.dtype == bool else keep_array.astype(
+            np.int64)
+        position = np.full(self.n_worlds, -1, dtype=np.int64)
+        position[index] = np.arange(len(index))
+        wanted = self.designated if designated is None else tuple(designated)
+        new_designated = tuple(int(position[w]) for w in wanted if position[w] >= 0)
+        return KripkeModel(
+            agents=self.agents,
+            world_names=tuple(self.world_names[w] for w in index),
+            atoms=self.atoms,
+            valuation=self.valuation[index],
+            knowledge={a: r.restrict(index) for a, r in self.knowledge.items()},
+            belief={a: r.restrict(index) for a, r in self.belief.items()},
+            designated=new_designated,
+        )
+
+    def with_designated(self, designated: Iterable[int | str]) -> KripkeModel:
+        """The same model pointed at other worlds (indices or names)."""
+        worlds = tuple(self.world(w) if isinstance(w, str) else int(w) for w in designated)
+        return KripkeModel(self.agents, self.world_names, self.atoms, self.valuation,
+                           self.knowledge, worlds, self.belief)
+
+    # -- checking (facades over del_core.semantics) -----------------------------------------
+
+    def check(self, formula: object) -> bool:
+        """Whether the formula (a Formula or its text) holds at every designated world."""
+        from del_core.semantics.checker import check
+
+        return check(self, formula)
+
+    def holds_at(self, world: int | str, formula: object) -> bool:
+        """Whether the formula holds at one world (index or name)."""
+        from del_core.semantics.checker import holds_at
+
+        return holds_at(self, world, formula)
+
+    def worlds_where(self, formula: object) -> tuple[str, ...]:
+        """The names of the worlds where the formula holds, in world order."""
+        from del_core.semantics.checker import worlds_where
+
+        return worlds_where(self, formula)
+
+    # -- value semantics --------------------------------------------------------------------
+
+    def _canonical_valuation(self) -> dict[str, bytes]:
+        return {a: np.packbits(self.valuation[:, k]).tobytes() for k, a in enumerate(self.atoms)
+                if self.valuation[:, k].any()}
+
+    def __eq__(self, other: object) -> bool:
+        """Equal when agents, world names (in order), true atoms per world, every relation and
+        the designated worlds agree; atom order and never-true atoms do not matter."""
+        if not isinstance(other, KripkeModel):
+            return NotImplemented
+        return (
+            self.agents == other.agents
+            and self.world_names == other.world_names
+            and self.designated == other.designated
+            and self._canonical_valuation() == other._canonical_valuation()
+            and all(self.knowledge[a] == other.knowledge[a] for a in self.agents)
+            and all(self.belief_relation(a) == other.belief_relation(a) for a in self.agents)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        pointed = [self.world_names[w] for w in self.designated]
+        return (f"KripkeModel(agents={list(self.agents)}, worlds={self.n_worlds}, "
+                f"atoms={len(self.atoms)}, designated={pointed})")

@@ -1,0 +1,212 @@
+"""Accessibility relations over worlds 0..n-1: partitions (S5) and sparse relations (any frame).
+
+Both kinds answer the same questions without a Python loop over worlds: the box of an extension
+(``box(ext)[w]`` iff ext holds at every successor of w), its diamond, restriction to a subset of
+worlds, and conversion to a scipy CSR matrix.
+
+>>> import numpy as np
+>>> part = Partition.from_blocks([[0, 1], [2]], 3)
+>>> part.box(np.array([True, False, True])).tolist()
+[False, False, True]
+>>> rel = SparseRelation.from_edges([(0, 1), (1, 1)], 3)
+>>> rel.box(np.array([False, True, False])).tolist()
+[True, True, True]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+__all__ = ["Partition", "SparseRelation", "Relation", "as_relation"]
+
+
+def _readonly(array: np.ndarray) -> np.ndarray:
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class Partition:
+    """An equivalence relation given by a block label per world (labels are 0..k-1 in order of
+    first appearance): w ~ v iff ``labels[w] == labels[v]``."""
+
+    labels: np.ndarray
+
+    def __post_init__(self) -> None:
+        labels = np.asarray(self.labels, dtype=np.int64)
+        if labels.ndim != 1:
+            raise ValueError("partition labels must be one-dimensional")
+        # Canonical labels: blocks numbered in order of their smallest world.
+        _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+        rank = np.empty(len(first), dtype=np.int64)
+        rank[np.argsort(first, kind="stable")] = np.arange(len(first))
+        object.__setattr__(self, "labels", _readonly(rank[inverse].reshape(-1)))
+
+    @classmethod
+    def from_blocks(cls, blocks: Iterable[Iterable[int]], n_worlds: int) -> Partition:
+        """The partition whose blocks are the given lists of worlds (they must cover 0..n-1
+        exactly once)."""
+        labels = np.full(n_worlds, -1, dtype=np.int64)
+        for index, block in enumerate(blocks):
+            members = np.fromiter(block, dtype=np.int64)
+            if np.any(labels[members] != -1):
+                raise ValueError("a world stands in two blocks")
+            labels[members] = index
+        if np.any(labels == -1):
+            raise ValueError("a world stands in no block")
+        return cls(labels)
+
+    @classmethod
+    def identity(cls, n_worlds: int) -> Partition:
+        """Every world alone in its block (perfect knowledge)."""
+        return cls(np.arange(n_worlds))
+
+    @classmethod
+    def total(cls, n_worlds: int) -> Partition:
+        """One block holding every world (no knowledge)."""
+        return cls(np.zeros(n_worlds, dtype=np.int64))
+
+    @property
+    def n_worlds(self) -> int:
+        return int(self.labels.shape[0])
+
+    @property
+    def n_blocks(self) -> int:
+        return int(self.labels.max()) + 1 if self.labels.size else 0
+
+    def blocks(self) -> list[np.ndarray]:
+        """The blocks as sorted arrays of worlds, in label order."""
+        order = np.argsort(self.labels, kind="stable")
+        bounds = np.flatnonzero(np.diff(self.labels[order])) + 1
+        return np.split(order, bounds)
+
+    def box(self, extension: np.ndarray) -> np.ndarray:
+        """``box(ext)[w]``: ext holds at every world of w's block."""
+        failing = np.bincount(self.labels, weights=~extension, minlength=self.n_blocks)
+        return (failing == 0)[self.labels]
+
+    def diamond(self, extension: np.ndarray) -> np.ndarray:
+        """``diamond(ext)[w]``: ext holds at some world of w's block."""
+        holding = np.bincount(self.labels, weights=extension, minlength=self.n_blocks)
+        return (holding > 0)[self.labels]
+
+    def successors(self, world: int) -> np.ndarray:
+        """The worlds in ``world``'s block, sorted."""
+        return np.flatnonzero(self.labels == self.labels[world])
+
+    def restrict(self, keep: np.ndarray) -> Partition:
+        """The partition induced on the worlds ``keep`` (indices, in the order given)."""
+        return Partition(self.labels[np.asarray(keep, dtype=np.int64)])
+
+    def to_csr(self) -> sp.csr_matrix:
+        """The relation as a boolean n x n CSR matrix."""
+        n = self.n_worlds
+        membership = sp.csr_matrix(
+            (np.ones(n, dtype=bool), (np.arange(n), self.labels)), shape=(n, self.n_blocks)
+        )
+        return (membership @ membership.T).astype(bool).tocsr()
+
+    def edge_count(self) -> int:
+        """Number of pairs (w, v) in the relation."""
+        sizes = np.bincount(self.labels)
+        return int(np.sum(sizes * sizes))
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Partition):
+            return bool(np.array_equal(self.labels, other.labels))
+        if isinstance(other, SparseRelation):
+            return other == self
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self.labels.tobytes())
+
+    def __repr__(self) -> str:
+        return f"Partition(blocks={[block.tolist() for block in self.blocks()]})"
+
+
+@dataclass(frozen=True, eq=False)
+class SparseRelation:
+    """Any binary relation as a boolean n x n CSR matrix: ``matrix[w, v]`` iff w R v."""
+
+    matrix: sp.csr_matrix
+
+    def __post_init__(self) -> None:
+        matrix = sp.csr_matrix(self.matrix, dtype=bool)
+        if matrix.shape[0] != matrix.shape[1]:
+            raise ValueError("a relation matrix must be square")
+        matrix.eliminate_zeros()
+        matrix.sum_duplicates()
+        matrix.sort_indices()
+        matrix.data.setflags(write=False)
+        matrix.indices.setflags(write=False)
+        matrix.indptr.setflags(write=False)
+        object.__setattr__(self, "matrix", matrix)
+
+    @classmethod
+    def from_edges(cls, edges: Iterable[tuple[int, int]], n_worlds: int) -> SparseRelation:
+        """The relation holding exactly the given pairs (w, v)."""
+        pairs = np.array(list(edges), dtype=np.int64).reshape(-1, 2)
+        data = np.ones(len(pairs), dtype=bool)
+        return cls(sp.csr_matrix((data, (pairs[:, 0], pairs[:, 1])), shape=(n_worlds, n_worlds)))
+
+    @property
+    def n_worlds(self) -> int:
+        return int(self.matrix.shape[0])
+
+    def box(self, extension: np.ndarray) -> np.ndarray:
+        """``box(ext)[w]``: ext holds at every successor of w (vacuously at dead ends)."""
+        return (self.matrix @ (~extension).astype(np.int32)) == 0
+
+    def diamond(self, extension: np.ndarray) -> np.ndarray:
+        """``diamond(ext)[w]``: ext holds at some successor of w."""
+        return (self.matrix @ extension.astype(np.int32)) > 0
+
+    def successors(self, world: int) -> np.ndarray:
+        """The successors of ``world``, sorted."""
+        start, stop = self.matrix.indptr[world], self.matrix.indptr[world + 1]
+        return np.asarray(self.matrix.indices[start:stop], dtype=np.int64)
+
+    def restrict(self, keep: np.ndarray) -> SparseRelation:
+        """The relation induced on the worlds ``keep`` (indices, in the order given)."""
+        index = np.asarray(keep, dtype=np.int64)
+        return SparseRelation(self.matrix[index][:, index])
+
+    def to_csr(self) -> sp.csr_matrix:
+        """The relation as a boolean n x n CSR matrix."""
+        return self.matrix
+
+    def edge_count(self) -> int:
+        """Number of pairs (w, v) in the relation."""
+        return int(self.matrix.nnz)
+
+    def edges(self) -> np.ndarray:
+        """The pairs (w, v) as an (m, 2) array, sorted."""
+        coo = self.matrix.tocoo()
+        return np.column_stack([coo.row, coo.col]).astype(np.int64)
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, (Partition, SparseRelation)):
+            mine, theirs = self.matrix, other.to_csr()
+            return mine.shape == theirs.shape and (mine != theirs).nnz == 0
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash((self.matrix.shape, self.matrix.indices.tobytes()))
+
+    def __repr__(self) -> str:
+        return f"SparseRelation(n_worlds={self.n_worlds}, edges={self.edges().tolist()})"
+
+
+Relation = Partition | SparseRelation
+
+
+def as_relation(value: Relation | sp.spmatrix | np.ndarray) -> Relation:
+    """Accept a relation, a scipy sparse matrix or a dense boolean matrix."""
+    if isinstance(value, (Partition, SparseRelation)):
+        return value
+    return SparseRelation(sp.csr_matrix(value))
