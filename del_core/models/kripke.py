@@ -39,6 +39,9 @@ def _frozen_mapping(mapping: Mapping[str, Relation] | None) -> Mapping[str, Rela
 class KripkeModel:
     """A (multi-)pointed Kripke model.
 
+    A model with no designated world is allowed as an intermediate value (the full product of an
+    update, for example); checking a formula "at the designated worlds" of it is an error.
+
     ``valuation[w, k]`` is whether atom ``atoms[k]`` (a valuation key such as ``p``,
     ``track(A1,p11_2)`` or ``A1@A2``) holds at world w. ``knowledge[a]`` is the relation ``K_a``
     quantifies over; ``belief[a]``, where given, the one ``B_a`` and ``CB`` quantify over (an
@@ -84,8 +87,6 @@ class KripkeModel:
                 if relation.n_worlds != n:
                     raise ModelError(f"{kind} relation of {agent!r} has "
                                      f"{relation.n_worlds} worlds, the model has {n}")
-        if not designated:
-            raise ModelError("a model needs at least one designated world")
         if any(not 0 <= w < n for w in designated):
             raise ModelError("designated world out of range")
         object.__setattr__(self, "agents", agents)
@@ -152,7 +153,7 @@ class KripkeModel:
         """The sub-model on the worlds ``keep`` (indices or a boolean mask), keeping names.
 
         Designated worlds outside ``keep`` are dropped unless ``designated`` (old indices) is
-        given; a model left with no designated world is an error."""
+        given; the result may be left with no designated world."""
         keep_array = np.asarray(list(keep) if not isinstance(keep, np.ndarray) else keep)
         index = np.flatnonzero(keep_array) if keep_array.dtype == bool else keep_array.astype(
             np.int64)
