@@ -1,0 +1,282 @@
+"""``del-check``: check formulas on a model file, after announcements and updates.
+
+Everything is loaded, parsed, validated and evaluated before anything is printed, so an error
+never leaves partial results: the output is all the answers or one message on standard error
+(exit status 2). Exit status 0 means every formula holds, 1 that at least one does not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import TextIO
+
+from del_core.errors import DelError, FormulaSyntaxError
+from del_core.models.events import EventModel
+from del_core.models.kripke import KripkeModel
+from del_core.syntax.formula import Formula
+
+__all__ = ["main", "build_parser"]
+
+PROGRAM = "del-check"
+
+
+class UsageError(DelError):
+    """A command-line argument is wrong (unknown world, malformed option value, ...)."""
+
+
+@dataclass(frozen=True)
+class Step:
+    """One announcement or update, in command-line order."""
+
+    kind: str  # "announce" or "update"
+    text: str
+
+
+class _OrderedStep(argparse.Action):
+    """Append (kind, value) to one shared list, keeping the command line's order."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        steps = list(getattr(namespace, "steps", None) or [])
+        steps.append(Step(self.const, str(values)))
+        namespace.steps = steps
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``del-check`` (see docs/cli.md)."""
+    parser = argparse.ArgumentParser(
+        prog=PROGRAM,
+        description="Evaluate epistemic formulas on a Kripke model file (JSON). Prints one "
+                    "line per formula: true or false. Exit status 0: all hold; 1: some do not; "
+                    "2: error.",
+        epilog="Formulas stand in single quotes in the shell: del-check muddy3.json 'K_c0 m0'.",
+    )
+    parser.add_argument("model", metavar="MODEL", help="model file (JSON), or - for stdin")
+    parser.add_argument("formulas", metavar="FORMULA", nargs="*", help="formulas to check")
+    parser.add_argument("--world", metavar="W", help="evaluate at world W instead of the "
+                        "designated worlds")
+    parser.add_argument("--worlds", action="store_true", help="print, per formula, every "
+                        "world where it holds")
+    parser.add_argument("--announce", metavar="F", action=_OrderedStep, const="announce",
+                        dest="steps", help="publicly announce F before checking (repeatable)")
+    parser.add_argument("--update", metavar="FILE[:EVENT]", action=_OrderedStep,
+                        const="update", dest="steps",
+                        help="product-update with the event model in FILE (repeatable)")
+    parser.add_argument("--events", metavar="NAME=FILE", action="append", default=[],
+                        help="make an event model available to formulas as [NAME:e]")
+    parser.add_argument("--minimize", action="store_true", help="replace the model by its "
+                        "bisimulation contraction after each announcement or update")
+    parser.add_argument("--json", action="store_true", help="print one JSON array")
+    parser.add_argument("--explain", action="store_true", help="print a witness for each "
+                        "false formula")
+    parser.add_argument("--save-model", metavar="OUT.json", help="write the final model")
+    parser.add_argument("--render", metavar="OUT", help="draw the final model (.dot, .svg, "
+                        ".png)")
+    parser.set_defaults(steps=[])
+    return parser
+
+
+# -- loading ----------------------------------------------------------------------------------
+
+
+def _parse_formula(text: str, where: str) -> Formula:
+    from del_core.syntax.parser import parse
+
+    try:
+        return parse(text)
+    except FormulaSyntaxError as error:
+        raise UsageError(f"{where}: {error}") from None
+
+
+def _split_update(text: str) -> tuple[str, str | None]:
+    """FILE or FILE:EVENT; split at the last ':' only when the whole text is not a file."""
+    if os.path.exists(text) or ":" not in text:
+        return text, None
+    path, _, event = text.rpartition(":")
+    return path, event or None
+
+
+def _load_event_file(path: str) -> EventModel:
+    from del_core.io import load_event_model
+
+    return load_event_model(path)
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Everything the command line asks for, loaded and parsed."""
+
+    model: KripkeModel
+    event_models: Mapping[str, EventModel]
+    steps: tuple[tuple[str, str, object], ...]  # (label, kind, payload)
+    formulas: tuple[Formula, ...]
+
+
+def _load_plan(args: argparse.Namespace) -> Plan:
+    from del_core.io import load_model_file
+
+    loaded = load_model_file(args.model)
+    event_models: dict[str, EventModel] = dict(loaded.event_models)
+    for entry in args.events:
+        name, separator, path = entry.partition("=")
+        if not separator or not name or not path:
+            raise UsageError(f"--events {entry!r}: expected NAME=FILE")
+        event_models[name] = _load_event_file(path)
+    steps: list[tuple[str, str, object]] = []
+    for index, step in enumerate(args.steps, start=1):
+        if step.kind == "announce":
+            label = f"--announce {step.text!r} (step {index})"
+            steps.append((label, "announce", _parse_formula(step.text, f"--announce {index}")))
+        else:
+            path, event = _split_update(step.text)
+            label = f"--update {step.text} (step {index})"
+            event_model = _load_event_file(path)
+            if event is not None:
+                event_model.event(event)  # unknown event: ModelError naming it
+            steps.append((label, "update", (event_model, event)))
+    formulas = tuple(
+        _parse_formula(text, f"formula {index} ({text!r})")
+        for index, text in enumerate(args.formulas, start=1)
+    )
+    return Plan(loaded.model, event_models, tuple(steps), formulas)
+
+
+# -- running ----------------------------------------------------------------------------------
+
+
+def _apply_steps(plan: Plan, minimize: bool) -> KripkeModel:
+    from del_core.semantics.bisimulation import contract
+    from del_core.semantics.update import announce, product_update
+
+    model = plan.model
+    for label, kind, payload in plan.steps:
+        try:
+            if kind == "announce":
+                assert isinstance(payload, Formula)
+                model = announce(model, payload, event_models=plan.event_models)
+            else:
+                event_model, event = payload  # type: ignore[misc]
+                model = product_update(model, event_model, event=event)
+        except DelError as error:
+            raise UsageError(f"{label}: {error}") from None
+        if minimize:
+            model = contract(model)
+    return model
+
+
+@dataclass(frozen=True)
+class Answer:
+    """The result for one formula."""
+
+    formula: Formula
+    holds: bool
+    worlds: tuple[str, ...]
+    explanation: object | None
+
+
+def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace) -> list[Answer]:
+    import numpy as np
+
+    from del_core.semantics.checker import Checker
+
+    if args.world is not None:
+        if args.world not in model.world_names:
+            raise UsageError(f"--world {args.world!r}: no such world in the final model")
+        points = np.array([model.world(args.world)])
+    else:
+        points = np.array(model.designated, dtype=np.int64)
+        if points.size == 0:
+            raise UsageError("the final model has no designated world")
+    checker = Checker(model, event_models=plan.event_models)
+    answers: list[Answer] = []
+    for formula in plan.formulas:
+        extension = checker.extension(formula)
+        holds = bool(extension[points].all())
+        worlds = tuple(sorted(model.world_names[w] for w in np.flatnonzero(extension)))
+        explanation = None
+        if args.explain and not holds:
+            from del_core.semantics.explain import explain
+
+            failing = int(points[~extension[points]][0])
+            explanation = explain(model, failing, formula, event_models=plan.event_models)
+        answers.append(Answer(formula, holds, worlds, explanation))
+    return answers
+
+
+def _write_outputs(model: KripkeModel, args: argparse.Namespace) -> None:
+    if args.save_model:
+        from del_core.io import save_model
+
+        save_model(model, args.save_model)
+    if args.render:
+        from del_core.render import render
+
+        render(model, args.render)
+
+
+def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: TextIO) -> None:
+    if args.json:
+        records = []
+        for answer in answers:
+            record: dict[str, object] = {
+                "formula": str(answer.formula),
+                "holds": answer.holds,
+                "worlds": list(answer.worlds),
+            }
+            if args.explain:
+                record["explanation"] = (
+                    answer.explanation.to_dict() if answer.explanation is not None else None
+                )
+            records.append(record)
+        out.write(json.dumps(records, indent=1, ensure_ascii=False) + "\n")
+        return
+    for answer in answers:
+        if args.worlds:
+            out.write(f"{answer.formula}\t{' '.join(answer.worlds)}\n")
+        else:
+            out.write("true\n" if answer.holds else "false\n")
+        if answer.explanation is not None:
+            for line in str(answer.explanation).splitlines():
+                out.write(f"  {line}\n")
+
+
+def _guarded(run: Callable[[], int]) -> int:
+    """Turn every failure into a one-line message and exit status 2 (never a traceback)."""
+    try:
+        return run()
+    except (DelError, OSError) as error:
+        message = str(error)
+        if isinstance(error, OSError) and error.filename is not None:
+            message = f"{error.filename}: {error.strerror or error}"
+        print(f"{PROGRAM}: {message}", file=sys.stderr)
+        return 2
+    except RecursionError:
+        print(f"{PROGRAM}: the input is nested too deeply to process", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print(f"{PROGRAM}: out of memory", file=sys.stderr)
+        return 2
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``del-check`` with ``argv`` (default: the process arguments); returns the status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_intermixed_args(argv)
+    except SystemExit as stop:  # argparse has printed its message
+        return int(stop.code or 0) if stop.code in (0, None) else 2
+
+    def run() -> int:
+        plan = _load_plan(args)
+        model = _apply_steps(plan, args.minimize)
+        answers = _evaluate(model, plan, args)
+        _write_outputs(model, args)
+        _print_answers(answers, args, sys.stdout)
+        return 0 if all(answer.holds for answer in answers) else 1
+
+    return _guarded(run)
