@@ -1,0 +1,65 @@
+"""The installed package works from any folder: the grammar ships inside the wheel."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+MUDDY = ROOT / "examples" / "muddy3.json"
+SHIPPED = ("pyproject.toml", "README.md", "del_core", "epiplan", "grammar")
+
+
+def _run(command: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=300,
+                          check=False)
+
+
+def test_installed_command_runs_from_an_empty_folder(tmp_path):
+    command = shutil.which("del-check")
+    assert command is not None, "del-check is not on PATH: install the project first"
+    result = _run([command, str(MUDDY), "m0 | m1 | m2", "K_c0 m0"], cwd=tmp_path)
+    assert (result.returncode, result.stdout, result.stderr) == (1, "true\nfalse\n", "")
+
+
+def test_module_entry_points(tmp_path):
+    result = _run([sys.executable, "-m", "del_core", str(MUDDY), "m0"], cwd=tmp_path)
+    assert (result.returncode, result.stdout) == (0, "true\n")
+    result = _run([sys.executable, "-m", "epiplan", "--help"], cwd=tmp_path)
+    assert result.returncode == 0 and "epiplan" in result.stdout
+
+
+def test_fresh_non_editable_install_finds_its_grammar(tmp_path):
+    source = tmp_path / "source"
+    source.mkdir()
+    for name in SHIPPED:
+        origin = ROOT / name
+        if origin.is_dir():
+            shutil.copytree(origin, source / name,
+                            ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+        else:
+            shutil.copy(origin, source / name)
+    venv = tmp_path / "venv"
+    created = _run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], tmp_path)
+    assert created.returncode == 0, created.stderr
+    python = venv / "bin" / "python"
+    installed = _run([str(python), "-m", "pip", "install", "--quiet", "--no-deps",
+                      "--no-build-isolation", "--ignore-installed", str(source)], tmp_path)
+    assert installed.returncode == 0, installed.stderr
+    shutil.rmtree(source)  # nothing may be read from the source tree any more
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    where = _run([str(python), "-c", "import del_core, importlib.resources as r; "
+                  "print(del_core.__file__); "
+                  "print(r.files('del_core.grammar').joinpath('del.lark').is_file())"], empty)
+    assert where.returncode == 0, where.stderr
+    module_file, grammar_found = where.stdout.split()
+    assert Path(module_file).is_relative_to(venv) and grammar_found == "True"
+    result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "K_c0 m0 | !K_c0 m0",
+                   "K_c0 ("], empty)
+    assert result.returncode == 2 and result.stdout == ""
+    assert "line 1, column" in result.stderr
+    result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "K_c0 m0 | !K_c0 m0"], empty)
+    assert (result.returncode, result.stdout) == (0, "true\n")
