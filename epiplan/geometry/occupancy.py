@@ -221,8 +221,11 @@ def points_to_cells(
 
 def _inside(cells: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     """Mask of the ``[iy, ix]`` rows that index a cell of a grid of this shape."""
-    return (cells[:, 0] >= 0) & (cells[:, 0] < shape[0]) & (cells[:, 1] >= 0) & (
-        cells[:, 1] < shape[1]
+    return (
+        (cells[:, 0] >= 0)
+        & (cells[:, 0] < shape[0])
+        & (cells[:, 1] >= 0)
+        & (cells[:, 1] < shape[1])
     )
 
 
@@ -459,9 +462,7 @@ def line_of_sight_on_grid(
     segment_ids, cells = traverse_segments(starts_array, ends_array, resolution)
     first = points_to_cells(starts_array, resolution)[segment_ids]
     last = points_to_cells(ends_array, resolution)[segment_ids]
-    tested = _inside(cells, grid.shape) & (cells != first).any(axis=1) & (
-        cells != last
-    ).any(axis=1)
+    tested = _inside(cells, grid.shape) & (cells != first).any(axis=1) & (cells != last).any(axis=1)
     hit = np.zeros(len(cells), dtype=bool)
     hit[tested] = grid[cells[tested, 0], cells[tested, 1]]
     return np.bincount(segment_ids[hit], minlength=len(ends_array)) == 0
