@@ -1,0 +1,300 @@
+"""Product update M ⊗ E and public announcements, vectorised.
+
+The product of a Kripke model M and an event model E (models.md, "Product update"):
+
+- worlds: the pairs (w, e) with M, w ⊨ pre(e), named ``w.e``, ordered by w, then e;
+- (w, e) R_a (v, f) iff w R_a v and e R_a f, for the knowledge relations and, separately, for
+  the belief relations (an agent with a belief relation in M or in E gets one in the product);
+- the valuation at (w, e) follows post(e) evaluated at w (atoms not in post(e) keep their value;
+  an assigned atom the model never mentions becomes a new column);
+- designated: the surviving pairs of designated worlds and designated events.
+
+Nothing loops over worlds or edges in Python: preconditions form a boolean matrix P[w, e] (one
+``extension`` per distinct formula), the surviving pairs are ``np.nonzero(P)``, two partitions
+multiply into the partition of (block of w, block of e) pairs, and any other pair of relations
+into the rows of their Kronecker product restricted to the surviving pairs.
+
+A public announcement of φ restricts the model to the φ-worlds and keeps their names; it is the
+update with the one-event model whose precondition is φ (``announcement_event``), up to names.
+
+>>> import numpy as np
+>>> from del_core.models.kripke import KripkeModel
+>>> from del_core.models.relations import Partition
+>>> from del_core.syntax.formula import Atom
+>>> coin = KripkeModel(agents=("a",), world_names=("h", "t"), atoms=("p",),
+...                    valuation=np.array([[True], [False]]),
+...                    knowledge={"a": Partition.total(2)}, designated=(0,))
+>>> updated = product_update(coin, announcement_event(Atom("p"), ("a",)))
+>>> updated.world_names, updated.designated
+(('h.e',), (0,))
+>>> announce(coin, Atom("p")).world_names
+('h',)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import scipy.sparse as sp
+
+from del_core.errors import UpdateError
+from del_core.models.event_builders import announcement_event
+from del_core.models.events import EventModel
+from del_core.models.kripke import KripkeModel
+from del_core.models.relations import Partition, Relation, SparseRelation
+from del_core.semantics import checker
+from del_core.syntax.formula import Formula
+from del_core.syntax.parser import parse
+
+__all__ = ["product_with_origins", "product_update", "announce", "announcement_event"]
+
+#: How many world names an error message lists before it says "...".
+_NAMES_SHOWN = 5
+
+
+def product_with_origins(
+    model: KripkeModel,
+    event_model: EventModel,
+    *,
+    event_models: Mapping[str, EventModel] | None = None,
+) -> tuple[KripkeModel, np.ndarray, np.ndarray]:
+    """The full product M ⊗ E over every pair (w, e) with M, w ⊨ pre(e), and each new world's
+    origin: ``world_of[k]``, ``event_of[k]`` are the world of M and the event of E that new world
+    k comes from.
+
+    The product is designated at the surviving pairs of designated worlds and designated events
+    and may have none (the model checker evaluates ``[E:e]ψ`` on it). ``event_models`` names the
+    event models that dynamic sub-formulas of pre- and postconditions refer to.
+
+    >>> import numpy as np
+    >>> from del_core.models.kripke import KripkeModel
+    >>> from del_core.models.relations import Partition
+    >>> from del_core.models.event_builders import semi_private_announcement_event
+    >>> from del_core.syntax.formula import Atom
+    >>> coin = KripkeModel(agents=("a", "b"), world_names=("h", "t"), atoms=("p",),
+    ...                    valuation=np.array([[True], [False]]),
+    ...                    knowledge={"a": Partition.total(2), "b": Partition.total(2)},
+    ...                    designated=(0,))
+    >>> peek = semi_private_announcement_event(Atom("p"), ("a",), ("a", "b"))
+    >>> product, world_of, event_of = product_with_origins(coin, peek)
+    >>> product.world_names, world_of.tolist(), event_of.tolist()
+    (('h.yes', 't.no'), [0, 1], [0, 1])
+    >>> product.knowledge["a"], product.knowledge["b"]
+    (Partition(blocks=[[0], [1]]), Partition(blocks=[[0, 1]]))
+    """
+    _check_same_agents(model, event_model)
+    extensions = _ExtensionCache(model, event_models)
+    preconditions = np.column_stack(
+        [extensions.of(pre) for pre in event_model.preconditions]
+    ).reshape(model.n_worlds, event_model.n_events)
+    world_of, event_of = np.nonzero(preconditions)
+    position = np.full(preconditions.shape, -1, dtype=np.int64)
+    position[world_of, event_of] = np.arange(len(world_of))
+
+    def multiply(world_relation: Relation, event_relation: Relation) -> Relation:
+        return _relation_product(world_relation, event_relation, world_of, event_of, position)
+
+    knowledge = {
+        agent: multiply(model.knowledge[agent], event_model.knowledge[agent])
+        for agent in model.agents
+    }
+    belief = {
+        agent: multiply(model.belief_relation(agent), event_model.belief_relation(agent))
+        for agent in model.agents
+        if agent in model.belief or agent in event_model.belief
+    }
+    atoms, valuation = _updated_valuation(model, event_model, extensions, world_of, event_of)
+    event_designated = np.zeros(event_model.n_events, dtype=bool)
+    event_designated[list(event_model.designated)] = True
+    designated = np.flatnonzero(model.designated_mask[world_of] & event_designated[event_of])
+    product = KripkeModel(
+        agents=model.agents,
+        world_names=_pair_names(model, event_model, world_of, event_of),
+        atoms=atoms,
+        valuation=valuation,
+        knowledge=knowledge,
+        designated=tuple(designated.tolist()),
+        belief=belief,
+    )
+    return product, world_of, event_of
+
+
+def product_update(
+    model: KripkeModel,
+    event_model: EventModel,
+    *,
+    event: str | None = None,
+    event_models: Mapping[str, EventModel] | None = None,
+) -> KripkeModel:
+    """The public update M ⊗ E with every designated event of E, or with the one named
+    ``event``: the full product, pointed at the surviving designated pairs.
+
+    Raises ``UpdateError`` when no designated world survives (every designated event's
+    precondition is false at every designated world) or when the agents differ.
+
+    >>> import numpy as np
+    >>> from del_core.models.kripke import KripkeModel
+    >>> from del_core.models.relations import Partition
+    >>> from del_core.models.event_builders import factual_change_event
+    >>> from del_core.syntax.formula import Top
+    >>> room = KripkeModel(agents=("a",), world_names=("w",), atoms=(), valuation=np.zeros((1, 0)),
+    ...                    knowledge={"a": Partition.total(1)}, designated=(0,))
+    >>> lit = product_update(room, factual_change_event({"light": Top()}, ("a",)))
+    >>> lit.world_names, lit.true_atoms(0)
+    (('w.e',), ('light',))
+    """
+    if event is not None:
+        event_model = event_model.with_designated([event])
+    product, _, _ = product_with_origins(model, event_model, event_models=event_models)
+    if not product.designated:
+        events = ", ".join(f"{event_model.event_names[e]!r} ({event_model.preconditions[e]})"
+                           for e in event_model.designated)
+        which = events if len(event_model.designated) == 1 else f"each of {events}"
+        raise UpdateError(f"no designated world survives: the precondition of {which} is false "
+                          f"at every designated world ({_designated_names(model)})")
+    return product
+
+
+def announce(
+    model: KripkeModel,
+    formula: Formula | str,
+    *,
+    event_models: Mapping[str, EventModel] | None = None,
+) -> KripkeModel:
+    """The public announcement of φ: the sub-model on the worlds where φ holds, names kept
+    (designated: the designated worlds where φ holds).
+
+    Raises ``UpdateError`` when φ is false at every designated world.
+
+    >>> import numpy as np
+    >>> from del_core.models.kripke import KripkeModel
+    >>> from del_core.models.relations import Partition
+    >>> coin = KripkeModel(agents=("a",), world_names=("h", "t"), atoms=("p",),
+    ...                    valuation=np.array([[True], [False]]),
+    ...                    knowledge={"a": Partition.total(2)}, designated=(0,))
+    >>> announce(coin, "p").check("K_a p")
+    True
+    """
+    announced = parse(formula) if isinstance(formula, str) else formula
+    holds = np.asarray(checker.extension(model, announced, event_models), dtype=bool)
+    if not holds[list(model.designated)].any():
+        raise UpdateError(f"cannot announce {announced}: it is false at every designated world "
+                          f"({_designated_names(model)})")
+    return model.restrict(holds)
+
+
+# -- helpers -------------------------------------------------------------------------------
+
+
+class _ExtensionCache:
+    """The extension in the model before the update of each distinct formula, computed once."""
+
+    def __init__(self, model: KripkeModel, event_models: Mapping[str, EventModel] | None):
+        self._model = model
+        self._event_models = event_models
+        self._extensions: dict[Formula, np.ndarray] = {}
+
+    def of(self, formula: Formula) -> np.ndarray:
+        known = self._extensions.get(formula)
+        if known is None:
+            known = np.asarray(checker.extension(self._model, formula, self._event_models),
+                               dtype=bool)
+            self._extensions[formula] = known
+        return known
+
+
+def _check_same_agents(model: KripkeModel, event_model: EventModel) -> None:
+    if set(model.agents) != set(event_model.agents):
+        missing = sorted(set(model.agents) - set(event_model.agents))
+        unknown = sorted(set(event_model.agents) - set(model.agents))
+        details = []
+        if missing:
+            details.append(f"missing agents {', '.join(map(repr, missing))}")
+        if unknown:
+            details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
+        raise UpdateError("the event model's agents must be the model's "
+                          f"({', '.join(model.agents)}): {'; '.join(details)}")
+
+
+def _designated_names(model: KripkeModel) -> str:
+    names = [model.world_names[w] for w in model.designated[:_NAMES_SHOWN]]
+    more = ", ..." if len(model.designated) > _NAMES_SHOWN else ""
+    return (", ".join(names) + more) if names else "none"
+
+
+def _relation_product(
+    world_relation: Relation,
+    event_relation: Relation,
+    world_of: np.ndarray,
+    event_of: np.ndarray,
+    position: np.ndarray,
+) -> Relation:
+    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs.
+
+    Two partitions give the partition of (block of w, block of e) pairs. Otherwise row k of the
+    result is row (w_k, e_k) of the Kronecker product of the two relation matrices, its columns
+    restricted to the surviving pairs: every successor v of w_k paired with every successor f
+    of e_k, kept where (v, f) survived (``position[v, f]`` is its new index, -1 if none)."""
+    if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
+        pair_key = (world_relation.labels[world_of] * event_relation.n_blocks
+                    + event_relation.labels[event_of])
+        _, labels = np.unique(pair_key, return_inverse=True)
+        return Partition(labels)
+    world_rows = world_relation.to_csr()[world_of]
+    event_rows = event_relation.to_csr()[event_of]
+    n_new = len(world_of)
+    world_degree = np.diff(world_rows.indptr)
+    event_degree = np.diff(event_rows.indptr)
+    candidates = world_degree * event_degree
+    source = np.repeat(np.arange(n_new), candidates)
+    offset = np.arange(int(candidates.sum())) - np.repeat(np.cumsum(candidates) - candidates,
+                                                          candidates)
+    per_world = event_degree[source]
+    successor_world = world_rows.indices[world_rows.indptr[source] + offset // per_world]
+    successor_event = event_rows.indices[event_rows.indptr[source] + offset % per_world]
+    target = position[successor_world, successor_event]
+    kept = target >= 0
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(source[kept], minlength=n_new))])
+    matrix = sp.csr_matrix((np.ones(int(kept.sum()), dtype=bool), target[kept], indptr),
+                           shape=(n_new, n_new))
+    return SparseRelation(matrix)
+
+
+def _updated_valuation(
+    model: KripkeModel,
+    event_model: EventModel,
+    extensions: _ExtensionCache,
+    world_of: np.ndarray,
+    event_of: np.ndarray,
+) -> tuple[tuple[str, ...], np.ndarray]:
+    """The atoms and valuation matrix of the product: row k is world_of[k]'s row, each assigned
+    atom rewritten to its postcondition under event_of[k], evaluated before the update."""
+    changed = sorted(event_model.changed_atoms())
+    atoms = model.atoms + tuple(atom for atom in changed if atom not in model.atoms)
+    valuation = np.zeros((len(world_of), len(atoms)), dtype=bool)
+    valuation[:, : len(model.atoms)] = model.valuation[world_of]
+    column_of = {atom: column for column, atom in enumerate(atoms)}
+    for atom in changed:
+        after = np.empty((model.n_worlds, event_model.n_events), dtype=bool)
+        before = model.atom_extension(atom)
+        for event, post in enumerate(event_model.postconditions):
+            assigned = post.get(atom)
+            after[:, event] = before if assigned is None else extensions.of(assigned)
+        valuation[:, column_of[atom]] = after[world_of, event_of]
+    return atoms, valuation
+
+
+def _pair_names(
+    model: KripkeModel, event_model: EventModel, world_of: np.ndarray, event_of: np.ndarray
+) -> tuple[str, ...]:
+    """The names ``w.e`` of the surviving pairs (an error if two pairs would share a name)."""
+    world_names = np.array(model.world_names, dtype=object)
+    suffixes = np.array(["." + name for name in event_model.event_names], dtype=object)
+    names = tuple((world_names[world_of] + suffixes[event_of]).tolist())
+    if len(set(names)) != len(names):
+        seen: set[str] = set()
+        duplicate = next(name for name in names if name in seen or seen.add(name))
+        raise UpdateError(f"the product names two worlds {duplicate!r}: world and event names "
+                          "containing '.' collide")
+    return names
