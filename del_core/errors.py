@@ -19,7 +19,15 @@ class FormulaSyntaxError(DelError, ValueError):
     """A formula's text does not parse.
 
     Carries the 1-based ``line`` and ``column`` of the offending character, the offending
-    line of text with a caret under it (``context``) and a ``reason`` in words.
+    line of text with a caret under it (``context``) and a ``reason`` in words. Lines are
+    separated by ``\\n`` only; a line longer than 80 characters is shown as a window around
+    the column, with ``...`` where it is cut.
+
+    >>> error = FormulaSyntaxError("expected a formula after '&'", "p &", 1, 4)
+    >>> print(error)
+    line 1, column 4: expected a formula after '&'
+      p &
+         ^
     """
 
     def __init__(self, reason: str, text: str, line: int, column: int) -> None:
@@ -27,10 +35,36 @@ class FormulaSyntaxError(DelError, ValueError):
         self.text = text
         self.line = line
         self.column = column
-        lines = text.splitlines() or [""]
-        shown = lines[line - 1] if 0 < line <= len(lines) else ""
-        self.context = f"{shown}\n{' ' * max(column - 1, 0)}^"
-        super().__init__(f"line {line}, column {column}: {reason}\n{self.context}")
+        self.context = _caret_context(text, line, column)
+        indented = "\n".join("  " + row for row in self.context.split("\n"))
+        super().__init__(f"line {line}, column {column}: {reason}\n{indented}")
+
+    @classmethod
+    def at_offset(cls, reason: str, text: str, offset: int) -> FormulaSyntaxError:
+        """The error for the character at 0-based ``offset`` of ``text`` (or just past its end)."""
+        offset = max(0, min(offset, len(text)))
+        line = text.count("\n", 0, offset) + 1
+        column = offset - (text.rfind("\n", 0, offset) + 1) + 1
+        return cls(reason, text, line, column)
+
+
+_CONTEXT_WIDTH = 80
+
+
+def _caret_context(text: str, line: int, column: int) -> str:
+    """The line ``line`` of ``text`` and, below it, a caret under ``column`` (tabs kept)."""
+    lines = text.split("\n")
+    shown = lines[line - 1].rstrip("\r") if 0 < line <= len(lines) else ""
+    index = max(column - 1, 0)
+    if len(shown) > _CONTEXT_WIDTH:
+        start = max(0, min(index - _CONTEXT_WIDTH // 2, len(shown) - _CONTEXT_WIDTH))
+        end = start + _CONTEXT_WIDTH
+        head = "..." if start > 0 else ""
+        tail = "..." if end < len(shown) else ""
+        shown = head + shown[start:end] + tail
+        index = index - start + len(head)
+    padding = "".join("\t" if character == "\t" else " " for character in shown[:index])
+    return f"{shown}\n{padding}{' ' * (index - len(padding))}^"
 
 
 class ModelError(DelError, ValueError):

@@ -1,0 +1,496 @@
+"""Formula nodes of the epistemic language: frozen, slotted, hashable values.
+
+The language is the paper's BNF ``φ ::= H(ω) | i∢j | φ∧φ | ¬φ | K_i φ | B_i φ`` extended with the
+derived connectives, group modalities and dynamic modalities listed in ``docs/formulas.md``.
+
+Every node is immutable and compares structurally. Hashes are computed once, from the children's
+cached hashes, when a node is built, and equality and ``repr`` walk the tree with an explicit
+stack: formulas thousands of levels deep never reach Python's recursion limit. Constructors never
+simplify; they only normalise what the language says is the same (the operands of ``@`` and the
+members of a group are sets).
+
+>>> p, q = Atom("p"), Atom("q")
+>>> Knows("a", p & ~q) == Knows("a", And((p, Not(q))))
+True
+>>> Observes("A2", "A1").key
+'A1@A2'
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, fields
+from typing import ClassVar
+
+__all__ = [
+    "KEYWORDS",
+    "NAME_PATTERN",
+    "Formula",
+    "AtomicFormula",
+    "Top",
+    "Bottom",
+    "Atom",
+    "Predicate",
+    "Observes",
+    "Not",
+    "And",
+    "Or",
+    "Implies",
+    "Iff",
+    "Knows",
+    "Believes",
+    "KnowsWhether",
+    "EverybodyKnows",
+    "CommonKnowledge",
+    "DistributedKnowledge",
+    "CommonBelief",
+    "Announcement",
+    "AnnouncementDual",
+    "EventUpdate",
+    "EventUpdateDual",
+    "AgentModality",
+    "GroupModality",
+    "is_name",
+]
+
+#: Names of agents, atoms, predicate arguments, events and event models.
+NAME_PATTERN = r"(?!(?:K|B|Kw|E|C|D|CB)_)[A-Za-z][A-Za-z0-9_]*"
+_NAME = re.compile(NAME_PATTERN)
+_INTEGER = re.compile(r"[0-9]+")
+#: Words that are operators or constants, never names.
+KEYWORDS = frozenset({"true", "false", "not", "and", "or"})
+
+
+def is_name(text: str) -> bool:
+    """Whether ``text`` is a valid name: ``[A-Za-z][A-Za-z0-9_]*``, no keyword, no modal prefix.
+
+    >>> is_name("robot_2"), is_name("K_a"), is_name("not"), is_name("Kw")
+    (True, False, False, True)
+    """
+    return bool(_NAME.fullmatch(text)) and text not in KEYWORDS
+
+
+def _check_name(kind: str, text: object) -> None:
+    if not isinstance(text, str) or not is_name(text):
+        raise ValueError(f"invalid {kind} name {text!r}: names are [A-Za-z][A-Za-z0-9_]*, "
+                         "not a keyword and not beginning with a modal prefix (K_, B_, ...)")
+
+
+def _child_hash(value: object) -> int:
+    if isinstance(value, Formula):
+        return value._hash
+    if isinstance(value, tuple):
+        return hash(tuple(_child_hash(item) for item in value))
+    return hash(value)
+
+
+class Formula:
+    """Base of every formula node.
+
+    Subclasses are frozen slotted dataclasses whose fields are names (``str``), groups
+    (sorted ``tuple[str, ...]``), sub-formulas (``Formula``) or tuples of sub-formulas.
+    ``str(f)`` prints canonical ASCII (fewest parentheses, ``parse(str(f)) == f``).
+    """
+
+    __slots__ = ("_hash",)
+    _field_names: ClassVar[tuple[str, ...]] = ()
+
+    def __init_subclass__(cls, **kwargs: object) -> None:
+        super().__init_subclass__(**kwargs)
+        cls._field_names = ()
+
+    def __post_init__(self) -> None:
+        cls = type(self)
+        if not cls._field_names:
+            cls._field_names = tuple(f.name for f in fields(cls) if f.init)
+        self._normalise()
+        parts = tuple(_child_hash(getattr(self, name)) for name in cls._field_names)
+        object.__setattr__(self, "_hash", hash((cls.__name__, parts)))
+
+    def _normalise(self) -> None:
+        """Validate and normalise fields in place (subclasses override)."""
+
+    # -- structure --------------------------------------------------------------------------
+
+    def children(self) -> tuple[Formula, ...]:
+        """The immediate sub-formulas, left to right."""
+        out: list[Formula] = []
+        for name in self._field_names:
+            value = getattr(self, name)
+            if isinstance(value, Formula):
+                out.append(value)
+            elif isinstance(value, tuple) and value and isinstance(value[0], Formula):
+                out.extend(value)
+        return tuple(out)
+
+    def _scalars(self) -> tuple[object, ...]:
+        return tuple(
+            value
+            for name in self._field_names
+            if not isinstance(value := getattr(self, name), Formula)
+            and not (isinstance(value, tuple) and value and isinstance(value[0], Formula))
+        )
+
+    # -- value semantics without recursion --------------------------------------------------
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if not isinstance(other, Formula):
+            return NotImplemented
+        stack: list[tuple[Formula, Formula]] = [(self, other)]
+        while stack:
+            left, right = stack.pop()
+            if left is right:
+                continue
+            if type(left) is not type(right) or left._hash != right._hash:
+                return False
+            if left._scalars() != right._scalars():
+                return False
+            left_children, right_children = left.children(), right.children()
+            if len(left_children) != len(right_children):
+                return False
+            stack.extend(zip(left_children, right_children, strict=True))
+        return True
+
+    def __ne__(self, other: object) -> bool:
+        result = self.__eq__(other)
+        return result if result is NotImplemented else not result
+
+    def __repr__(self) -> str:
+        """Constructor-style text (``Knows('a', Atom('p'))``), built without recursion."""
+        pieces: list[str] = []
+        # Each stack item is either a node to open or a literal string to emit.
+        stack: list[object] = [self]
+        while stack:
+            item = stack.pop()
+            if isinstance(item, str):
+                pieces.append(item)
+                continue
+            node = item
+            assert isinstance(node, Formula)
+            parts: list[object] = []
+            for index, name in enumerate(node._field_names):
+                if index:
+                    parts.append(", ")
+                value = getattr(node, name)
+                if isinstance(value, Formula):
+                    parts.append(value)
+                elif isinstance(value, tuple) and value and isinstance(value[0], Formula):
+                    parts.append("(")
+                    for position, child in enumerate(value):
+                        if position:
+                            parts.append(", ")
+                        parts.append(child)
+                    parts.append(",)" if len(value) == 1 else ")")
+                else:
+                    parts.append(repr(value))
+            pieces.append(type(node).__name__ + "(")
+            stack.append(")")
+            stack.extend(reversed(parts))
+        return "".join(pieces)
+
+    def __str__(self) -> str:
+        from del_core.syntax.printer import to_text
+
+        return to_text(self)
+
+    def _repr_latex_(self) -> str:
+        from del_core.syntax.latex import to_latex
+
+        return f"${to_latex(self)}$"
+
+    # -- Python operators for building formulas by hand -------------------------------------
+
+    def __and__(self, other: Formula) -> And:
+        return And((self, other))
+
+    def __or__(self, other: Formula) -> Or:
+        return Or((self, other))
+
+    def __invert__(self) -> Not:
+        return Not(self)
+
+    def __rshift__(self, other: Formula) -> Implies:
+        return Implies(self, other)
+
+    # -- traversal helpers ------------------------------------------------------------------
+
+    def walk(self) -> Iterator[Formula]:
+        """Every node, pre-order, left to right, repeats included (iterative)."""
+        stack: list[Formula] = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node.children()))
+
+
+class AtomicFormula(Formula):
+    """A formula that is an atom of the valuation; ``key`` is its valuation key."""
+
+    __slots__ = ()
+
+    @property
+    def key(self) -> str:
+        raise NotImplementedError
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Top(Formula):
+    """The constant ``true`` (also ``⊤``)."""
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Bottom(Formula):
+    """The constant ``false`` (also ``⊥``)."""
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Atom(AtomicFormula):
+    """A proposition ``p``: true at the worlds whose valuation lists it."""
+
+    name: str
+
+    def _normalise(self) -> None:
+        _check_name("atom", self.name)
+
+    @property
+    def key(self) -> str:
+        return self.name
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Predicate(AtomicFormula):
+    """A predicate atom H(ω) such as ``track(A1, p11_2)``: arguments are names or integers."""
+
+    name: str
+    args: tuple[str, ...]
+
+    def _normalise(self) -> None:
+        _check_name("predicate", self.name)
+        args = tuple(str(arg) if isinstance(arg, int) else arg for arg in self.args)
+        if not args:
+            raise ValueError(f"predicate {self.name!r} needs at least one argument")
+        for arg in args:
+            if not (isinstance(arg, str) and (is_name(arg) or _INTEGER.fullmatch(arg))):
+                raise ValueError(f"invalid argument {arg!r} of predicate {self.name!r}")
+        object.__setattr__(self, "args", args)
+
+    @property
+    def key(self) -> str:
+        return f"{self.name}({','.join(self.args)})"
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Observes(AtomicFormula):
+    """The observability atom i∢j (``A1 @ A2``): i is within observation range of j.
+
+    Symmetric: the two names are stored sorted, so ``Observes("b", "a") == Observes("a", "b")``.
+    """
+
+    left: str
+    right: str
+
+    def _normalise(self) -> None:
+        _check_name("observer", self.left)
+        _check_name("observer", self.right)
+        if self.right < self.left:
+            left, right = self.right, self.left
+            object.__setattr__(self, "left", left)
+            object.__setattr__(self, "right", right)
+
+    @property
+    def key(self) -> str:
+        return f"{self.left}@{self.right}"
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Not(Formula):
+    """Negation ``!φ``: holds where φ does not."""
+
+    operand: Formula
+
+
+def _operand_tuple(node: Formula, operands: Iterable[Formula]) -> tuple[Formula, ...]:
+    items = tuple(operands)
+    if len(items) < 2:
+        raise ValueError(f"{type(node).__name__} needs at least two operands, got {len(items)}")
+    for item in items:
+        if not isinstance(item, Formula):
+            raise TypeError(f"{type(node).__name__} operand {item!r} is not a Formula")
+    return items
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class And(Formula):
+    """n-ary conjunction ``φ & ψ & ...``: holds where every operand holds."""
+
+    operands: tuple[Formula, ...]
+
+    def _normalise(self) -> None:
+        object.__setattr__(self, "operands", _operand_tuple(self, self.operands))
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Or(Formula):
+    """n-ary disjunction ``φ | ψ | ...``: holds where some operand holds."""
+
+    operands: tuple[Formula, ...]
+
+    def _normalise(self) -> None:
+        object.__setattr__(self, "operands", _operand_tuple(self, self.operands))
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Implies(Formula):
+    """Implication ``φ -> ψ`` (right-associative): holds where φ fails or ψ holds."""
+
+    left: Formula
+    right: Formula
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Iff(Formula):
+    """Equivalence ``φ <-> ψ`` (right-associative): holds where both agree."""
+
+    left: Formula
+    right: Formula
+
+
+class AgentModality(Formula):
+    """A modality indexed by one agent: ``agent`` and ``operand`` fields."""
+
+    __slots__ = ()
+    agent: str
+    operand: Formula
+
+    def _normalise(self) -> None:
+        _check_name("agent", self.agent)
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Knows(AgentModality):
+    """``K_a φ``: φ holds in every world agent a considers possible (knowledge relation)."""
+
+    agent: str
+    operand: Formula
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Believes(AgentModality):
+    """``B_a φ``: φ holds in every world of a's belief relation."""
+
+    agent: str
+    operand: Formula
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class KnowsWhether(AgentModality):
+    """``Kw_a φ``: ``K_a φ | K_a !φ``."""
+
+    agent: str
+    operand: Formula
+
+
+def _group_tuple(group: Iterable[str] | str) -> tuple[str, ...]:
+    members = (group,) if isinstance(group, str) else tuple(group)
+    for member in members:
+        _check_name("agent", member)
+    if not members:
+        raise ValueError("a group of agents must not be empty")
+    return tuple(sorted(set(members)))
+
+
+class GroupModality(Formula):
+    """A modality indexed by a set of agents: ``group`` (sorted, unique) and ``operand``."""
+
+    __slots__ = ()
+    group: tuple[str, ...]
+    operand: Formula
+
+    def _normalise(self) -> None:
+        object.__setattr__(self, "group", _group_tuple(self.group))
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class EverybodyKnows(GroupModality):
+    """``E_{a,b} φ``: every agent of the group knows φ."""
+
+    group: tuple[str, ...]
+    operand: Formula
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class CommonKnowledge(GroupModality):
+    """``C_{a,b} φ``: φ along every path of one step or more of the group's knowledge relations."""
+
+    group: tuple[str, ...]
+    operand: Formula
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class DistributedKnowledge(GroupModality):
+    """``D_{a,b} φ``: φ in every world all agents of the group consider possible."""
+
+    group: tuple[str, ...]
+    operand: Formula
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class CommonBelief(GroupModality):
+    """``CB_{a,b} φ``: as common knowledge, over the belief relations."""
+
+    group: tuple[str, ...]
+    operand: Formula
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Announcement(Formula):
+    """``[!φ]ψ``: if φ holds, ψ holds after restricting the model to the φ-worlds."""
+
+    announced: Formula
+    operand: Formula
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class AnnouncementDual(Formula):
+    """``<!φ>ψ``: φ holds and ψ holds after announcing it."""
+
+    announced: Formula
+    operand: Formula
+
+
+def _check_event(node: EventUpdate | EventUpdateDual) -> None:
+    _check_name("event model", node.model)
+    if node.event is not None:
+        _check_name("event", node.event)
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class EventUpdate(Formula):
+    """``[E:e]ψ`` / ``[E]ψ``: after the product update with event model E (actual event e, or
+    each designated event whose precondition holds), ψ holds."""
+
+    model: str
+    event: str | None
+    operand: Formula
+
+    def _normalise(self) -> None:
+        _check_event(self)
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class EventUpdateDual(Formula):
+    """``<E:e>ψ`` / ``<E>ψ``: some such event is executable and ψ holds after it."""
+
+    model: str
+    event: str | None
+    operand: Formula
+
+    def _normalise(self) -> None:
+        _check_event(self)
+
