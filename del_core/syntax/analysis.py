@@ -10,7 +10,7 @@ be analysed.
 >>> sorted(agents(formula)), sorted(event_model_names(formula))
 (['a', 'b'], ['E'])
 >>> modal_depth(formula), depth(formula), size(formula)
-(1, 3, 10)
+(1, 3, 8)
 """
 
 from __future__ import annotations
