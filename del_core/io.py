@@ -1,0 +1,828 @@
+"""JSON files of Kripke models and event models (``docs/models.md``): load, validate, save.
+
+Loading validates everything before a model is built, and every problem is a ``ModelError``
+whose message names the file (``<stdin>`` for ``-``), the place inside it and what is wrong::
+
+    muddy.json: relations.bob: unknown agent 'bob'
+    muddy.json: relations.a.partition[1][0]: world 'w3' is in two blocks (also at ...)
+    muddy.json: line 3, column 7: malformed JSON: Expecting ',' delimiter
+
+Loading is vectorised where the files are large: the valuation and the relations are built by
+dictionary lookups and numpy, never by Python work per world beyond one lookup, so a file of
+2^16 worlds with 16 partitions loads in well under a second. Saving writes deterministic,
+readable JSON (one world, one block or one edge per line) through a temporary file in the target
+folder that replaces the target only once it is complete. Nothing is ever evaluated or
+unpickled: atoms and formulas go through the formula parser.
+
+>>> text = '''{"agents": ["a"], "worlds": {"w0": ["p"], "w1": []},
+...            "relations": {"a": {"partition": [["w0", "w1"]]}}, "designated": ["w0"]}'''
+>>> model = model_from_dict(json.loads(text))
+>>> model.world_names, model.atoms, model.knowledge["a"]
+(('w0', 'w1'), ('p',), Partition(blocks=[[0, 1]]))
+>>> model_from_dict(json.loads(text) | {"designated": ["w7"]}, source="demo.json")
+Traceback (most recent call last):
+    ...
+del_core.errors.ModelError: demo.json: designated[0]: unknown world 'w7'
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import sys
+import uuid
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from itertools import chain
+from pathlib import Path
+from types import MappingProxyType
+from typing import IO, Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from del_core.errors import DelError, ModelError
+from del_core.models.events import EventModel
+from del_core.models.kripke import KripkeModel
+from del_core.models.relations import Partition, Relation, SparseRelation
+from del_core.syntax.formula import AtomicFormula, Formula, Top, is_name
+from del_core.syntax.parser import parse
+
+__all__ = [
+    "ModelFile",
+    "Source",
+    "load_model_file",
+    "load_model",
+    "load_event_model",
+    "model_file_from_dict",
+    "model_from_dict",
+    "event_model_from_dict",
+    "model_to_dict",
+    "event_model_to_dict",
+    "dumps_model",
+    "dumps_event_model",
+    "save_model",
+    "save_event_model",
+]
+
+#: Where a model is read from: a path, an open file (text or binary), or ``"-"`` for stdin.
+Source = str | os.PathLike | IO[str] | IO[bytes]
+
+_MODEL_KEYS = ("agents", "worlds", "relations", "beliefs", "designated", "event_models")
+_MODEL_REQUIRED = ("agents", "worlds", "relations", "designated")
+_EVENT_MODEL_KEYS = ("agents", "events", "relations", "beliefs", "designated")
+_EVENT_MODEL_REQUIRED = ("agents", "events", "relations", "designated")
+_EVENT_KEYS = ("pre", "post")
+_RELATION_KINDS = ("partition", "edges")
+_WORLD_NAME = re.compile(r"\S+")
+_PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
+_ATOM_FORMS = "an atom is a name p, a predicate track(A1,p11_2) or an observation A1@A2"
+
+
+# -- the result of loading a model file -----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ModelFile:
+    """What a model file holds: the Kripke model and the event models of its optional
+    ``event_models`` entry (name -> event model, in file order; formulas say ``[NAME:e]φ``)."""
+
+    model: KripkeModel
+    event_models: Mapping[str, EventModel] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "event_models", MappingProxyType(dict(self.event_models)))
+
+
+# -- places inside a file and errors naming them ---------------------------------------------------
+
+
+def _child(path: str, key: str) -> str:
+    """The path of ``key`` inside the object at ``path``: ``relations.a``, ``post["A1@A2"]``."""
+    if _PLAIN_KEY.fullmatch(key):
+        return f"{path}.{key}" if path else key
+    return f"{path}[{json.dumps(key, ensure_ascii=False)}]"
+
+
+def _item(path: str, index: int) -> str:
+    return f"{path}[{index}]"
+
+
+def _json_type(value: object) -> str:
+    """The JSON name of a decoded value's type, with its article."""
+    if isinstance(value, Mapping):
+        return "an object"
+    if isinstance(value, (list, tuple)):
+        return "an array"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, (int, float)):
+        return "a number"
+    if value is None:
+        return "null"
+    return f"a Python {type(value).__name__}"
+
+
+class _DuplicateKeyObject(dict):
+    """A decoded JSON object that repeated a key; the error is raised where it is visited, so
+    that it can name its place in the file."""
+
+    duplicate_key: str
+
+
+def _object_from_pairs(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """``object_pairs_hook`` of the decoder: a dict, marked when a key is repeated."""
+    result = dict(pairs)
+    if len(result) == len(pairs):
+        return result
+    seen: set[str] = set()
+    for key, _ in pairs:
+        if key in seen:
+            break
+        seen.add(key)
+    marked = _DuplicateKeyObject(result)
+    marked.duplicate_key = key
+    return marked
+
+
+@dataclass(frozen=True)
+class _Reader:
+    """Validation helpers bound to the name of the file being read."""
+
+    source: str
+
+    def error(self, path: str, reason: str) -> ModelError:
+        return ModelError(f"{self.source}: {path}: {reason}" if path else
+                          f"{self.source}: {reason}")
+
+    def object(self, value: object, path: str, what: str = "an object") -> Mapping[str, Any]:
+        if not isinstance(value, Mapping):
+            raise self.error(path, f"expected {what}, got {_json_type(value)}")
+        if isinstance(value, _DuplicateKeyObject):
+            raise self.error(path, f"duplicate key {value.duplicate_key!r}")
+        for key in value:
+            if not isinstance(key, str):
+                raise self.error(path, f"key {key!r} is not a string")
+        return value
+
+    def array(self, value: object, path: str, what: str = "an array") -> Sequence[Any]:
+        if not isinstance(value, (list, tuple)):
+            raise self.error(path, f"expected {what}, got {_json_type(value)}")
+        return value
+
+    def string(self, value: object, path: str, what: str = "a string") -> str:
+        if not isinstance(value, str):
+            raise self.error(path, f"expected {what}, got {_json_type(value)}")
+        return value
+
+    def keys(self, data: Mapping[str, Any], path: str, allowed: Sequence[str],
+             required: Sequence[str]) -> None:
+        for key in data:
+            if key not in allowed:
+                raise self.error(_child(path, key),
+                                 f"unknown key (expected one of: {', '.join(allowed)})")
+        for key in required:
+            if key not in data:
+                raise self.error(path, f"missing key {key!r}")
+
+    def syntax_error(self, path: str, what: str, text: str, error: DelError) -> ModelError:
+        """A formula or atom that does not parse, with the parser's line, column and caret."""
+        return self.error(path, f"{what} {text!r} does not parse: {error}")
+
+    def atom_key(self, text: str, path: str, what: str = "atom") -> str:
+        """The valuation key of an atom's text (``A2 @ A1`` -> ``A1@A2``)."""
+        if is_name(text):
+            return text
+        try:
+            formula = parse(text)
+        except (DelError, ValueError) as error:
+            raise self.syntax_error(path, what, text, error) from None
+        if not isinstance(formula, AtomicFormula):
+            raise self.error(path, f"{text!r} is not an atom ({_ATOM_FORMS})")
+        return formula.key
+
+    def formula(self, value: object, path: str) -> Formula:
+        text = self.string(value, path, "a string (a formula)")
+        try:
+            return parse(text)
+        except (DelError, ValueError) as error:
+            raise self.syntax_error(path, "formula", text, error) from None
+
+
+# -- flattened arrays of arrays -------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Flat:
+    """A list of lists flattened: ``items`` in file order, the offset of each list, and
+    ``place(i)``, the path of list i (computed only when an error needs it)."""
+
+    items: list[Any]
+    offsets: np.ndarray
+    place: Callable[[int], str]
+
+    @property
+    def lengths(self) -> np.ndarray:
+        return np.diff(self.offsets)
+
+    def owner(self, position: int) -> int:
+        """The index of the list holding flat item ``position``."""
+        return int(np.searchsorted(self.offsets, position, side="right")) - 1
+
+    def path(self, position: int) -> str:
+        """The path of flat item ``position``: ``worlds.w0[2]``."""
+        owner = self.owner(position)
+        return _item(self.place(owner), position - int(self.offsets[owner]))
+
+
+def _flatten(reader: _Reader, lists: Sequence[Any], place: Callable[[int], str],
+             what: str) -> _Flat:
+    """Check every entry is an array and flatten them (C-speed checks; a loop only on error)."""
+    if not set(map(type, lists)) <= {list, tuple}:
+        for position, value in enumerate(lists):
+            reader.array(value, place(position), what)
+    lengths = np.fromiter(map(len, lists), dtype=np.int64, count=len(lists))
+    offsets = np.zeros(len(lists) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=offsets[1:])
+    return _Flat(list(chain.from_iterable(lists)), offsets, place)
+
+
+def _check_strings(reader: _Reader, flat: _Flat, what: str) -> None:
+    if set(map(type, flat.items)) <= {str}:
+        return
+    for position, value in enumerate(flat.items):
+        reader.string(value, flat.path(position), what)
+
+
+def _first_repeat(codes: np.ndarray) -> tuple[int, int] | None:
+    """The first position (in order) whose code occurred before, and that earlier position."""
+    if codes.size < 2:
+        return None
+    order = np.argsort(codes, kind="stable")
+    ordered = codes[order]
+    repeats = np.flatnonzero(ordered[1:] == ordered[:-1]) + 1
+    if repeats.size == 0:
+        return None
+    later = int(order[repeats].min())
+    earlier = int(np.flatnonzero(codes == codes[later])[0])
+    return later, earlier
+
+
+def _indices(reader: _Reader, flat: _Flat, index: Mapping[str, int], kind: str) -> np.ndarray:
+    """Map the flat names to indices; an unknown name is an error at its place."""
+    found = list(map(index.get, flat.items))
+    if None in found:
+        position = found.index(None)
+        raise reader.error(flat.path(position), f"unknown {kind} {flat.items[position]!r}")
+    return np.fromiter(found, dtype=np.int64, count=len(found))
+
+
+# -- the parts of a file --------------------------------------------------------------------------
+
+
+def _read_agents(reader: _Reader, value: object, path: str) -> tuple[str, ...]:
+    agents = reader.array(value, path)
+    seen: dict[str, int] = {}
+    for position, agent in enumerate(agents):
+        place = _item(path, position)
+        reader.string(agent, place, "a string (an agent name)")
+        if not is_name(agent):
+            raise reader.error(place, f"invalid agent name {agent!r} (names are "
+                               "[A-Za-z][A-Za-z0-9_]*, not a keyword, not beginning with K_, "
+                               "B_, Kw_, E_, C_, D_ or CB_)")
+        if agent in seen:
+            raise reader.error(place, f"duplicate agent {agent!r} (also at "
+                               f"{_item(path, seen[agent])})")
+        seen[agent] = position
+    return tuple(agents)
+
+
+def _read_worlds(reader: _Reader, value: object, path: str
+                 ) -> tuple[tuple[str, ...], tuple[str, ...], np.ndarray]:
+    """World names, atom keys (sorted) and the valuation matrix."""
+    worlds = reader.object(value, path, "an object (world name -> atoms true there)")
+    if not worlds:
+        raise reader.error(path, "empty; a model needs at least one world")
+    names = tuple(worlds)
+    if not all(map(_WORLD_NAME.fullmatch, names)):
+        bad = next(name for name in names if not _WORLD_NAME.fullmatch(name))
+        reason = "is empty" if not bad else "contains white space"
+        raise reader.error(path, f"world name {bad!r} {reason} (a world name is any non-empty "
+                           "string without white space)")
+    flat = _flatten(reader, list(worlds.values()), lambda world: _child(path, names[world]),
+                    "an array (the atoms true there)")
+    _check_strings(reader, flat, "a string (an atom)")
+    key_of = {text: reader.atom_key(text, flat.path(flat.items.index(text)))
+              for text in dict.fromkeys(flat.items)}
+    atoms = tuple(sorted(set(key_of.values())))
+    column_of_key = {key: column for column, key in enumerate(atoms)}
+    column_of = {text: column_of_key[key] for text, key in key_of.items()}
+    columns = np.fromiter(map(column_of.__getitem__, flat.items), dtype=np.int64,
+                          count=len(flat.items))
+    rows = np.repeat(np.arange(len(names), dtype=np.int64), flat.lengths)
+    repeat = _first_repeat(rows * max(len(atoms), 1) + columns)
+    if repeat is not None:
+        later, earlier = repeat
+        raise reader.error(flat.path(later), f"atom {atoms[columns[later]]!r} listed twice "
+                           f"(also at {flat.path(earlier)})")
+    valuation = np.zeros((len(names), len(atoms)), dtype=bool)
+    valuation[rows, columns] = True
+    return names, atoms, valuation
+
+
+def _read_partition(reader: _Reader, value: object, path: str, index: Mapping[str, int],
+                    kind: str) -> Partition:
+    blocks = reader.array(value, path, f"an array of blocks (arrays of {kind} names)")
+    flat = _flatten(reader, blocks, lambda block: _item(path, block),
+                    f"an array (a block of {kind} names)")
+    empty = np.flatnonzero(flat.lengths == 0)
+    if empty.size:
+        raise reader.error(_item(path, int(empty[0])), "empty block")
+    _check_strings(reader, flat, f"a string (a {kind} name)")
+    members = _indices(reader, flat, index, kind)
+    repeat = _first_repeat(members)
+    if repeat is not None:
+        later, earlier = repeat
+        name = flat.items[later]
+        if flat.owner(later) == flat.owner(earlier):
+            reason = f"{kind} {name!r} listed twice in one block"
+        else:
+            reason = f"{kind} {name!r} is in two blocks"
+        raise reader.error(flat.path(later), f"{reason} (also at {flat.path(earlier)})")
+    if members.size < len(index):
+        covered = np.zeros(len(index), dtype=bool)
+        covered[members] = True
+        missing = list(index)[int(np.flatnonzero(~covered)[0])]
+        raise reader.error(path, f"{kind} {missing!r} is in no block (the blocks must cover "
+                           f"every {kind} exactly once)")
+    labels = np.empty(len(index), dtype=np.int64)
+    labels[members] = np.repeat(np.arange(len(blocks), dtype=np.int64), flat.lengths)
+    return Partition(labels)
+
+
+def _read_edges(reader: _Reader, value: object, path: str, index: Mapping[str, int],
+                kind: str) -> SparseRelation:
+    edges = reader.array(value, path, f"an array of edges (pairs of {kind} names)")
+    pair = f"a pair [from, to] of {kind} names"
+    flat = _flatten(reader, edges, lambda edge: _item(path, edge), pair)
+    wrong = np.flatnonzero(flat.lengths != 2)
+    if wrong.size:
+        position = int(wrong[0])
+        raise reader.error(_item(path, position), f"expected {pair}, got an array of "
+                           f"{int(flat.lengths[position])} items")
+    _check_strings(reader, flat, f"a string (a {kind} name)")
+    ends = _indices(reader, flat, index, kind).reshape(-1, 2)
+    n = len(index)
+    repeat = _first_repeat(ends[:, 0] * n + ends[:, 1])
+    if repeat is not None:
+        later, earlier = repeat
+        raise reader.error(_item(path, later), f"edge {json.dumps(list(edges[later]))} listed "
+                           f"twice (also at {_item(path, earlier)})")
+    matrix = sp.csr_matrix((np.ones(len(ends), dtype=bool), (ends[:, 0], ends[:, 1])),
+                           shape=(n, n))
+    return SparseRelation(matrix)
+
+
+def _read_relation(reader: _Reader, value: object, path: str, index: Mapping[str, int],
+                   kind: str) -> Relation:
+    relation = reader.object(value, path, 'an object ({"partition": ...} or {"edges": ...})')
+    for key in relation:
+        if key not in _RELATION_KINDS:
+            raise reader.error(_child(path, key), "unknown key (a relation is given by "
+                               "'partition' or 'edges')")
+    if len(relation) != 1:
+        reason = "both given" if relation else "missing"
+        raise reader.error(path, f"'partition' or 'edges': {reason}; give exactly one")
+    if "partition" in relation:
+        return _read_partition(reader, relation["partition"], _child(path, "partition"), index,
+                               kind)
+    return _read_edges(reader, relation["edges"], _child(path, "edges"), index, kind)
+
+
+def _read_relations(reader: _Reader, value: object, path: str, agents: Sequence[str],
+                    index: Mapping[str, int], kind: str, required: bool
+                    ) -> dict[str, Relation]:
+    relations = reader.object(value, path, "an object (agent -> relation)")
+    for agent in relations:
+        if agent not in agents:
+            raise reader.error(_child(path, agent), f"unknown agent {agent!r} (the agents: "
+                               f"{', '.join(agents) or 'none'})")
+    if required:
+        for agent in agents:
+            if agent not in relations:
+                raise reader.error(path, f"agent {agent!r} has no relation")
+    return {agent: _read_relation(reader, relations[agent], _child(path, agent), index, kind)
+            for agent in agents if agent in relations}
+
+
+def _read_designated(reader: _Reader, value: object, path: str, index: Mapping[str, int],
+                     kind: str) -> tuple[int, ...]:
+    designated = reader.array(value, path, f"an array of {kind} names")
+    if not designated:
+        raise reader.error(path, f"empty; a model needs one or more designated {kind}s")
+    chosen: dict[int, int] = {}
+    for position, name in enumerate(designated):
+        place = _item(path, position)
+        reader.string(name, place, f"a string (a {kind} name)")
+        if name not in index:
+            raise reader.error(place, f"unknown {kind} {name!r}")
+        if index[name] in chosen:
+            raise reader.error(place, f"{kind} {name!r} listed twice (also at "
+                               f"{_item(path, chosen[index[name]])})")
+        chosen[index[name]] = position
+    return tuple(chosen)
+
+
+def _read_event(reader: _Reader, value: object, path: str
+                ) -> tuple[Formula, dict[str, Formula]]:
+    event = reader.object(value, path, 'an object ({"pre": ..., "post": {...}})')
+    reader.keys(event, path, _EVENT_KEYS, ())
+    precondition = reader.formula(event["pre"], _child(path, "pre")) if "pre" in event else Top()
+    postcondition: dict[str, Formula] = {}
+    if "post" in event:
+        post_path = _child(path, "post")
+        post = reader.object(event["post"], post_path, "an object (atom -> formula)")
+        written: dict[str, str] = {}
+        for text, formula in post.items():
+            key = reader.atom_key(text, _child(post_path, text), "postcondition atom")
+            if key in written:
+                raise reader.error(post_path, f"atom {key} assigned twice (as {written[key]!r} "
+                                   f"and {text!r})")
+            written[key] = text
+            postcondition[key] = reader.formula(formula, _child(post_path, text))
+    return precondition, postcondition
+
+
+def _read_event_model(reader: _Reader, value: object, path: str,
+                      model_agents: Sequence[str] | None = None) -> EventModel:
+    data = reader.object(value, path, "an object (an event model)")
+    reader.keys(data, path, _EVENT_MODEL_KEYS, _EVENT_MODEL_REQUIRED)
+    agents_path = _child(path, "agents")
+    agents = _read_agents(reader, data["agents"], agents_path)
+    if model_agents is not None and set(agents) != set(model_agents):
+        raise reader.error(agents_path, f"the event model's agents ({', '.join(agents)}) "
+                           f"differ from the model's ({', '.join(model_agents)})")
+    events_path = _child(path, "events")
+    events = reader.object(data["events"], events_path, "an object (event name -> event)")
+    if not events:
+        raise reader.error(events_path, "empty; an event model needs at least one event")
+    for name in events:
+        if not is_name(name):
+            raise reader.error(events_path, f"invalid event name {name!r} (event names are "
+                               "[A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
+    read = [_read_event(reader, events[name], _child(events_path, name)) for name in events]
+    index = {name: position for position, name in enumerate(events)}
+    knowledge = _read_relations(reader, data["relations"], _child(path, "relations"), agents,
+                                index, "event", required=True)
+    belief = {}
+    if "beliefs" in data:
+        belief = _read_relations(reader, data["beliefs"], _child(path, "beliefs"), agents,
+                                 index, "event", required=False)
+    designated = _read_designated(reader, data["designated"], _child(path, "designated"),
+                                  index, "event")
+    return EventModel(
+        agents=agents,
+        event_names=tuple(events),
+        preconditions=tuple(pre for pre, _ in read),
+        postconditions=tuple(post for _, post in read),
+        knowledge=knowledge,
+        designated=designated,
+        belief=belief,
+    )
+
+
+def _read_model_file(reader: _Reader, value: object) -> ModelFile:
+    data = reader.object(value, "", "a JSON object (a Kripke model)")
+    reader.keys(data, "", _MODEL_KEYS, _MODEL_REQUIRED)
+    agents = _read_agents(reader, data["agents"], "agents")
+    names, atoms, valuation = _read_worlds(reader, data["worlds"], "worlds")
+    index = {name: position for position, name in enumerate(names)}
+    knowledge = _read_relations(reader, data["relations"], "relations", agents, index, "world",
+                                required=True)
+    belief = {}
+    if "beliefs" in data:
+        belief = _read_relations(reader, data["beliefs"], "beliefs", agents, index, "world",
+                                 required=False)
+    designated = _read_designated(reader, data["designated"], "designated", index, "world")
+    event_models: dict[str, EventModel] = {}
+    if "event_models" in data:
+        entries = reader.object(data["event_models"], "event_models",
+                                "an object (name -> event model)")
+        for name, entry in entries.items():
+            if not is_name(name):
+                raise reader.error("event_models", f"invalid event model name {name!r} (names "
+                                   "are [A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
+            event_models[name] = _read_event_model(reader, entry, _child("event_models", name),
+                                                   agents)
+    model = KripkeModel(agents=agents, world_names=names, atoms=atoms, valuation=valuation,
+                        knowledge=knowledge, designated=designated, belief=belief)
+    return ModelFile(model, event_models)
+
+
+# -- reading sources -------------------------------------------------------------------------------
+
+
+def _source_name(source: Source, name: str | None) -> str:
+    if name is not None:
+        return name
+    if isinstance(source, str) and source == "-":
+        return "<stdin>"
+    if isinstance(source, (str, os.PathLike)):
+        return os.fspath(source)
+    stream_name = getattr(source, "name", None)
+    return stream_name if isinstance(stream_name, str) else "<stream>"
+
+
+def _read_text(source: Source, display: str) -> str:
+    """The text of the source, decoded as UTF-8 (a leading byte-order mark is allowed)."""
+    try:
+        if isinstance(source, str) and source == "-":
+            stream = sys.stdin
+            raw: str | bytes = stream.buffer.read() if hasattr(stream, "buffer") else stream.read()
+        elif isinstance(source, (str, os.PathLike)):
+            raw = Path(source).read_bytes()
+        else:
+            raw = source.read()
+    except OSError as error:
+        raise ModelError(f"{display}: cannot read the file: {error.strerror or error}"
+                         ) from None
+    if isinstance(raw, str):
+        return raw
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        line = raw.count(b"\n", 0, error.start) + 1
+        column = error.start - (raw.rfind(b"\n", 0, error.start) + 1) + 1
+        raise ModelError(f"{display}: line {line}, column {column}: not UTF-8 text (byte "
+                         f"0x{raw[error.start]:02x} cannot be decoded)") from None
+
+
+def _decode(text: str, display: str) -> object:
+    try:
+        return json.loads(text, object_pairs_hook=_object_from_pairs)
+    except json.JSONDecodeError as error:
+        raise ModelError(f"{display}: line {error.lineno}, column {error.colno}: "
+                         f"malformed JSON: {error.msg}") from None
+    except RecursionError:
+        raise ModelError(f"{display}: malformed JSON: nested too deeply") from None
+
+
+def load_model_file(source: Source, *, name: str | None = None) -> ModelFile:
+    """Read a model file: its Kripke model and the event models of its ``event_models`` entry.
+
+    ``source`` is a path, an open file or ``"-"`` (standard input); ``name`` is how errors
+    name the file (default: the path as given, ``<stdin>`` for ``"-"``). Raises ``ModelError``
+    naming the file, the place inside it and what is wrong.
+    """
+    display = _source_name(source, name)
+    return _read_model_file(_Reader(display), _decode(_read_text(source, display), display))
+
+
+def load_model(source: Source, *, name: str | None = None) -> KripkeModel:
+    """Read the Kripke model of a model file (its event models are validated, then dropped).
+
+    >>> load_model("examples/muddy3.json").designated  # doctest: +SKIP
+    (6,)
+    """
+    return load_model_file(source, name=name).model
+
+
+def load_event_model(source: Source, *, name: str | None = None) -> EventModel:
+    """Read an event-model file (``docs/models.md``, "Event model"); errors as for models."""
+    display = _source_name(source, name)
+    return _read_event_model(_Reader(display), _decode(_read_text(source, display), display), "")
+
+
+def model_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> ModelFile:
+    """Validate a decoded model file (a dict as ``json.load`` gives) and build its models;
+    errors name ``source`` as the file."""
+    return _read_model_file(_Reader(source), data)
+
+
+def model_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> KripkeModel:
+    """The Kripke model of a decoded model file (see ``model_file_from_dict``)."""
+    return model_file_from_dict(data, source=source).model
+
+
+def event_model_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> EventModel:
+    """Validate a decoded event-model file and build the event model."""
+    return _read_event_model(_Reader(source), data, "")
+
+
+# -- writing ---------------------------------------------------------------------------------------
+
+
+def _relation_to_dict(relation: Relation, names: np.ndarray) -> dict[str, list[Any]]:
+    """A partition as ``{"partition": blocks}`` (blocks by smallest member), any other relation
+    as ``{"edges": pairs}`` (sorted)."""
+    if isinstance(relation, Partition):
+        return {"partition": [names[block].tolist() for block in relation.blocks()]}
+    return {"edges": names[relation.edges()].tolist()}
+
+
+def _check_names(agents: Sequence[str], names: Sequence[str], kind: str,
+                 valid: Callable[[str], object]) -> None:
+    for agent in agents:
+        if not is_name(agent):
+            raise ModelError(f"cannot save: invalid agent name {agent!r}")
+    for name in names:
+        if not (isinstance(name, str) and valid(name)):
+            raise ModelError(f"cannot save: invalid {kind} name {name!r}")
+
+
+def _check_atom_keys(keys: Iterable[str]) -> None:
+    for key in keys:
+        try:
+            formula = parse(key)
+        except (DelError, ValueError):
+            formula = None
+        if not isinstance(formula, AtomicFormula) or formula.key != key:
+            raise ModelError(f"cannot save: {key!r} is not the valuation key of an atom "
+                             f"({_ATOM_FORMS})")
+
+
+def model_to_dict(model: KripkeModel, *,
+                  event_models: Mapping[str, EventModel] | None = None) -> dict[str, Any]:
+    """The model (and optional event models) as the dict of a model file.
+
+    Partitions are written as ``partition``, sparse relations as ``edges``; ``beliefs`` only for
+    agents with an explicit belief relation; each world lists its true atoms sorted (atoms
+    false everywhere are not written), so equal models give equal files. Raises
+    ``ModelError`` when the model has no designated world or a name the format cannot hold.
+    """
+    if not model.designated:
+        raise ModelError("cannot save a model with no designated world (the file format needs "
+                         "one or more)")
+    _check_names(model.agents, model.world_names, "world", _WORLD_NAME.fullmatch)
+    used = model.valuation.any(axis=0)
+    _check_atom_keys(atom for atom, true in zip(model.atoms, used, strict=True) if true)
+    names = np.array(model.world_names, dtype=object)
+    order = np.argsort(np.array(model.atoms, dtype=object), kind="stable")
+    rows, columns = np.nonzero(model.valuation[:, order])
+    atoms = np.array(model.atoms, dtype=object)[order][columns]
+    bounds = np.searchsorted(rows, np.arange(1, model.n_worlds))
+    worlds = {name: true.tolist() for name, true in zip(model.world_names,
+                                                          np.split(atoms, bounds), strict=True)}
+    result: dict[str, Any] = {
+        "agents": list(model.agents),
+        "worlds": worlds,
+        "relations": {a: _relation_to_dict(model.knowledge[a], names) for a in model.agents},
+    }
+    if model.belief:
+        result["beliefs"] = {a: _relation_to_dict(model.belief[a], names)
+                             for a in model.agents if a in model.belief}
+    result["designated"] = names[list(model.designated)].tolist()
+    if event_models:
+        for label, event_model in event_models.items():
+            if not is_name(label):
+                raise ModelError(f"cannot save: invalid event model name {label!r}")
+            if set(event_model.agents) != set(model.agents):
+                raise ModelError(f"cannot save: the agents of event model {label!r} differ "
+                                 "from the model's")
+        result["event_models"] = {label: event_model_to_dict(event_model)
+                                  for label, event_model in event_models.items()}
+    return result
+
+
+def event_model_to_dict(event_model: EventModel) -> dict[str, Any]:
+    """The event model as the dict of an event-model file (``pre`` always written, ``post``
+    only when the event changes facts)."""
+    _check_names(event_model.agents, event_model.event_names, "event", is_name)
+    _check_atom_keys(event_model.changed_atoms())
+    events: dict[str, Any] = {}
+    for name, pre, post in zip(event_model.event_names, event_model.preconditions,
+                               event_model.postconditions, strict=True):
+        entry: dict[str, Any] = {"pre": str(pre)}
+        if post:
+            entry["post"] = {atom: str(formula) for atom, formula in post.items()}
+        events[name] = entry
+    names = np.array(event_model.event_names, dtype=object)
+    result: dict[str, Any] = {
+        "agents": list(event_model.agents),
+        "events": events,
+        "relations": {a: _relation_to_dict(event_model.knowledge[a], names)
+                      for a in event_model.agents},
+    }
+    if event_model.belief:
+        result["beliefs"] = {a: _relation_to_dict(event_model.belief[a], names)
+                             for a in event_model.agents if a in event_model.belief}
+    result["designated"] = names[list(event_model.designated)].tolist()
+    return result
+
+
+# How far each part of a file is spread over lines: a dict lays an object out one key per line
+# (its values by the same rules, "*" for any key); an integer n spreads n more levels and writes
+# what is below on one line.
+_RELATIONS_LAYOUT: dict[str, Any] = {"*": {"*": 1}}
+_EVENT_MODEL_LAYOUT: dict[str, Any] = {"agents": 0, "events": 1, "relations": _RELATIONS_LAYOUT,
+                                       "beliefs": _RELATIONS_LAYOUT, "designated": 0}
+_MODEL_LAYOUT: dict[str, Any] = {"agents": 0, "worlds": 1, "relations": _RELATIONS_LAYOUT,
+                                 "beliefs": _RELATIONS_LAYOUT, "designated": 0,
+                                 "event_models": {"*": _EVENT_MODEL_LAYOUT}}
+
+
+def _write_json(value: Any, layout: Mapping[str, Any] | int, depth: int, out: list[str]) -> None:
+    """Append the JSON text of ``value`` to ``out`` laid out by ``layout`` (one space of indent
+    per level, as in the specification's examples)."""
+    compact = not isinstance(layout, Mapping) and layout <= 0
+    if compact or not isinstance(value, (Mapping, list)) or not value:
+        out.append(json.dumps(value, ensure_ascii=False))
+        return
+    inner = " " * (depth + 1)
+    if isinstance(value, Mapping):
+        out.append("{\n")
+        for position, (key, item) in enumerate(value.items()):
+            child = layout.get(key, layout.get("*", 0)) if isinstance(layout, Mapping) else \
+                layout - 1
+            out.append(",\n" if position else "")
+            out.append(f"{inner}{json.dumps(key, ensure_ascii=False)}: ")
+            _write_json(item, child, depth + 1, out)
+    else:
+        out.append("[\n")
+        child = layout - 1 if not isinstance(layout, Mapping) else 0
+        for position, item in enumerate(value):
+            out.append(",\n" if position else "")
+            out.append(inner)
+            _write_json(item, child, depth + 1, out)
+    out.append(f"\n{' ' * depth}{'}' if isinstance(value, Mapping) else ']'}")
+
+
+def _layout_text(data: Mapping[str, Any], layout: Mapping[str, Any]) -> str:
+    out: list[str] = []
+    _write_json(data, layout, 0, out)
+    out.append("\n")
+    return "".join(out)
+
+
+def dumps_model(model: KripkeModel, *,
+                event_models: Mapping[str, EventModel] | None = None) -> str:
+    """The model file's text: deterministic JSON, one world, block or edge per line.
+
+    >>> import numpy as np
+    >>> from del_core.models.relations import Partition
+    >>> model = KripkeModel(("a",), ("w0", "w1"), ("p",), np.array([[True], [False]]),
+    ...                     {"a": Partition.total(2)}, (0,))
+    >>> print(dumps_model(model))
+    {
+     "agents": ["a"],
+     "worlds": {
+      "w0": ["p"],
+      "w1": []
+     },
+     "relations": {
+      "a": {
+       "partition": [
+        ["w0", "w1"]
+       ]
+      }
+     },
+     "designated": ["w0"]
+    }
+    <BLANKLINE>
+    """
+    return _layout_text(model_to_dict(model, event_models=event_models), _MODEL_LAYOUT)
+
+
+def dumps_event_model(event_model: EventModel) -> str:
+    """The event-model file's text: deterministic JSON, one event, block or edge per line."""
+    return _layout_text(event_model_to_dict(event_model), _EVENT_MODEL_LAYOUT)
+
+
+def _write_atomically(text: str, target: str | os.PathLike | IO[str]) -> None:
+    """Write ``text`` to a stream, or to a file through a temporary file in the same folder
+    that replaces it only when complete (an error never leaves a half-written file)."""
+    if not isinstance(target, (str, os.PathLike)):
+        target.write(text)
+        return
+    if isinstance(target, str) and target == "-":
+        sys.stdout.write(text)
+        return
+    path = Path(target)
+    temporary = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
+    try:
+        descriptor = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        with open(descriptor, "w", encoding="utf-8") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    except OSError as error:
+        temporary.unlink(missing_ok=True)
+        raise ModelError(f"{os.fspath(target)}: cannot write the file: "
+                         f"{error.strerror or error}") from None
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+def save_model(model: KripkeModel, target: str | os.PathLike | IO[str], *,
+               event_models: Mapping[str, EventModel] | None = None) -> None:
+    """Write the model (and optional event models) as a model file; loading it gives an equal
+    model. ``target`` is a path (written atomically), ``"-"`` (stdout) or a text stream."""
+    _write_atomically(dumps_model(model, event_models=event_models), target)
+
+
+def save_event_model(event_model: EventModel, target: str | os.PathLike | IO[str]) -> None:
+    """Write the event model as an event-model file (atomically, as ``save_model``)."""
+    _write_atomically(dumps_event_model(event_model), target)
