@@ -10,9 +10,10 @@ The product of a Kripke model M and an event model E (models.md, "Product update
 - designated: the surviving pairs of designated worlds and designated events.
 
 Nothing loops over worlds or edges in Python: preconditions form a boolean matrix P[w, e] (one
-``extension`` per distinct formula), the surviving pairs are ``np.nonzero(P)``, two partitions
-multiply into the partition of (block of w, block of e) pairs, and any other pair of relations
-into the rows of their Kronecker product restricted to the surviving pairs.
+extension per distinct formula, by one ``Checker`` whose memo the postconditions share), the
+surviving pairs are ``np.nonzero(P)``, two partitions multiply into the partition of (block of
+w, block of e) pairs, and any other pair of relations into the rows of their Kronecker product
+restricted to the surviving pairs.
 
 A public announcement of φ restricts the model to the φ-worlds and keeps their names; it is the
 update with the one-event model whose precondition is φ (``announcement_event``), up to names.
@@ -45,7 +46,6 @@ from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.semantics import checker
 from del_core.syntax.formula import Formula
-from del_core.syntax.parser import parse
 
 __all__ = ["product_with_origins", "product_update", "announce", "announcement_event"]
 
@@ -84,9 +84,9 @@ def product_with_origins(
     (Partition(blocks=[[0], [1]]), Partition(blocks=[[0, 1]]))
     """
     _check_same_agents(model, event_model)
-    extensions = _ExtensionCache(model, event_models)
+    before = checker.Checker(model, event_models)
     preconditions = np.column_stack(
-        [extensions.of(pre) for pre in event_model.preconditions]
+        [before.extension(pre) for pre in event_model.preconditions]
     ).reshape(model.n_worlds, event_model.n_events)
     world_of, event_of = np.nonzero(preconditions)
     position = np.full(preconditions.shape, -1, dtype=np.int64)
@@ -104,7 +104,7 @@ def product_with_origins(
         for agent in model.agents
         if agent in model.belief or agent in event_model.belief
     }
-    atoms, valuation = _updated_valuation(model, event_model, extensions, world_of, event_of)
+    atoms, valuation = _updated_valuation(event_model, before, world_of, event_of)
     event_designated = np.zeros(event_model.n_events, dtype=bool)
     event_designated[list(event_model.designated)] = True
     designated = np.flatnonzero(model.designated_mask[world_of] & event_designated[event_of])
@@ -176,8 +176,8 @@ def announce(
     >>> announce(coin, "p").check("K_a p")
     True
     """
-    announced = parse(formula) if isinstance(formula, str) else formula
-    holds = np.asarray(checker.extension(model, announced, event_models), dtype=bool)
+    announced = checker.as_formula(formula)
+    holds = checker.extension(model, announced, event_models)
     if not holds[list(model.designated)].any():
         raise UpdateError(f"cannot announce {announced}: it is false at every designated world "
                           f"({_designated_names(model)})")
@@ -185,23 +185,6 @@ def announce(
 
 
 # -- helpers -------------------------------------------------------------------------------
-
-
-class _ExtensionCache:
-    """The extension in the model before the update of each distinct formula, computed once."""
-
-    def __init__(self, model: KripkeModel, event_models: Mapping[str, EventModel] | None):
-        self._model = model
-        self._event_models = event_models
-        self._extensions: dict[Formula, np.ndarray] = {}
-
-    def of(self, formula: Formula) -> np.ndarray:
-        known = self._extensions.get(formula)
-        if known is None:
-            known = np.asarray(checker.extension(self._model, formula, self._event_models),
-                               dtype=bool)
-            self._extensions[formula] = known
-        return known
 
 
 def _check_same_agents(model: KripkeModel, event_model: EventModel) -> None:
@@ -262,14 +245,15 @@ def _relation_product(
 
 
 def _updated_valuation(
-    model: KripkeModel,
     event_model: EventModel,
-    extensions: _ExtensionCache,
+    before: checker.Checker,
     world_of: np.ndarray,
     event_of: np.ndarray,
 ) -> tuple[tuple[str, ...], np.ndarray]:
     """The atoms and valuation matrix of the product: row k is world_of[k]'s row, each assigned
-    atom rewritten to its postcondition under event_of[k], evaluated before the update."""
+    atom rewritten to its postcondition under event_of[k], evaluated before the update (by the
+    checker of the model before the update, which memoises shared sub-formulas)."""
+    model = before.model
     changed = sorted(event_model.changed_atoms())
     atoms = model.atoms + tuple(atom for atom in changed if atom not in model.atoms)
     valuation = np.zeros((len(world_of), len(atoms)), dtype=bool)
@@ -277,10 +261,10 @@ def _updated_valuation(
     column_of = {atom: column for column, atom in enumerate(atoms)}
     for atom in changed:
         after = np.empty((model.n_worlds, event_model.n_events), dtype=bool)
-        before = model.atom_extension(atom)
+        unchanged = model.atom_extension(atom)
         for event, post in enumerate(event_model.postconditions):
             assigned = post.get(atom)
-            after[:, event] = before if assigned is None else extensions.of(assigned)
+            after[:, event] = unchanged if assigned is None else before.extension(assigned)
         valuation[:, column_of[atom]] = after[world_of, event_of]
     return atoms, valuation
 
