@@ -259,7 +259,7 @@ def traverse_segments(
         span = int(np.ceil(np.abs(d).max() + _TINY)) + 1
         first = np.where(d > 0, np.floor(o) + 1.0, np.ceil(o) - 1.0)
         lines = first[:, None] + np.sign(d)[:, None] * np.arange(span)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             t = (lines - o[:, None]) / d[:, None]
         crossings.append(np.where((d[:, None] != 0) & (t > 0) & (t < 1), t, 1.0))
     cuts = np.concatenate([np.zeros((count, 1)), *crossings, np.ones((count, 1))], axis=1)
