@@ -32,13 +32,14 @@ def wrap_angle(angle: np.ndarray | float) -> np.ndarray:
 
 
 def unicycle_step(
-    pose: np.ndarray, v: np.ndarray | float, omega: np.ndarray | float, dt: float
+    pose: np.ndarray, v: np.ndarray | float, omega: np.ndarray | float, dt: np.ndarray | float
 ) -> np.ndarray:
     """Pose after holding speed ``v`` and turn rate ``omega`` for ``dt`` seconds (exact arc).
 
     The chord of the arc has length v dt sin(omega dt / 2) / (omega dt / 2) and points along the
     mid-way heading theta + omega dt / 2; ``np.sinc`` evaluates the ratio without a special case
-    at omega = 0. The heading is wrapped into ``[-pi, pi)``.
+    at omega = 0. The heading is wrapped into ``[-pi, pi)``. ``dt`` may be an array too (poses
+    after several durations of one command, as the controller's roll-outs use).
 
     >>> unicycle_step(np.array([0.0, 0.0, 0.0]), 1.0, np.pi / 2, 1.0).round(6).tolist()
     [0.63662, 0.63662, 1.570796]

@@ -1,0 +1,313 @@
+"""Particle tracking: a receding-horizon controller with a safety filter (section "Particle
+Tracking").
+
+A robot tracks its empathy particle (or, while a task is queued, the task) with unicycle
+dynamics. Each control step, :func:`track_particle` rolls out a fixed set of candidate command
+sequences over a short horizon (a first command from a fine grid, then a second command from a
+coarse grid held to the end of the horizon), scores each by its mean distance to the target plus
+a penalty for coming within the clearance of a known obstacle, and applies the first command of
+the best sequence whose first step is admissible.
+
+Known obstacles are occupied-cell centres ``(N, 2)``; each blocks the disc of radius
+``obstacle_radius`` around it (by default half a 0.5 m cell's diagonal, so the disc covers the
+cell). The safety filter (:func:`first_step_clearance`) bounds the distance from the whole swept
+arc of the first step to every known obstacle: the arc lies within its sagitta of its chord, so
+(distance to the chord) - (sagitta) is a lower bound. A first command is admissible when that
+bound is at least min(obstacle_radius, current clearance). A zero-speed command (stop or turn in
+place) sweeps no area and is always admissible, and the speed grid always contains 0, so a
+command is always found; hence a robot that starts clear of the known obstacles never enters
+one, and a robot that finds itself inside a newly discovered one never moves deeper.
+
+>>> command = track_particle(np.array([0.0, 0.0, 0.0]), np.array([5.0, 0.0]), np.zeros((0, 2)))
+>>> command.linear_speed, command.turn_rate
+(1.0, 0.0)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from epiplan.geometry.kinematics import unicycle_step
+
+__all__ = [
+    "TrackingCommand",
+    "TrackingError",
+    "TrackingSettings",
+    "filter_command",
+    "first_step_clearance",
+    "track_particle",
+]
+
+_HARD_PENALTY = 1e3  # added per horizon pose inside an obstacle disc (beyond the first step)
+
+
+class TrackingError(ValueError):
+    """Bad input to the tracking controller: a shape or a setting out of range."""
+
+
+@dataclass(frozen=True)
+class TrackingSettings:
+    """Limits, horizon and sampling of the controller, with documented defaults.
+
+    - ``time_step`` 0.25 s: control period, the time each command is held.
+    - ``horizon_steps`` 8: steps per rolled-out sequence (2 s ahead).
+    - ``max_speed`` 1.0 m/s and ``max_turn_rate`` 1.5 rad/s: the unicycle's limits; speeds
+      range over [0, max_speed] (no reversing), turn rates over [-max, max].
+    - ``speed_samples`` 5, ``turn_samples`` 11: grid of first commands (55 candidates).
+    - ``follow_speed_samples`` 3, ``follow_turn_samples`` 5: grid of the command held for the
+      rest of the horizon (15 per first command, 825 sequences in all).
+    - ``obstacle_radius`` 0.3536 m: radius of the disc each known occupied-cell centre blocks.
+    - ``clearance`` 0.3 m: desired margin beyond that disc, enforced softly over the horizon
+      with weight ``clearance_weight`` 10.0 (per m^2 of intrusion, per pose).
+
+    >>> TrackingSettings(max_speed=2.0).max_speed
+    2.0
+    """
+
+    time_step: float = 0.25
+    horizon_steps: int = 8
+    max_speed: float = 1.0
+    max_turn_rate: float = 1.5
+    speed_samples: int = 5
+    turn_samples: int = 11
+    follow_speed_samples: int = 3
+    follow_turn_samples: int = 5
+    obstacle_radius: float = 0.5 * 0.5 * np.sqrt(2.0)
+    clearance: float = 0.3
+    clearance_weight: float = 10.0
+
+    def __post_init__(self) -> None:
+        for name in ("time_step", "max_speed", "obstacle_radius"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0):
+                raise TrackingError(f"TrackingSettings.{name}: must be finite and > 0, got {value}")
+        for name in ("max_turn_rate", "clearance", "clearance_weight"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise TrackingError(f"TrackingSettings.{name}: must be finite and >= 0, "
+                                    f"got {value}")
+        if self.max_turn_rate * self.time_step > np.pi:
+            raise TrackingError(
+                "TrackingSettings: max_turn_rate * time_step must be at most pi (the sagitta "
+                f"bound of the safety filter needs it), got {self.max_turn_rate * self.time_step}"
+            )
+        for name in ("horizon_steps", "speed_samples", "turn_samples", "follow_speed_samples",
+                     "follow_turn_samples"):
+            value = getattr(self, name)
+            if not (isinstance(value, int) and value >= 1):
+                raise TrackingError(f"TrackingSettings.{name}: must be an integer >= 1, "
+                                    f"got {value}")
+        if self.speed_samples < 2:
+            raise TrackingError("TrackingSettings.speed_samples: need at least 2 (0 and max)")
+
+
+@dataclass(frozen=True, eq=False)
+class TrackingCommand:
+    """The command to apply now, and what the controller expects from its sequence.
+
+    ``predicted_poses`` ``(H, 3)`` are the poses of the chosen sequence; ``cost`` its score;
+    ``filtered`` is true when the safety filter ruled out a better-scoring first command.
+    """
+
+    linear_speed: float
+    turn_rate: float
+    predicted_poses: np.ndarray
+    cost: float
+    filtered: bool
+
+
+def first_step_clearance(
+    pose: np.ndarray,
+    speeds: np.ndarray | float,
+    turn_rates: np.ndarray | float,
+    dt: float,
+    obstacles: np.ndarray | cKDTree,
+    search_radius: float,
+) -> np.ndarray:
+    """Lower bound on the distance from the arc swept by each command to the known obstacles.
+
+    For each command ``(speeds[c], turn_rates[c])`` held ``dt`` seconds from ``pose``: the
+    distance from the chord of the arc to the nearest obstacle centre, minus the arc's sagitta
+    (chord / 2) tan(|omega| dt / 4), which bounds how far the arc strays from its chord when
+    |omega| dt <= pi. Obstacles farther than ``search_radius`` from every swept point are
+    ignored, so the bound is ``inf`` when none is near; it is exact for a zero-speed command.
+
+    >>> first_step_clearance(np.zeros(3), [0.0, 1.0], [0.0, 0.0], 1.0, np.array([[2.0, 0.0]]), 5.0)
+    array([2., 1.])
+    """
+    start = _as_pose(pose)
+    speed_array, rate_array = np.broadcast_arrays(
+        np.atleast_1d(np.asarray(speeds, dtype=float)),
+        np.atleast_1d(np.asarray(turn_rates, dtype=float)),
+    )
+    tree = _as_tree(obstacles)
+    ends = unicycle_step(start, speed_array, rate_array, dt)[:, :2]
+    chord = ends - start[:2]
+    chord_length = np.hypot(chord[:, 0], chord[:, 1])
+    sagitta = 0.5 * chord_length * np.tan(0.25 * np.abs(rate_array) * dt)
+    reach = float(np.max(chord_length + sagitta, initial=0.0)) + search_radius
+    nearby = tree.data[tree.query_ball_point(start[:2], reach)] if tree.n else np.zeros((0, 2))
+    if nearby.shape[0] == 0:
+        return np.full(speed_array.shape, np.inf)
+    distances = _segment_distances(start[:2], chord, chord_length, nearby)
+    return distances.min(axis=1) - sagitta
+
+
+def filter_command(
+    pose: np.ndarray,
+    linear_speed: float,
+    turn_rate: float,
+    obstacles: np.ndarray | cKDTree,
+    settings: TrackingSettings | None = None,
+) -> tuple[float, float]:
+    """The command if its first step is admissible, else a turn in place at the same rate.
+
+    Admissible: the swept arc keeps at least min(obstacle_radius, current clearance) from every
+    known obstacle centre (:func:`first_step_clearance`). Turning in place is always
+    admissible. Use this on commands from any other source (a path follower, a user).
+
+    >>> filter_command(np.zeros(3), 1.0, 0.5, np.array([[0.5, 0.0]]))
+    (0.0, 0.5)
+    """
+    config = settings or TrackingSettings()
+    tree = _as_tree(obstacles)
+    start = _as_pose(pose)
+    clearances = first_step_clearance(
+        start, [0.0, linear_speed], [0.0, turn_rate], config.time_step, tree,
+        config.obstacle_radius,
+    )
+    if clearances[1] >= min(config.obstacle_radius, clearances[0]):
+        return float(linear_speed), float(turn_rate)
+    return 0.0, float(turn_rate)
+
+
+def track_particle(
+    pose: np.ndarray,
+    target: np.ndarray,
+    obstacles: np.ndarray | cKDTree,
+    settings: TrackingSettings | None = None,
+) -> TrackingCommand:
+    """One receding-horizon step toward ``target``, the tracked particle (or queued task).
+
+    ``target`` is a point ``(2,)`` or its predicted positions ``(H, 2)`` over the horizon.
+    ``obstacles`` are the known occupied-cell centres ``(N, 2)`` or a ``cKDTree`` of them.
+    The command returned is always admissible for the safety filter (module docstring).
+
+    >>> settings = TrackingSettings()
+    >>> wall = np.array([[1.0, y] for y in np.arange(-2.0, 2.1, 0.5)])
+    >>> command = track_particle(np.array([0.2, 0.0, 0.0]), np.array([3.0, 0.0]), wall, settings)
+    >>> command.linear_speed < settings.max_speed  # the wall blocks full speed ahead
+    True
+    """
+    config = settings or TrackingSettings()
+    start = _as_pose(pose)
+    goals = _as_targets(target, config.horizon_steps)
+    tree = _as_tree(obstacles)
+    first_speeds, first_rates = _command_grid(config.speed_samples, config.turn_samples, config)
+    follow_speeds, follow_rates = _command_grid(
+        config.follow_speed_samples, config.follow_turn_samples, config
+    )
+    dt = config.time_step
+    first_poses = unicycle_step(start, first_speeds, first_rates, dt)
+    elapsed = dt * np.arange(1, config.horizon_steps)
+    later_poses = unicycle_step(
+        first_poses[:, None, None, :],
+        follow_speeds[None, :, None],
+        follow_rates[None, :, None],
+        elapsed[None, None, :],
+    )
+    first_count, follow_count = first_speeds.size, follow_speeds.size
+    poses = np.concatenate(
+        (np.broadcast_to(first_poses[:, None, None, :], (first_count, follow_count, 1, 3)),
+         later_poses),
+        axis=2,
+    )
+    costs = _sequence_costs(poses[..., :2], goals, tree, config)
+    best_follow = np.argmin(costs, axis=1)
+    best_costs = costs[np.arange(first_count), best_follow]
+    clearances = first_step_clearance(start, first_speeds, first_rates, dt, tree,
+                                      config.obstacle_radius)
+    current = clearances[0]  # the grid's first command is (0, -max_turn_rate): no motion
+    admissible = clearances >= min(config.obstacle_radius, current)
+    chosen = int(np.argmin(np.where(admissible, best_costs, np.inf)))
+    return TrackingCommand(
+        linear_speed=float(first_speeds[chosen]),
+        turn_rate=float(first_rates[chosen]),
+        predicted_poses=poses[chosen, best_follow[chosen]].copy(),
+        cost=float(best_costs[chosen]),
+        filtered=bool(best_costs[chosen] > best_costs.min()),
+    )
+
+
+def _command_grid(
+    speed_count: int, turn_count: int, settings: TrackingSettings
+) -> tuple[np.ndarray, np.ndarray]:
+    """Flattened grid of (speed, turn rate), speeds from 0 upward, 0 rad/s included when odd."""
+    speeds = np.linspace(0.0, settings.max_speed, speed_count)
+    rates = np.linspace(-settings.max_turn_rate, settings.max_turn_rate, turn_count)
+    speed_grid, rate_grid = np.meshgrid(speeds, rates, indexing="ij")
+    return speed_grid.ravel(), rate_grid.ravel()
+
+
+def _sequence_costs(
+    positions: np.ndarray, goals: np.ndarray, tree: cKDTree, settings: TrackingSettings
+) -> np.ndarray:
+    """Mean distance to the goals plus clearance penalties, for positions ``(C1, C2, H, 2)``."""
+    offsets = positions - goals
+    tracking = np.hypot(offsets[..., 0], offsets[..., 1]).mean(axis=-1)
+    if tree.n == 0:
+        return tracking
+    margin = settings.obstacle_radius + settings.clearance
+    nearest, _ = tree.query(positions.reshape(-1, 2), distance_upper_bound=margin)
+    nearest = np.minimum(nearest, margin).reshape(positions.shape[:-1])
+    intrusion = (margin - nearest) ** 2
+    inside = nearest < settings.obstacle_radius
+    penalty = settings.clearance_weight * intrusion + _HARD_PENALTY * inside
+    return tracking + penalty.sum(axis=-1)
+
+
+def _segment_distances(
+    start: np.ndarray, chords: np.ndarray, lengths: np.ndarray, points: np.ndarray
+) -> np.ndarray:
+    """Distances ``(C, M)`` from the segments start -> start + chords[c] to the points."""
+    offsets = points[None, :, :] - start
+    squared = lengths**2
+    along = np.einsum("cmk,ck->cm", np.broadcast_to(offsets, (chords.shape[0], *points.shape)),
+                      chords)
+    fraction = np.divide(along, squared[:, None], out=np.zeros_like(along),
+                         where=squared[:, None] > 0)
+    fraction = np.clip(fraction, 0.0, 1.0)
+    gaps = offsets - fraction[..., None] * chords[:, None, :]
+    return np.hypot(gaps[..., 0], gaps[..., 1])
+
+
+def _as_pose(pose: np.ndarray) -> np.ndarray:
+    array = np.asarray(pose, dtype=float)
+    if array.shape != (3,) or not np.all(np.isfinite(array)):
+        raise TrackingError(f"pose: expected a finite [x, y, theta], got {pose!r}")
+    return array
+
+
+def _as_targets(target: np.ndarray, horizon: int) -> np.ndarray:
+    array = np.asarray(target, dtype=float)
+    if array.shape == (2,):
+        array = np.broadcast_to(array, (horizon, 2))
+    if array.shape != (horizon, 2) or not np.all(np.isfinite(array)):
+        raise TrackingError(
+            f"target: expected a finite point (2,) or positions ({horizon}, 2), got {array.shape}"
+        )
+    return array
+
+
+def _as_tree(obstacles: np.ndarray | cKDTree) -> cKDTree:
+    if isinstance(obstacles, cKDTree):
+        return obstacles
+    points = np.asarray(obstacles, dtype=float)
+    if points.size == 0:
+        points = points.reshape(0, 2)
+    if points.ndim != 2 or points.shape[1] != 2 or not np.all(np.isfinite(points)):
+        raise TrackingError(f"obstacles: expected finite (N, 2) centres, got {points.shape}")
+    return cKDTree(points)
