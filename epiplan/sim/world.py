@@ -401,12 +401,16 @@ class Scenario:
 
 def _draw_obstacle(
     rng: np.random.Generator, settings: MapSettings
-) -> tuple[str, np.ndarray, shapely.Geometry, float]:
+) -> tuple[str, np.ndarray, shapely.Geometry, float] | None:
     """One random obstacle: (kind, data, shapely core, inflation) with the core inflated by the
-    inflation radius being the obstacle (a circle is a point inflated by its radius)."""
+    inflation radius being the obstacle (a circle is a point inflated by its radius); None when
+    the drawn size does not fit inside the walls' gap."""
     size = rng.uniform(settings.min_obstacle_size, settings.max_obstacle_size)
-    margin = settings.obstacle_gap + size
-    center = rng.uniform([margin, margin], [settings.width - margin, settings.height - margin])
+    low = settings.obstacle_gap + size
+    high = np.array([settings.width, settings.height]) - low
+    if (high < low).any():
+        return None
+    center = rng.uniform(low, high)
     if rng.random() < settings.circle_fraction:
         return "circle", np.array([*center, size]), shapely.Point(center), size
     count = int(rng.integers(settings.min_vertices, settings.max_vertices + 1))
@@ -448,7 +452,10 @@ def random_scenario(
     circles: list[np.ndarray] = []
     for index in range(int(rng.integers(settings.min_obstacles, settings.max_obstacles + 1))):
         for _ in range(settings.max_attempts):
-            kind, data, core, inflation = _draw_obstacle(rng, settings)
+            drawn = _draw_obstacle(rng, settings)
+            if drawn is None:
+                continue
+            kind, data, core, inflation = drawn
             to_starts = shapely.distance(core, start_points) - inflation
             to_others = (
                 shapely.distance(core, np.array(cores, dtype=object))
