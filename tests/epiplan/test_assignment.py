@@ -1,0 +1,229 @@
+"""Frontier assignment (eq:gapProb): bounds, hand instances, fast path against the cvxpy model."""
+
+import doctest
+
+import cvxpy as cp
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from epiplan.geometry import assignment
+from epiplan.geometry.assignment import (
+    AssignmentError,
+    assign_frontiers,
+    build_assignment_model,
+    frontier_share_bounds,
+    solve_assignment,
+    solve_assignment_model,
+    traversal_time_costs,
+)
+
+
+def test_docstring_examples_run():
+    assert doctest.testmod(assignment).failed == 0
+
+
+# --- bounds ----------------------------------------------------------------------------------
+
+
+def test_default_bounds_by_hand():
+    assert frontier_share_bounds(500, 2) == (125, 375)
+    assert frontier_share_bounds(500, 5) == (50, 150)
+    assert frontier_share_bounds(7, 2) == (1, 6)
+    assert frontier_share_bounds(1, 3) == (0, 1)  # |F| < N_a: l = 0
+    assert frontier_share_bounds(0, 4) == (0, 0)
+
+
+@given(st.integers(0, 2000), st.integers(1, 12))
+def test_default_bounds_are_always_feasible(point_count, robot_count):
+    lower, upper = frontier_share_bounds(point_count, robot_count)
+    assert 0 <= lower <= upper <= max(point_count, 0)
+    assert robot_count * lower <= point_count <= robot_count * upper
+
+
+def test_bad_bounds_are_reported():
+    costs = np.ones((4, 2))
+    with pytest.raises(AssignmentError, match="no split of 4 points"):
+        solve_assignment(costs, lower=3, upper=4)
+    with pytest.raises(AssignmentError, match="no split of 4 points"):
+        solve_assignment(costs, lower=0, upper=1)
+    with pytest.raises(AssignmentError, match="0 <= l <= u"):
+        solve_assignment(costs, lower=2, upper=1)
+    with pytest.raises(AssignmentError, match="robot"):
+        frontier_share_bounds(3, 0)
+
+
+def test_bad_costs_are_reported():
+    with pytest.raises(AssignmentError, match="finite"):
+        solve_assignment(np.array([[1.0, np.inf]]))
+    with pytest.raises(AssignmentError, match="costs"):
+        solve_assignment(np.ones(3))
+
+
+# --- costs -----------------------------------------------------------------------------------
+
+
+def test_traversal_time_is_distance_over_speed():
+    points = np.array([[3.0, 4.0], [0.0, 0.0]])
+    robots = np.array([[0.0, 0.0], [0.0, 2.0]])
+    costs = traversal_time_costs(points, robots, np.array([1.0, 0.5]))
+    assert costs.tolist() == [[5.0, np.hypot(3.0, 2.0) / 0.5], [0.0, 4.0]]
+
+
+def test_stopped_particle_costs_are_large_and_finite():
+    costs = traversal_time_costs(np.array([[1.0, 0.0]]), np.zeros((1, 2)), 0.0)
+    assert costs.tolist() == [[1.0 / assignment.DEFAULT_SPEED_FLOOR]]
+
+
+def test_user_cost_matrix_replaces_traversal_time():
+    points = np.array([[0.0, 0.0], [10.0, 0.0]])
+    robots = np.array([[0.0, 0.0], [10.0, 0.0]])
+    # path lengths that make the far point cheap for robot 0 (a wall, say)
+    path_lengths = np.array([[50.0, 0.0], [0.0, 50.0]])
+    result = assign_frontiers(points, robots, 1.0, costs=path_lengths, lower=1, upper=1)
+    assert result.owners.tolist() == [1, 0]
+    with pytest.raises(AssignmentError, match="expected"):
+        assign_frontiers(points, robots, 1.0, costs=np.ones((3, 2)))
+
+
+# --- hand instances --------------------------------------------------------------------------
+
+
+def test_lower_bound_forces_a_point_onto_the_expensive_robot():
+    costs = np.array([[1.0, 5.0], [1.0, 4.0], [1.0, 9.0]])
+    for solve in (solve_assignment, solve_assignment_model):
+        result = solve(costs, lower=1, upper=2)
+        assert result.owners.tolist() == [0, 1, 0]
+        assert result.total_cost == 6.0
+        assert [share.tolist() for share in result.shares] == [[0, 2], [1]]
+
+
+def test_three_robots_by_hand():
+    costs = np.array([[1.0, 2.0, 3.0], [1.0, 2.0, 3.0], [1.0, 2.0, 3.0], [5.0, 1.0, 1.5]])
+    # each robot between 1 and 2 points: robot 0 takes two of the three equal points, robot 1
+    # the third (2), and robot 2 the last point (1.5), cheaper than 1 + 3 the other way round
+    result = solve_assignment(costs, lower=1, upper=2)
+    assert result.counts().tolist() == [2, 1, 1]
+    assert result.owners[3] == 2
+    assert result.total_cost == pytest.approx(1 + 1 + 2 + 1.5)
+
+
+def test_empty_frontier():
+    for solve in (solve_assignment, solve_assignment_model):
+        result = solve(np.zeros((0, 3)))
+        assert result.owners.shape == (0,)
+        assert result.counts().tolist() == [0, 0, 0]
+        assert result.total_cost == 0.0
+
+
+def test_single_robot_takes_everything():
+    result = solve_assignment(np.arange(5.0).reshape(5, 1))
+    assert result.owners.tolist() == [0] * 5 and result.total_cost == 10.0
+
+
+def test_result_is_read_only():
+    result = solve_assignment(np.ones((4, 2)))
+    with pytest.raises(ValueError):
+        result.owners[0] = 1
+    with pytest.raises(ValueError):
+        result.shares[0][0] = 3
+
+
+# --- the cvxpy model -------------------------------------------------------------------------
+
+
+def test_model_is_the_paper_milp():
+    problem, gamma = build_assignment_model(np.ones((3, 2)), 1, 2)
+    assert gamma.attributes["boolean"] and gamma.shape == (3, 2)
+    assert problem.is_mixed_integer()
+    assert len(problem.constraints) == 3  # assigned once; at most u; at least l
+    assert problem.solve(solver=cp.HIGHS) == pytest.approx(3.0)
+
+
+def test_weighted_capacities_change_the_split():
+    costs = np.array([[1.0, 2.0], [1.0, 2.0], [1.0, 2.0]])
+    plain = solve_assignment_model(costs, lower=0, upper=3)
+    assert plain.owners.tolist() == [0, 0, 0]
+    # point 0 weighs 3 on robot 0, whose capacity is 3: it fits alone, or the others do
+    weights = np.array([[3.0, 1.0], [1.0, 1.0], [1.0, 1.0]])
+    weighted = solve_assignment_model(costs, lower=0, upper=np.array([2.0, 3.0]), weights=weights)
+    assert weighted.owners.tolist() == [1, 0, 0]
+    assert weighted.total_cost == 4.0
+
+
+# --- fast path against the model ---------------------------------------------------------------
+
+
+def _random_instance(rng):
+    point_count = int(rng.integers(0, 13))
+    robot_count = int(rng.integers(1, 5))
+    if rng.random() < 0.3:  # integer costs: many ties
+        costs = rng.integers(0, 4, (point_count, robot_count)).astype(float)
+    else:
+        costs = rng.random((point_count, robot_count)) * 10
+    if rng.random() < 0.5:
+        return costs, None, None
+    lower = rng.integers(0, point_count // robot_count + 1, robot_count)
+    upper = lower + rng.integers(0, point_count + 1, robot_count)
+    upper[0] = max(upper[0], point_count - upper[1:].sum())  # keep the instance feasible
+    return costs, lower, upper
+
+
+def test_fast_path_equals_model_optimum_on_random_instances():
+    rng = np.random.default_rng(20240605)
+    robot_counts = set()
+    for _ in range(120):
+        costs, lower, upper = _random_instance(rng)
+        fast = solve_assignment(costs, lower, upper)
+        model = solve_assignment_model(costs, lower, upper)
+        assert fast.total_cost == pytest.approx(model.total_cost, abs=1e-9)
+        expected_lower, expected_upper = frontier_share_bounds(*costs.shape)
+        low = expected_lower if lower is None else lower
+        high = expected_upper if upper is None else upper
+        assert np.all(fast.counts() >= low) and np.all(fast.counts() <= high)
+        robot_counts.add(costs.shape[1])
+    assert robot_counts == {1, 2, 3, 4}  # closed form, LP and trivial paths all exercised
+
+
+@pytest.mark.parametrize("robot_count", [2, 3, 5])
+def test_fast_path_equals_model_optimum_on_geometric_instances(robot_count):
+    rng = np.random.default_rng(100 + robot_count)
+    for _ in range(3):
+        points = rng.uniform(0, 50, (60, 2))
+        robots = rng.uniform(0, 50, (robot_count, 2))
+        costs = traversal_time_costs(points, robots, rng.uniform(0.5, 1.5, robot_count))
+        fast = solve_assignment(costs)
+        assert fast.total_cost == pytest.approx(solve_assignment_model(costs).total_cost)
+
+
+@pytest.mark.parametrize("robot_count", [2, 3, 5])
+def test_fast_path_honours_default_bounds_and_is_a_partition(robot_count):
+    rng = np.random.default_rng(robot_count)
+    points = rng.uniform(0, 50, (300, 2))
+    robots = rng.uniform(20, 30, (robot_count, 2))
+    result = assign_frontiers(points, robots, rng.uniform(0.5, 1.5, robot_count))
+    lower, upper = frontier_share_bounds(300, robot_count)
+    assert np.all(result.counts() >= lower) and np.all(result.counts() <= upper)
+    together = np.sort(np.concatenate(result.shares))
+    assert together.tolist() == list(range(300))
+    for robot, share in enumerate(result.shares):
+        assert np.all(result.owners[share] == robot)
+
+
+@pytest.mark.parametrize("robot_count", [2, 4])
+def test_skewed_costs_fill_the_preferred_robot_to_its_upper_bound(robot_count):
+    rng = np.random.default_rng(7)
+    costs = rng.random((40, robot_count))
+    costs[:, 0] -= 5.0  # every point prefers robot 0
+    lower, upper = frontier_share_bounds(40, robot_count)
+    result = solve_assignment(costs)
+    assert result.counts()[0] == upper
+    assert result.total_cost == pytest.approx(solve_assignment_model(costs).total_cost)
+    assert np.all(result.counts() >= lower)
+
+
+def test_fractional_bounds_are_rounded_inward():
+    costs = np.array([[0.0, 1.0], [0.0, 1.0], [0.0, 1.0]])
+    result = solve_assignment(costs, lower=0.5, upper=2.5)  # counts in [1, 2]
+    assert result.counts().tolist() == [2, 1]
