@@ -90,6 +90,7 @@ __all__ = [
     "Product",
     "TransitiveClosure",
     "as_formula",
+    "world_index",
     "extension",
     "check",
     "holds_at",
@@ -562,7 +563,7 @@ class Checker:
 
     def holds_at(self, world: int | str, formula: Formula | str) -> bool:
         """Whether the formula holds at one world, given by index or by name."""
-        return bool(self.extension(formula)[_world_index(self._model, world)])
+        return bool(self.extension(formula)[world_index(self._model, world)])
 
     def worlds_where(self, formula: Formula | str) -> tuple[str, ...]:
         """The names of the worlds where the formula holds, in world order."""
@@ -754,7 +755,17 @@ def _evaluate(checker: Checker, formula: Formula) -> np.ndarray:
     return checker._extensions[formula]
 
 
-def _world_index(model: KripkeModel, world: int | str) -> int:
+def world_index(model: KripkeModel, world: int | str) -> int:
+    """The index of a world given by index or by name (a ``ModelError`` if there is none).
+
+    >>> import numpy as np
+    >>> from del_core.models.kripke import KripkeModel
+    >>> from del_core.models.relations import Partition
+    >>> model = KripkeModel(("a",), ("w0", "w1"), (), np.zeros((2, 0)), {"a": Partition.total(2)},
+    ...                     designated=(0,))
+    >>> world_index(model, "w1"), world_index(model, 0)
+    (1, 0)
+    """
     if isinstance(world, str):
         return model.world(world)
     if isinstance(world, numbers.Integral) and not isinstance(world, bool):
