@@ -49,11 +49,10 @@ _MIX_2 = np.uint64(0x94D049BB133111EB)
 
 # -- hashing with exact confirmation ----------------------------------------------------------
 
-def _pseudo_random_weights(count: int, stream: int) -> np.ndarray:
-    """``count`` well-mixed 64-bit words (splitmix64 of 0..count-1 in the given stream): the
-    weights whose sums hash sets of classes."""
-    offset = np.uint64((stream + 1) * int(_MIX_2) % 2**64)
-    state = np.arange(count, dtype=np.uint64) * _GOLDEN + offset
+def _pseudo_random_weights(count: int) -> np.ndarray:
+    """``count`` well-mixed 64-bit words (splitmix64 of 1..count): the weights whose sums hash
+    sets of classes and whose combinations hash rows of ids."""
+    state = np.arange(1, count + 1, dtype=np.uint64) * _GOLDEN
     state ^= state >> np.uint64(30)
     state *= _MIX_1
     state ^= state >> np.uint64(27)
@@ -62,26 +61,45 @@ def _pseudo_random_weights(count: int, stream: int) -> np.ndarray:
     return state
 
 
-def _rank_sets(owner: np.ndarray, element: np.ndarray, n_owners: int, stream: int
+def _group(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Group equal keys: a group id per position (0..g-1 in key order) and one member of every
+    group (a sort, cheaper than ``np.unique`` with its index and inverse)."""
+    order = np.argsort(keys)
+    ordered = keys[order]
+    starts = np.ones(keys.size, dtype=bool)
+    np.not_equal(ordered[1:], ordered[:-1], out=starts[1:])
+    ids = np.empty(keys.size, dtype=np.int64)
+    ids[order] = np.cumsum(starts) - 1
+    return ids, order[starts]
+
+
+def _distinct(keys: np.ndarray) -> np.ndarray:
+    """The distinct keys, sorted."""
+    ordered = np.sort(keys)
+    keep = np.ones(ordered.size, dtype=bool)
+    np.not_equal(ordered[1:], ordered[:-1], out=keep[1:])
+    return ordered[keep]
+
+
+def _rank_sets(owner: np.ndarray, element: np.ndarray, n_owners: int, weights: np.ndarray
                ) -> np.ndarray:
     """An id per owner, equal for two owners exactly when their sets of elements are equal.
 
     ``(owner, element)`` are distinct pairs sorted by owner, then element (owners with no pair
-    have the empty set). The hash of a set is the sum of its elements' weights; owners sharing a
-    hash are then compared element by element against the first owner of their group."""
+    have the empty set); ``weights`` has one entry per possible element. The hash of a set is
+    the sum of its elements' weights; owners sharing a hash are then compared element by element
+    against one owner of their group."""
     counts = np.bincount(owner, minlength=n_owners)
     start = np.zeros(n_owners + 1, dtype=np.int64)
     np.cumsum(counts, out=start[1:])
-    weights = _pseudo_random_weights(int(element.max()) + 1 if element.size else 0, stream)
     running = np.zeros(element.size + 1, dtype=np.uint64)
     np.cumsum(weights[element], out=running[1:])
-    hashes = running[start[1:]] - running[start[:-1]]
-    _, first, ids = np.unique(hashes, return_index=True, return_inverse=True)
-    representative = first[ids]
+    ids, member = _group(running[start[1:]] - running[start[:-1]])
+    representative = member[ids]
     if np.array_equal(counts, counts[representative]):
         offset = np.arange(element.size) - start[owner]
         if np.array_equal(element, element[start[representative[owner]] + offset]):
-            return ids.reshape(-1)
+            return ids
     # A hash collision: rank the sets as tuples instead.
     bounds = start.tolist()
     table: dict[tuple[int, ...], int] = {}
@@ -90,27 +108,31 @@ def _rank_sets(owner: np.ndarray, element: np.ndarray, n_owners: int, stream: in
                      for o in range(n_owners)], dtype=np.int64)
 
 
-def _rank_rows(columns: Sequence[np.ndarray]) -> np.ndarray:
-    """An id per world, equal for two worlds exactly when they agree in every column (non-negative
-    integer arrays of equal length)."""
+def _rank_rows(columns: Sequence[np.ndarray], weights: np.ndarray) -> np.ndarray:
+    """An id per world, equal for two worlds exactly when they agree in every column (integer
+    arrays of equal length with entries indexing ``weights``). A row's hash is the polynomial
+    in ``_MIX_1`` with its columns' weights as coefficients, confirmed column by column."""
     hashes = np.zeros(columns[0].size, dtype=np.uint64)
-    for stream, column in enumerate(columns):
-        hashes += _pseudo_random_weights(int(column.max()) + 1, 1_000_003 + stream)[column]
-    _, first, ids = np.unique(hashes, return_index=True, return_inverse=True)
-    representative = first[ids]
+    for column in columns:
+        hashes *= _MIX_1
+        hashes += weights[column]
+    ids, member = _group(hashes)
+    representative = member[ids]
     if all(np.array_equal(column, column[representative]) for column in columns):
-        return ids.reshape(-1)
+        return ids
     # A hash collision: rank the rows exactly.
     _, ids = np.unique(np.column_stack(columns), axis=0, return_inverse=True)
     return ids.reshape(-1)
 
 
-def _first_appearance_order(labels: np.ndarray) -> np.ndarray:
-    """The same partition with classes numbered 0..k-1 in order of their smallest world."""
-    _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
-    rank = np.empty(first.size, dtype=np.int64)
-    rank[np.argsort(first, kind="stable")] = np.arange(first.size)
-    return rank[inverse.reshape(-1)]
+def _first_appearance_order(labels: np.ndarray, n_classes: int) -> np.ndarray:
+    """The same partition (labels 0..n_classes-1) with classes renumbered in order of their
+    smallest world."""
+    first = np.full(n_classes, labels.size, dtype=np.int64)
+    np.minimum.at(first, labels, np.arange(labels.size))
+    rank = np.empty(n_classes, dtype=np.int64)
+    rank[np.argsort(first)] = np.arange(n_classes)
+    return rank[labels]
 
 
 # -- partition refinement ---------------------------------------------------------------------
@@ -124,15 +146,13 @@ def _valuation_classes(valuation: np.ndarray) -> np.ndarray:
     if packed.shape[1] <= 8:
         padded = np.zeros((n_worlds, 8), dtype=np.uint8)
         padded[:, :packed.shape[1]] = packed
-        keys = padded.view(np.uint64).reshape(-1)
-        _, ids = np.unique(keys, return_inverse=True)
-    else:
-        _, ids = np.unique(packed, axis=0, return_inverse=True)
+        return _group(padded.view(np.uint64).reshape(-1))[0]
+    _, ids = np.unique(packed, axis=0, return_inverse=True)
     return ids.reshape(-1).astype(np.int64)
 
 
-def _successor_class_ids(relation: Relation, classes: np.ndarray, n_classes: int, stream: int
-                         ) -> np.ndarray:
+def _successor_class_ids(relation: Relation, classes: np.ndarray, n_classes: int,
+                         weights: np.ndarray) -> np.ndarray:
     """An id per world for the set of classes among its successors.
 
     For a partition that set is the set of classes meeting the world's block, so it is ranked
@@ -140,14 +160,15 @@ def _successor_class_ids(relation: Relation, classes: np.ndarray, n_classes: int
     if isinstance(relation, Partition):
         owner_of_world = relation.labels
         n_owners = relation.n_blocks
-        pairs = np.unique(owner_of_world * n_classes + classes)
+        pairs = _distinct(owner_of_world * n_classes + classes)
     else:
         matrix = relation.matrix
         n_owners = matrix.shape[0]
         rows = np.repeat(np.arange(n_owners, dtype=np.int64), np.diff(matrix.indptr))
-        pairs = np.unique(rows * n_classes + classes[matrix.indices])
+        pairs = _distinct(rows * n_classes + classes[matrix.indices])
         owner_of_world = None
-    ids = _rank_sets(pairs // n_classes, pairs % n_classes, n_owners, stream)
+    owner, element = np.divmod(pairs, n_classes)
+    ids = _rank_sets(owner, element, n_owners, weights)
     return ids if owner_of_world is None else ids[owner_of_world]
 
 
@@ -169,17 +190,17 @@ def _refine(valuation: np.ndarray, relations: Sequence[Relation]) -> np.ndarray:
     classes = _valuation_classes(valuation)
     n_classes = int(classes.max()) + 1 if n_worlds else 0
     active = _informative(relations, n_worlds)
+    weights = _pseudo_random_weights(n_worlds) if active else None
     while active and n_classes < n_worlds:
         columns = [classes] + [
-            _successor_class_ids(relation, classes, n_classes, stream)
-            for stream, relation in enumerate(active)
+            _successor_class_ids(relation, classes, n_classes, weights) for relation in active
         ]
-        refined = _rank_rows(columns)
+        refined = _rank_rows(columns, weights)
         n_refined = int(refined.max()) + 1
         if n_refined == n_classes:
             break
         classes, n_classes = refined, n_refined
-    return _first_appearance_order(classes)
+    return _first_appearance_order(classes, n_classes)
 
 
 def _relations_of(model: KripkeModel) -> list[Relation]:
@@ -256,7 +277,8 @@ def contract(model: KripkeModel) -> KripkeModel:
     n_classes = int(classes.max()) + 1 if classes.size else 0
     if n_classes == model.n_worlds:
         return model
-    _, representative = np.unique(classes, return_index=True)
+    representative = np.full(n_classes, model.n_worlds, dtype=np.int64)
+    np.minimum.at(representative, classes, np.arange(model.n_worlds))
     quotient = {}
     for relation in {id(r): r for r in _relations_of(model)}.values():
         quotient[id(relation)] = _quotient_relation(relation, classes, representative, n_classes)

@@ -266,7 +266,7 @@ def test_hash_collisions_never_merge_worlds(monkeypatch):
         [[0, 6], [1, 2], [3], [4, 5]], 7)}, belief={"a": _chain(7, cycle=True)})
     expected = bisimulation_classes(model).tolist()
     monkeypatch.setattr(bisimulation_module, "_pseudo_random_weights",
-                        lambda count, stream: np.zeros(count, dtype=np.uint64))
+                        lambda count: np.zeros(count, dtype=np.uint64))
     assert bisimulation_classes(model).tolist() == expected == list(range(7))
     cycle = _model([[False]] * 4, {"a": _chain(4, cycle=True)})
     assert bisimulation_classes(cycle).tolist() == [0, 0, 0, 0]

@@ -1,0 +1,121 @@
+"""Bisimulation contraction timings: muddy-children partition models (2^10 .. 2^16 worlds),
+random sparse models (10^3 .. 10^5 worlds), and 1,000 small 64-world models in a row.
+
+Run: ``python benchmarks/bench_bisimulation.py [--repeats N]``. Every figure is the median
+over the repeats.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from collections.abc import Callable
+
+import numpy as np
+import scipy.sparse as sp
+
+from del_core.models.kripke import KripkeModel
+from del_core.models.relations import Partition, SparseRelation
+from del_core.semantics.bisimulation import contract
+
+
+def median_seconds(action: Callable[[], object], repeats: int) -> float:
+    """The median wall time of ``action`` over ``repeats`` runs."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        action()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def muddy_children_model(n_children: int, valuation: str) -> KripkeModel:
+    """Worlds: who is muddy (bit i: child i); child i cannot tell worlds apart that differ only
+    in its own bit. ``valuation`` picks the atoms: ``"all"`` (m_i for every child: already
+    minimal), ``"first"`` (m_0 only: two classes) or ``"nobody"`` (one atom true where nobody is
+    muddy: classes split round after round, by distance to that world)."""
+    worlds = np.arange(2 ** n_children, dtype=np.int64)
+    bits = ((worlds[:, None] >> np.arange(n_children)) & 1).astype(bool)
+    agents = tuple(f"c{i}" for i in range(n_children))
+    knowledge = {agent: Partition(worlds & ~(1 << i)) for i, agent in enumerate(agents)}
+    if valuation == "all":
+        atoms, values = tuple(f"m{i}" for i in range(n_children)), bits
+    elif valuation == "first":
+        atoms, values = ("m0",), bits[:, :1]
+    else:
+        atoms, values = ("nobody",), (worlds == 0)[:, None]
+    names = tuple(f"w{w}" for w in worlds.tolist())
+    return KripkeModel(agents, names, atoms, values, knowledge, (int(worlds[-1]),))
+
+
+def random_sparse_model(n_worlds: int, seed: int, copies: int = 1) -> KripkeModel:
+    """Two agents with about three random successors per world and two random atoms. With
+    ``copies > 1`` the model is a blown-up copy of a random model ``copies`` times smaller:
+    each world has ``copies`` bisimilar copies, each edge goes to a random copy of its target,
+    so the contraction has (at most) ``n_worlds / copies`` worlds."""
+    rng = np.random.default_rng(seed)
+    base = n_worlds // copies
+    base_valuation = rng.random((base, 2)) < 0.5
+    origin = np.arange(n_worlds) % base
+    knowledge = {}
+    for agent in ("a", "b"):
+        sources = rng.integers(0, base, 3 * base)
+        targets = rng.integers(0, base, 3 * base)
+        rows = (sources[None, :] + base * np.arange(copies)[:, None]).reshape(-1)
+        columns = targets[None, :].repeat(copies, axis=0).reshape(-1)
+        columns = columns + base * rng.integers(0, copies, columns.size)
+        matrix = sp.csr_matrix((np.ones(rows.size, dtype=bool), (rows, columns)),
+                               shape=(n_worlds, n_worlds))
+        knowledge[agent] = SparseRelation(matrix)
+    names = tuple(f"w{w}" for w in range(n_worlds))
+    return KripkeModel(("a", "b"), names, ("p", "q"), base_valuation[origin], knowledge, (0,))
+
+
+def small_partition_models(count: int, seed: int) -> list[KripkeModel]:
+    """``count`` random 64-world models: three agents with random partitions of 8 to 32 blocks,
+    two atoms; most contract to fewer worlds."""
+    rng = np.random.default_rng(seed)
+    models = []
+    for _ in range(count):
+        atoms = rng.random((64, 2)) < 0.5
+        knowledge = {agent: Partition(rng.integers(0, rng.integers(8, 33), 64))
+                     for agent in ("a", "b", "c")}
+        models.append(KripkeModel(("a", "b", "c"), tuple(f"w{k}" for k in range(64)),
+                                  ("p", "q"), atoms, knowledge, (0,)))
+    return models
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    repeats = parser.parse_args().repeats
+
+    print("muddy-children partition models (one agent per child)")
+    print(f"{'children':>8} {'worlds':>7} {'valuation':>9} {'classes':>7} {'median s':>9}")
+    for n_children in (10, 12, 14, 16):
+        for valuation in ("all", "first", "nobody"):
+            model = muddy_children_model(n_children, valuation)
+            seconds = median_seconds(lambda model=model: contract(model), repeats)
+            print(f"{n_children:>8} {model.n_worlds:>7} {valuation:>9} "
+                  f"{contract(model).n_worlds:>7} {seconds:>9.4f}")
+
+    print("\nrandom sparse models (two agents, ~3 successors each)")
+    print(f"{'worlds':>7} {'copies':>6} {'classes':>7} {'median s':>9} {'us/world':>8}")
+    for n_worlds in (1_000, 10_000, 100_000):
+        for copies in (1, 10):
+            model = random_sparse_model(n_worlds, seed=n_worlds, copies=copies)
+            seconds = median_seconds(lambda model=model: contract(model), repeats)
+            print(f"{n_worlds:>7} {copies:>6} {contract(model).n_worlds:>7} {seconds:>9.4f} "
+                  f"{1e6 * seconds / n_worlds:>8.2f}")
+
+    models = small_partition_models(1_000, seed=0)
+    seconds = median_seconds(lambda: [contract(m) for m in models], repeats)
+    sizes = [contract(m).n_worlds for m in models]
+    print(f"\n1,000 small models (64 worlds, 3 agents): {seconds:.3f} s in all, "
+          f"{1e3 * seconds / len(models):.3f} ms per contraction "
+          f"(contracted sizes {min(sizes)}..{max(sizes)})")
+
+
+if __name__ == "__main__":
+    main()
