@@ -1,11 +1,13 @@
 """The simulated world of the paper's Simulations section: geometry, unicycle motion and lidar.
 
 A world is a width x height rectangle (50 m x 50 m by default) holding polygon and circle
-obstacles. Robots move by unicycle dynamics (``unicycle_step``, a pure function) and sense with a
-simulated lidar of 5 m range (``simulate_lidar``, exact vectorised ray casting). Random scenarios
-follow the paper: 5-15 obstacles that are initially unknown to the robots and at most seven tasks
-at free positions, drawn from a seed with a numpy ``Generator``. Metres, x right, y up, origin at
-the lower-left corner; poses are float arrays ``[x, y, theta]``.
+obstacles. Robots move by unicycle dynamics (``unicycle_step``, the pure function of
+``epiplan.geometry.kinematics``, re-exported here so that the simulator moves robots exactly as
+the controller predicts them) and sense with a simulated lidar of 5 m range
+(``simulate_lidar``, exact vectorised ray casting). Random scenarios follow the paper: 5-15
+obstacles that are initially unknown to the robots and at most seven tasks at free positions,
+drawn from a seed with a numpy ``Generator``. Metres, x right, y up, origin at the lower-left
+corner; poses are float arrays ``[x, y, theta]``.
 
 >>> world = World(width=10.0, height=10.0, circles=np.array([[5.0, 2.0, 1.0]]))
 >>> scan = simulate_lidar(world, np.array([2.0, 2.0, 0.0]), LidarSettings(beam_count=4))
@@ -20,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
+from epiplan.geometry.kinematics import unicycle_step, wrap_angle
 from epiplan.geometry.occupancy import grid_shape, scan_cells
 
 __all__ = [
@@ -40,54 +43,6 @@ _TINY = 1e-12
 
 class WorldError(ValueError):
     """A world, its settings or a query on it is malformed; the message names the item."""
-
-
-def wrap_angle(angle: np.ndarray | float) -> np.ndarray:
-    """The angle brought into ``[-pi, pi)``, elementwise.
-
-    >>> float(wrap_angle(3 * np.pi / 2)) == -np.pi / 2
-    True
-    """
-    return (np.asarray(angle, dtype=float) + np.pi) % (2 * np.pi) - np.pi
-
-
-def unicycle_step(
-    pose: np.ndarray, v: np.ndarray | float, omega: np.ndarray | float, dt: float
-) -> np.ndarray:
-    """Pose after ``dt`` seconds at constant speed ``v`` and turn rate ``omega`` (unicycle model).
-
-    Exact integration of ``x' = v cos(theta), y' = v sin(theta), theta' = omega``: the robot
-    moves along a circular arc of radius ``v / omega`` (a straight line when ``omega`` is 0).
-    Broadcasts over leading dimensions, so a batch of poses or of candidate commands rolls out in
-    one call. The heading is wrapped into ``[-pi, pi)``.
-
-    >>> unicycle_step(np.array([0.0, 0.0, 0.0]), 2.0, 0.0, 0.5).tolist()
-    [1.0, 0.0, 0.0]
-    >>> unicycle_step(np.array([0.0, 0.0, 0.0]), 1.0, np.pi / 2, 1.0).round(6).tolist()
-    [0.63662, 0.63662, 1.570796]
-    """
-    state = np.asarray(pose, dtype=float)
-    if state.shape[-1] != 3:
-        raise WorldError(f"unicycle_step: a pose is [x, y, theta], got shape {state.shape}")
-    x, y, theta = state[..., 0], state[..., 1], state[..., 2]
-    speed = np.asarray(v, dtype=float)
-    rate = np.asarray(omega, dtype=float)
-    turn = rate * dt
-    straight = np.abs(turn) < 1e-9
-    safe_rate = np.where(straight, 1.0, rate)
-    new_theta = theta + turn
-    mid_theta = theta + 0.5 * turn
-    dx = np.where(
-        straight,
-        speed * dt * np.cos(mid_theta),
-        speed / safe_rate * (np.sin(new_theta) - np.sin(theta)),
-    )
-    dy = np.where(
-        straight,
-        speed * dt * np.sin(mid_theta),
-        speed / safe_rate * (np.cos(theta) - np.cos(new_theta)),
-    )
-    return np.stack(np.broadcast_arrays(x + dx, y + dy, wrap_angle(new_theta)), axis=-1)
 
 
 def _readonly(array: np.ndarray) -> np.ndarray:

@@ -1,5 +1,6 @@
 """Grid A*: optimal against an independent networkx Dijkstra; distance fields; stagnation."""
 
+import doctest
 import math
 
 import networkx as nx
@@ -9,6 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from epiplan.geometry import astar
 from epiplan.geometry.astar import (
     StagnationDetector,
     astar_path,
@@ -255,3 +257,8 @@ def test_stagnation_settings_are_checked():
         StagnationDetector(window=1)
     with pytest.raises(GridError, match="threshold"):
         StagnationDetector(threshold=-0.1)
+
+
+def test_docstring_examples_hold():
+    failed, attempted = doctest.testmod(astar)
+    assert attempted > 0 and failed == 0

@@ -1,5 +1,6 @@
 """Occupancy grid: log-odds updates by hand, exact beam traversal, frontiers and clusters."""
 
+import doctest
 import math
 
 import numpy as np
@@ -7,6 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from epiplan.geometry import occupancy
 from epiplan.geometry.occupancy import (
     CellState,
     GridError,
@@ -359,3 +361,8 @@ def test_copy_is_independent():
 def test_grid_refuses_a_log_odds_array_of_the_wrong_shape():
     with pytest.raises(GridError, match="does not match"):
         OccupancyGrid(1.0, 1.0, log_odds_grid=np.zeros((3, 3)))
+
+
+def test_docstring_examples_hold():
+    failed, attempted = doctest.testmod(occupancy)
+    assert attempted > 0 and failed == 0

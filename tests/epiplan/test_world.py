@@ -1,5 +1,6 @@
 """Simulated world: unicycle steps, lidar distances and random scenarios, against hand values."""
 
+import doctest
 import math
 
 import numpy as np
@@ -8,7 +9,9 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
+from epiplan.geometry.kinematics import KinematicsError
 from epiplan.geometry.occupancy import OccupancyGrid
+from epiplan.sim import world
 from epiplan.sim.world import (
     LidarSettings,
     MapSettings,
@@ -67,7 +70,7 @@ def test_step_broadcasts_over_a_batch_of_commands():
 
 
 def test_step_refuses_a_malformed_pose():
-    with pytest.raises(WorldError, match="pose"):
+    with pytest.raises(KinematicsError, match="pose"):
         unicycle_step(np.zeros(2), 1.0, 0.0, 1.0)
 
 
@@ -269,3 +272,8 @@ def test_crowded_settings_raise_a_world_error():
         MapSettings(min_tasks=3, max_tasks=2)
     with pytest.raises(WorldError, match="robot_count"):
         random_scenario(0, robot_count=0)
+
+
+def test_docstring_examples_hold():
+    failed, attempted = doctest.testmod(world)
+    assert attempted > 0 and failed == 0
