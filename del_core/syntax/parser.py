@@ -23,6 +23,7 @@ from pathlib import Path
 
 from lark import Lark, Token, Transformer
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.lexer import BasicLexer, LexerThread
 
 import del_core
 from del_core.errors import FormulaSyntaxError
@@ -291,11 +292,17 @@ def _token_text(token: Token) -> str:
     return "the end of the formula" if token.type == _END else f"'{token}'"
 
 
-def _tokens_before(parser: Lark, text: str, offset: int) -> list[Token]:
+@functools.cache
+def _relexer() -> BasicLexer:
+    """A lexer of every terminal at once, to re-read a text that failed to parse."""
+    return BasicLexer(_parser().lexer_conf)
+
+
+def _tokens_before(text: str, offset: int) -> list[Token]:
     """The tokens of ``text`` that end at or before ``offset`` (as far as the text lexes)."""
     tokens: list[Token] = []
     try:
-        for token in parser.lex(text):
+        for token in LexerThread.from_text(_relexer(), text).lex(None):
             if token.end_pos > offset:
                 break
             tokens.append(token)
@@ -351,8 +358,10 @@ def _explain_character(text: str, offset: int) -> tuple[str, int]:
         "-": " (implication is written '->')",
         "=": " (equivalence is written '<->', implication '->')",
         "_": " (names begin with a letter)",
+        "{": " (a group follows its modality: E_{a,b})",
     }
-    return f"unexpected character '{character}'{hints.get(character, '')}", offset
+    shown = character if character.isprintable() else repr(character)[1:-1]
+    return f"unexpected character '{shown}'{hints.get(character, '')}", offset
 
 
 _PUNCTUATION_ORDER = (",", ":", ")", "]", ">", "}")
@@ -394,7 +403,7 @@ def _explain_token(parser: Lark, text: str, error: UnexpectedToken) -> tuple[str
     else:
         expected = set(error.expected)
     literals = {_literal(parser, terminal) for terminal in expected}
-    tokens = _tokens_before(parser, text, offset)
+    tokens = _tokens_before(text, offset)
     previous = str(tokens[-1]) if tokens else None
     after = f" after '{previous}'" if previous is not None else ""
     found = _token_text(token)
