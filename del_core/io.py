@@ -27,12 +27,14 @@ del_core.errors.ModelError: demo.json: designated[0]: unknown world 'w7'
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import re
 import sys
 import uuid
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from itertools import chain
 from pathlib import Path
@@ -272,12 +274,18 @@ def _first_repeat(codes: np.ndarray) -> tuple[int, int] | None:
 
 
 def _indices(reader: _Reader, flat: _Flat, index: Mapping[str, int], kind: str) -> np.ndarray:
-    """Map the flat names to indices; an unknown name is an error at its place."""
-    found = list(map(index.get, flat.items))
-    if None in found:
-        position = found.index(None)
-        raise reader.error(flat.path(position), f"unknown {kind} {flat.items[position]!r}")
-    return np.fromiter(found, dtype=np.int64, count=len(found))
+    """Map the flat names to indices (one dictionary lookup each); the first item that is not
+    a string or not a known name is an error at its place."""
+    try:
+        return np.fromiter(map(index.__getitem__, flat.items), dtype=np.int64,
+                           count=len(flat.items))
+    except (KeyError, TypeError):
+        pass
+    for position, name in enumerate(flat.items):
+        reader.string(name, flat.path(position), f"a string (a {kind} name)")
+        if name not in index:
+            raise reader.error(flat.path(position), f"unknown {kind} {name!r}") from None
+    raise AssertionError("unreachable: a lookup failed for a known name")
 
 
 # -- the parts of a file --------------------------------------------------------------------------
@@ -341,7 +349,6 @@ def _read_partition(reader: _Reader, value: object, path: str, index: Mapping[st
     empty = np.flatnonzero(flat.lengths == 0)
     if empty.size:
         raise reader.error(_item(path, int(empty[0])), "empty block")
-    _check_strings(reader, flat, f"a string (a {kind} name)")
     members = _indices(reader, flat, index, kind)
     repeat = _first_repeat(members)
     if repeat is not None:
@@ -373,7 +380,6 @@ def _read_edges(reader: _Reader, value: object, path: str, index: Mapping[str, i
         position = int(wrong[0])
         raise reader.error(_item(path, position), f"expected {pair}, got an array of "
                            f"{int(flat.lengths[position])} items")
-    _check_strings(reader, flat, f"a string (a {kind} name)")
     ends = _indices(reader, flat, index, kind).reshape(-1, 2)
     n = len(index)
     repeat = _first_repeat(ends[:, 0] * n + ends[:, 1])
@@ -560,9 +566,23 @@ def _read_text(source: Source, display: str) -> str:
                          f"0x{raw[error.start]:02x} cannot be decoded)") from None
 
 
+@contextmanager
+def _collection_paused() -> Iterator[None]:
+    """Pause the cyclic garbage collector while millions of small lists and strings are made
+    (decoding a 2^16-world file is several times faster without its passes)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def _decode(text: str, display: str) -> object:
     try:
-        return json.loads(text, object_pairs_hook=_object_from_pairs)
+        with _collection_paused():
+            return json.loads(text, object_pairs_hook=_object_from_pairs)
     except json.JSONDecodeError as error:
         raise ModelError(f"{display}: line {error.lineno}, column {error.colno}: "
                          f"malformed JSON: {error.msg}") from None
@@ -578,15 +598,14 @@ def load_model_file(source: Source, *, name: str | None = None) -> ModelFile:
     naming the file, the place inside it and what is wrong.
     """
     display = _source_name(source, name)
-    return _read_model_file(_Reader(display), _decode(_read_text(source, display), display))
+    data = _decode(_read_text(source, display), display)
+    with _collection_paused():
+        return _read_model_file(_Reader(display), data)
 
 
 def load_model(source: Source, *, name: str | None = None) -> KripkeModel:
-    """Read the Kripke model of a model file (its event models are validated, then dropped).
-
-    >>> load_model("examples/muddy3.json").designated  # doctest: +SKIP
-    (6,)
-    """
+    """Read the Kripke model of a model file (its event models are validated, then dropped);
+    ``source`` and ``name`` as for ``load_model_file``."""
     return load_model_file(source, name=name).model
 
 
@@ -599,7 +618,8 @@ def load_event_model(source: Source, *, name: str | None = None) -> EventModel:
 def model_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> ModelFile:
     """Validate a decoded model file (a dict as ``json.load`` gives) and build its models;
     errors name ``source`` as the file."""
-    return _read_model_file(_Reader(source), data)
+    with _collection_paused():
+        return _read_model_file(_Reader(source), data)
 
 
 def model_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> KripkeModel:
@@ -615,6 +635,63 @@ def event_model_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") ->
 # -- writing ---------------------------------------------------------------------------------------
 
 
+def _check_names(agents: Sequence[str], names: Sequence[str], kind: str,
+                 valid: Callable[[str], object]) -> None:
+    for agent in agents:
+        if not is_name(agent):
+            raise ModelError(f"cannot save: invalid agent name {agent!r}")
+    if not all(isinstance(name, str) and valid(name) for name in names):
+        bad = next(name for name in names if not (isinstance(name, str) and valid(name)))
+        raise ModelError(f"cannot save: invalid {kind} name {bad!r}")
+
+
+def _check_atom_keys(keys: Iterable[str]) -> None:
+    for key in keys:
+        if is_name(key):
+            continue
+        try:
+            formula = parse(key)
+        except (DelError, ValueError):
+            formula = None
+        if not isinstance(formula, AtomicFormula) or formula.key != key:
+            raise ModelError(f"cannot save: {key!r} is not the valuation key of an atom "
+                             f"({_ATOM_FORMS})")
+
+
+def _check_event_model(event_model: EventModel) -> None:
+    _check_names(event_model.agents, event_model.event_names, "event", is_name)
+    _check_atom_keys(event_model.changed_atoms())
+
+
+def _check_model(model: KripkeModel, event_models: Mapping[str, EventModel] | None) -> None:
+    """Raise ``ModelError`` unless the model file would load back as an equal model."""
+    if not model.designated:
+        raise ModelError("cannot save a model with no designated world (the file format needs "
+                         "one or more)")
+    _check_names(model.agents, model.world_names, "world", _WORLD_NAME.fullmatch)
+    used = model.valuation.any(axis=0)
+    _check_atom_keys(atom for atom, true in zip(model.atoms, used, strict=True) if true)
+    for label, event_model in (event_models or {}).items():
+        if not is_name(label):
+            raise ModelError(f"cannot save: invalid event model name {label!r}")
+        if set(event_model.agents) != set(model.agents):
+            raise ModelError(f"cannot save: the agents of event model {label!r} "
+                             f"({', '.join(event_model.agents)}) differ from the model's "
+                             f"({', '.join(model.agents)})")
+        _check_event_model(event_model)
+
+
+def _true_atoms(model: KripkeModel, *, quoted: bool = False) -> tuple[list[str], list[int]]:
+    """The atoms true in each world (as JSON literals when ``quoted``), flattened in world
+    order, each world's sorted, and the offset of each world's run (n + 1 offsets)."""
+    order = np.argsort(np.array(model.atoms, dtype=object), kind="stable")
+    names = [model.atoms[k] for k in order]
+    labels = _quoted(names) if quoted else np.array(names, dtype=object)
+    rows, columns = np.nonzero(model.valuation[:, order])
+    offsets = np.searchsorted(rows, np.arange(model.n_worlds + 1)).tolist()
+    return labels[columns].tolist(), offsets
+
+
 def _relation_to_dict(relation: Relation, names: np.ndarray) -> dict[str, list[Any]]:
     """A partition as ``{"partition": blocks}`` (blocks by smallest member), any other relation
     as ``{"edges": pairs}`` (sorted)."""
@@ -623,25 +700,16 @@ def _relation_to_dict(relation: Relation, names: np.ndarray) -> dict[str, list[A
     return {"edges": names[relation.edges()].tolist()}
 
 
-def _check_names(agents: Sequence[str], names: Sequence[str], kind: str,
-                 valid: Callable[[str], object]) -> None:
-    for agent in agents:
-        if not is_name(agent):
-            raise ModelError(f"cannot save: invalid agent name {agent!r}")
-    for name in names:
-        if not (isinstance(name, str) and valid(name)):
-            raise ModelError(f"cannot save: invalid {kind} name {name!r}")
-
-
-def _check_atom_keys(keys: Iterable[str]) -> None:
-    for key in keys:
-        try:
-            formula = parse(key)
-        except (DelError, ValueError):
-            formula = None
-        if not isinstance(formula, AtomicFormula) or formula.key != key:
-            raise ModelError(f"cannot save: {key!r} is not the valuation key of an atom "
-                             f"({_ATOM_FORMS})")
+def _event_entries(event_model: EventModel) -> dict[str, dict[str, Any]]:
+    """Each event's ``{"pre": ..., "post": {...}}`` (``post`` only when it changes facts)."""
+    entries: dict[str, dict[str, Any]] = {}
+    for name, pre, post in zip(event_model.event_names, event_model.preconditions,
+                               event_model.postconditions, strict=True):
+        entry: dict[str, Any] = {"pre": str(pre)}
+        if post:
+            entry["post"] = {atom: str(formula) for atom, formula in post.items()}
+        entries[name] = entry
+    return entries
 
 
 def model_to_dict(model: KripkeModel, *,
@@ -653,22 +721,13 @@ def model_to_dict(model: KripkeModel, *,
     false everywhere are not written), so equal models give equal files. Raises
     ``ModelError`` when the model has no designated world or a name the format cannot hold.
     """
-    if not model.designated:
-        raise ModelError("cannot save a model with no designated world (the file format needs "
-                         "one or more)")
-    _check_names(model.agents, model.world_names, "world", _WORLD_NAME.fullmatch)
-    used = model.valuation.any(axis=0)
-    _check_atom_keys(atom for atom, true in zip(model.atoms, used, strict=True) if true)
+    _check_model(model, event_models)
     names = np.array(model.world_names, dtype=object)
-    order = np.argsort(np.array(model.atoms, dtype=object), kind="stable")
-    rows, columns = np.nonzero(model.valuation[:, order])
-    atoms = np.array(model.atoms, dtype=object)[order][columns]
-    bounds = np.searchsorted(rows, np.arange(1, model.n_worlds))
-    worlds = {name: true.tolist() for name, true in zip(model.world_names,
-                                                          np.split(atoms, bounds), strict=True)}
+    atoms, offsets = _true_atoms(model)
     result: dict[str, Any] = {
         "agents": list(model.agents),
-        "worlds": worlds,
+        "worlds": {name: atoms[offsets[w]:offsets[w + 1]]
+                   for w, name in enumerate(model.world_names)},
         "relations": {a: _relation_to_dict(model.knowledge[a], names) for a in model.agents},
     }
     if model.belief:
@@ -676,33 +735,16 @@ def model_to_dict(model: KripkeModel, *,
                              for a in model.agents if a in model.belief}
     result["designated"] = names[list(model.designated)].tolist()
     if event_models:
-        for label, event_model in event_models.items():
-            if not is_name(label):
-                raise ModelError(f"cannot save: invalid event model name {label!r}")
-            if set(event_model.agents) != set(model.agents):
-                raise ModelError(f"cannot save: the agents of event model {label!r} differ "
-                                 "from the model's")
-        result["event_models"] = {label: event_model_to_dict(event_model)
+        result["event_models"] = {label: _event_model_dict(event_model)
                                   for label, event_model in event_models.items()}
     return result
 
 
-def event_model_to_dict(event_model: EventModel) -> dict[str, Any]:
-    """The event model as the dict of an event-model file (``pre`` always written, ``post``
-    only when the event changes facts)."""
-    _check_names(event_model.agents, event_model.event_names, "event", is_name)
-    _check_atom_keys(event_model.changed_atoms())
-    events: dict[str, Any] = {}
-    for name, pre, post in zip(event_model.event_names, event_model.preconditions,
-                               event_model.postconditions, strict=True):
-        entry: dict[str, Any] = {"pre": str(pre)}
-        if post:
-            entry["post"] = {atom: str(formula) for atom, formula in post.items()}
-        events[name] = entry
+def _event_model_dict(event_model: EventModel) -> dict[str, Any]:
     names = np.array(event_model.event_names, dtype=object)
     result: dict[str, Any] = {
         "agents": list(event_model.agents),
-        "events": events,
+        "events": _event_entries(event_model),
         "relations": {a: _relation_to_dict(event_model.knowledge[a], names)
                       for a in event_model.agents},
     }
@@ -713,59 +755,127 @@ def event_model_to_dict(event_model: EventModel) -> dict[str, Any]:
     return result
 
 
-# How far each part of a file is spread over lines: a dict lays an object out one key per line
-# (its values by the same rules, "*" for any key); an integer n spreads n more levels and writes
-# what is below on one line.
-_RELATIONS_LAYOUT: dict[str, Any] = {"*": {"*": 1}}
-_EVENT_MODEL_LAYOUT: dict[str, Any] = {"agents": 0, "events": 1, "relations": _RELATIONS_LAYOUT,
-                                       "beliefs": _RELATIONS_LAYOUT, "designated": 0}
-_MODEL_LAYOUT: dict[str, Any] = {"agents": 0, "worlds": 1, "relations": _RELATIONS_LAYOUT,
-                                 "beliefs": _RELATIONS_LAYOUT, "designated": 0,
-                                 "event_models": {"*": _EVENT_MODEL_LAYOUT}}
+def event_model_to_dict(event_model: EventModel) -> dict[str, Any]:
+    """The event model as the dict of an event-model file (``pre`` always written, ``post``
+    only when the event changes facts)."""
+    _check_event_model(event_model)
+    return _event_model_dict(event_model)
 
 
-def _write_json(value: Any, layout: Mapping[str, Any] | int, depth: int, out: list[str]) -> None:
-    """Append the JSON text of ``value`` to ``out`` laid out by ``layout`` (one space of indent
-    per level, as in the specification's examples)."""
-    compact = not isinstance(layout, Mapping) and layout <= 0
-    if compact or not isinstance(value, (Mapping, list)) or not value:
-        out.append(json.dumps(value, ensure_ascii=False))
-        return
-    inner = " " * (depth + 1)
-    if isinstance(value, Mapping):
-        out.append("{\n")
-        for position, (key, item) in enumerate(value.items()):
-            child = layout.get(key, layout.get("*", 0)) if isinstance(layout, Mapping) else \
-                layout - 1
-            out.append(",\n" if position else "")
-            out.append(f"{inner}{json.dumps(key, ensure_ascii=False)}: ")
-            _write_json(item, child, depth + 1, out)
+# The text is laid out with one space of indent per level, as in the specification's examples,
+# but with one world, one block, one edge or one event per line. Worlds and relations are
+# written by joining pre-quoted names (one join per relation, no Python work per block), which
+# keeps saving a 2^16-world model well under a second.
+
+_PLAIN_STRING = re.compile(r'[^"\\\x00-\x1f]*')
+
+
+def _quote(text: str) -> str:
+    return json.dumps(text, ensure_ascii=False)
+
+
+def _quoted(names: Sequence[str]) -> np.ndarray:
+    """Each name as a JSON string literal, in an object array (for fancy indexing)."""
+    if all(map(_PLAIN_STRING.fullmatch, names)):
+        literals = [f'"{name}"' for name in names]
     else:
-        out.append("[\n")
-        child = layout - 1 if not isinstance(layout, Mapping) else 0
-        for position, item in enumerate(value):
-            out.append(",\n" if position else "")
-            out.append(inner)
-            _write_json(item, child, depth + 1, out)
-    out.append(f"\n{' ' * depth}{'}' if isinstance(value, Mapping) else ']'}")
+        literals = [_quote(name) for name in names]
+    array = np.empty(len(literals), dtype=object)
+    array[:] = literals
+    return array
 
 
-def _layout_text(data: Mapping[str, Any], layout: Mapping[str, Any]) -> str:
-    out: list[str] = []
-    _write_json(data, layout, 0, out)
-    out.append("\n")
-    return "".join(out)
+def _object_text(members: Iterable[tuple[str, str]], depth: int) -> str:
+    """An object, one member (a quoted key and its text) per line."""
+    indent = " " * (depth + 1)
+    lines = [f"{indent}{key}: {value}" for key, value in members]
+    if not lines:
+        return "{}"
+    return "{\n" + ",\n".join(lines) + "\n" + " " * depth + "}"
+
+
+def _rows_text(items: np.ndarray, lengths: np.ndarray, depth: int) -> str:
+    """An array of non-empty arrays of quoted strings, one inner array per line: the items in
+    order, ``lengths`` of them per inner array."""
+    if lengths.size == 0:
+        return "[]"
+    indent = " " * (depth + 1)
+    separators = np.full(items.size, ", ", dtype=object)
+    separators[np.cumsum(lengths) - 1] = f"],\n{indent}["
+    separators[-1] = "]"
+    tokens = np.empty(2 * items.size, dtype=object)
+    tokens[0::2] = items
+    tokens[1::2] = separators
+    return f"[\n{indent}[" + "".join(tokens.tolist()) + "\n" + " " * depth + "]"
+
+
+def _relation_text(relation: Relation, quoted: np.ndarray, depth: int) -> str:
+    if isinstance(relation, Partition):
+        order = np.argsort(relation.labels, kind="stable")
+        rows = _rows_text(quoted[order], np.bincount(relation.labels), depth + 1)
+        return _object_text([('"partition"', rows)], depth)
+    edges = relation.edges()
+    rows = _rows_text(quoted[edges.reshape(-1)], np.full(len(edges), 2), depth + 1)
+    return _object_text([('"edges"', rows)], depth)
+
+
+def _relations_members(agents: Sequence[str], knowledge: Mapping[str, Relation],
+                       belief: Mapping[str, Relation], quoted: np.ndarray, depth: int
+                       ) -> list[tuple[str, str]]:
+    """The ``relations`` member and, when some agent has one, the ``beliefs`` member."""
+    members = [('"relations"', _object_text(
+        [(_quote(a), _relation_text(knowledge[a], quoted, depth + 2)) for a in agents],
+        depth + 1))]
+    if belief:
+        members.append(('"beliefs"', _object_text(
+            [(_quote(a), _relation_text(belief[a], quoted, depth + 2))
+             for a in agents if a in belief], depth + 1)))
+    return members
+
+
+def _event_model_text(event_model: EventModel, depth: int) -> str:
+    quoted = _quoted(event_model.event_names)
+    events = _object_text([(_quote(name), json.dumps(entry, ensure_ascii=False))
+                           for name, entry in _event_entries(event_model).items()], depth + 1)
+    return _object_text([
+        ('"agents"', json.dumps(list(event_model.agents), ensure_ascii=False)),
+        ('"events"', events),
+        *_relations_members(event_model.agents, event_model.knowledge, event_model.belief,
+                            quoted, depth),
+        ('"designated"', "[" + ", ".join(quoted[list(event_model.designated)]) + "]"),
+    ], depth)
+
+
+def _model_text(model: KripkeModel, event_models: Mapping[str, EventModel] | None) -> str:
+    quoted = _quoted(model.world_names)
+    atoms, offsets = _true_atoms(model, quoted=True)
+    worlds = _object_text(
+        ((name, "[" + ", ".join(atoms[start:stop]) + "]")
+         for name, start, stop in zip(quoted.tolist(), offsets[:-1], offsets[1:], strict=True)),
+        1)
+    members = [
+        ('"agents"', json.dumps(list(model.agents), ensure_ascii=False)),
+        ('"worlds"', worlds),
+        *_relations_members(model.agents, model.knowledge, model.belief, quoted, 0),
+        ('"designated"', "[" + ", ".join(quoted[list(model.designated)]) + "]"),
+    ]
+    if event_models:
+        members.append(('"event_models"', _object_text(
+            [(_quote(label), _event_model_text(event_model, 2))
+             for label, event_model in event_models.items()], 1)))
+    return _object_text(members, 0) + "\n"
 
 
 def dumps_model(model: KripkeModel, *,
                 event_models: Mapping[str, EventModel] | None = None) -> str:
-    """The model file's text: deterministic JSON, one world, block or edge per line.
+    """The model file's text: deterministic JSON, one world, block or edge per line (equal
+    models give equal text; ``json.loads`` of it equals ``model_to_dict``).
 
     >>> import numpy as np
     >>> from del_core.models.relations import Partition
     >>> model = KripkeModel(("a",), ("w0", "w1"), ("p",), np.array([[True], [False]]),
     ...                     {"a": Partition.total(2)}, (0,))
-    >>> print(dumps_model(model))
+    >>> print(dumps_model(model), end="")
     {
      "agents": ["a"],
      "worlds": {
@@ -781,14 +891,16 @@ def dumps_model(model: KripkeModel, *,
      },
      "designated": ["w0"]
     }
-    <BLANKLINE>
     """
-    return _layout_text(model_to_dict(model, event_models=event_models), _MODEL_LAYOUT)
+    _check_model(model, event_models)
+    with _collection_paused():
+        return _model_text(model, event_models)
 
 
 def dumps_event_model(event_model: EventModel) -> str:
     """The event-model file's text: deterministic JSON, one event, block or edge per line."""
-    return _layout_text(event_model_to_dict(event_model), _EVENT_MODEL_LAYOUT)
+    _check_event_model(event_model)
+    return _event_model_text(event_model, 0) + "\n"
 
 
 def _write_atomically(text: str, target: str | os.PathLike | IO[str]) -> None:
