@@ -1,5 +1,9 @@
 """Properties of the language over generated formulas and texts (Hypothesis)."""
 
+import contextlib
+import doctest
+import importlib
+
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -58,10 +62,8 @@ def _without_one_pair_of_parentheses(formula):
 @given(EVERYTHING)
 def test_printing_uses_the_fewest_parentheses(formula):
     for text in _without_one_pair_of_parentheses(formula):
-        try:
+        with contextlib.suppress(FormulaSyntaxError):
             assert parse(text) != formula, text
-        except FormulaSyntaxError:
-            pass
 
 
 def _check_error(text):
@@ -126,3 +128,21 @@ def test_strategy_without_agents_or_atoms_uses_connectives_and_constants(formula
 def test_strategy_rejects_bad_arguments(options):
     with pytest.raises((InvalidArgument, FormulaSyntaxError)):
         formulas(**options)
+
+
+@pytest.mark.parametrize(
+    "module",
+    [
+        "del_core.errors",
+        "del_core.syntax.formula",
+        "del_core.syntax.parser",
+        "del_core.syntax.printer",
+        "del_core.syntax.latex",
+        "del_core.syntax.analysis",
+        "del_core.testing.formulas",
+    ],
+)
+def test_docstring_examples(module):
+    result = doctest.testmod(importlib.import_module(module))
+    assert result.failed == 0
+    assert result.attempted > 0
