@@ -4,9 +4,11 @@ Tracking").
 A robot tracks its empathy particle (or, while a task is queued, the task) with unicycle
 dynamics. Each control step, :func:`track_particle` rolls out a fixed set of candidate command
 sequences over a short horizon (a first command from a fine grid, then a second command from a
-coarse grid held to the end of the horizon), scores each by its mean distance to the target plus
-a penalty for coming within the clearance of a known obstacle, and applies the first command of
-the best sequence whose first step is admissible.
+coarse grid held to the end of the horizon), scores each by its discounted mean distance to the
+target plus a penalty for coming within the clearance of a known obstacle, and applies the first
+command of the best sequence whose first step is admissible. The discount favours progress now
+over the same progress later, so the controller does not keep postponing a move that its coarse
+later commands can only make in full.
 
 Known obstacles are occupied-cell centres ``(N, 2)``; each blocks the disc of radius
 ``obstacle_radius`` around it (by default half a 0.5 m cell's diagonal, so the disc covers the
@@ -62,6 +64,7 @@ class TrackingSettings:
     - ``obstacle_radius`` 0.3536 m: radius of the disc each known occupied-cell centre blocks.
     - ``clearance`` 0.3 m: desired margin beyond that disc, enforced softly over the horizon
       with weight ``clearance_weight`` 10.0 (per m^2 of intrusion, per pose).
+    - ``discount`` 0.8: weight gamma^h of the distance after step h + 1 in the tracking cost.
 
     >>> TrackingSettings(max_speed=2.0).max_speed
     2.0
@@ -78,6 +81,7 @@ class TrackingSettings:
     obstacle_radius: float = 0.5 * 0.5 * np.sqrt(2.0)
     clearance: float = 0.3
     clearance_weight: float = 10.0
+    discount: float = 0.8
 
     def __post_init__(self) -> None:
         for name in ("time_step", "max_speed", "obstacle_radius"):
@@ -89,6 +93,10 @@ class TrackingSettings:
             if not (np.isfinite(value) and value >= 0):
                 raise TrackingError(f"TrackingSettings.{name}: must be finite and >= 0, "
                                     f"got {value}")
+        if not 0 < self.discount <= 1:
+            raise TrackingError(
+                f"TrackingSettings.discount: must lie in (0, 1], got {self.discount}"
+            )
         if self.max_turn_rate * self.time_step > np.pi:
             raise TrackingError(
                 "TrackingSettings: max_turn_rate * time_step must be at most pi (the sagitta "
@@ -255,9 +263,12 @@ def _command_grid(
 def _sequence_costs(
     positions: np.ndarray, goals: np.ndarray, tree: cKDTree, settings: TrackingSettings
 ) -> np.ndarray:
-    """Mean distance to the goals plus clearance penalties, for positions ``(C1, C2, H, 2)``."""
+    """Discounted mean distance to the goals plus clearance penalties, positions ``(C1, C2, H, 2)``.
+    """
     offsets = positions - goals
-    tracking = np.hypot(offsets[..., 0], offsets[..., 1]).mean(axis=-1)
+    weights = settings.discount ** np.arange(positions.shape[-2])
+    distances = np.hypot(offsets[..., 0], offsets[..., 1])
+    tracking = distances @ (weights / weights.sum())
     if tree.n == 0:
         return tracking
     margin = settings.obstacle_radius + settings.clearance

@@ -1,0 +1,223 @@
+"""Unicycle kinematics, the receding-horizon tracker and its safety filter."""
+
+import doctest
+
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from scipy.spatial import cKDTree
+
+from epiplan.geometry import kinematics, tracking
+from epiplan.geometry.kinematics import KinematicsError, unicycle_rollout, unicycle_step
+from epiplan.geometry.tracking import (
+    TrackingError,
+    TrackingSettings,
+    filter_command,
+    first_step_clearance,
+    track_particle,
+)
+
+SETTINGS = TrackingSettings()
+RADIUS = SETTINGS.obstacle_radius
+
+
+def test_docstring_examples_run():
+    assert doctest.testmod(kinematics).failed == 0
+    assert doctest.testmod(tracking).failed == 0
+
+
+# --- kinematics ------------------------------------------------------------------------------
+
+
+def test_straight_and_quarter_circle_by_hand():
+    assert unicycle_step(np.array([1.0, 2.0, np.pi / 2]), 2.0, 0.0, 1.5) == pytest.approx(
+        [1.0, 5.0, np.pi / 2]
+    )
+    # quarter circle of radius 2 to the left, from the origin facing +x
+    end = unicycle_step(np.zeros(3), 1.0, 0.5, np.pi)
+    assert end == pytest.approx([2.0, 2.0, np.pi / 2])
+
+
+def test_step_matches_fine_euler_integration():
+    pose = np.array([0.3, -0.2, 2.5])
+    euler = pose.copy()
+    steps = 20000
+    for _ in range(steps):
+        euler = euler + (0.8 / steps) * np.array([1.2 * np.cos(euler[2]), 1.2 * np.sin(euler[2]),
+                                                  -1.1])
+    exact = unicycle_step(pose, 1.2, -1.1, 0.8)
+    assert exact[:2] == pytest.approx(euler[:2], abs=1e-4)
+    assert np.cos(exact[2] - euler[2]) == pytest.approx(1.0)
+
+
+def test_heading_wraps_into_minus_pi_pi():
+    theta = unicycle_step(np.array([0.0, 0.0, 3.0]), 0.0, 1.0, 1.0)[2]
+    assert -np.pi <= theta < np.pi and theta == pytest.approx(4.0 - 2 * np.pi)
+
+
+def test_rollout_is_repeated_steps():
+    speeds = np.array([[1.0, 0.5, 0.0], [0.2, 0.2, 0.2]])
+    rates = np.array([[0.3, -1.0, 2.0], [0.0, 0.0, 1.0]])
+    poses = unicycle_rollout(np.array([1.0, 1.0, 0.2]), speeds, rates, 0.4)
+    for row in range(2):
+        current = np.array([1.0, 1.0, 0.2])
+        for step in range(3):
+            current = unicycle_step(current, speeds[row, step], rates[row, step], 0.4)
+            assert poses[row, step] == pytest.approx(current)
+
+
+def test_bad_pose_is_reported():
+    with pytest.raises(KinematicsError, match="pose"):
+        unicycle_step(np.zeros(2), 1.0, 0.0, 1.0)
+    with pytest.raises(TrackingError, match="pose"):
+        track_particle(np.array([0.0, np.nan, 0.0]), np.zeros(2), np.zeros((0, 2)))
+
+
+# --- the swept-arc bound -------------------------------------------------------------------------
+
+
+def _arc_points(pose, speed, rate, dt, samples=64):
+    """Points densely along the arc actually driven (exact kinematics at fractions of dt)."""
+    fractions = np.linspace(0.0, 1.0, samples)
+    return unicycle_step(pose, speed, rate, dt * fractions)[:, :2]
+
+
+def test_first_step_clearance_by_hand():
+    obstacles = np.array([[2.0, 0.0]])
+    clearance = first_step_clearance(np.zeros(3), [0.0, 1.0, 3.0], [0.0, 0.0, 0.0], 1.0,
+                                     obstacles, 5.0)
+    assert clearance.tolist() == [2.0, 1.0, 0.0]  # stop; 1 m short; through the centre
+
+
+def test_far_obstacles_are_ignored():
+    clearance = first_step_clearance(np.zeros(3), [1.0], [0.0], 1.0, np.array([[9.0, 0.0]]), 1.0)
+    assert clearance.tolist() == [np.inf]
+
+
+@given(
+    st.floats(0.0, 2.0),
+    st.floats(-1.0, 1.0),
+    st.floats(0.05, 1.0),
+    st.floats(-3.0, 3.0),
+    st.floats(-3.0, 3.0),
+    st.floats(-np.pi, np.pi),
+)
+def test_clearance_bound_never_exceeds_the_true_arc_distance(speed, rate_fraction, dt, x, y,
+                                                             theta):
+    rate = rate_fraction * np.pi / dt  # |omega| dt <= pi
+    obstacle = np.array([[x, y]])
+    pose = np.array([0.0, 0.0, theta])
+    bound = first_step_clearance(pose, [speed], [rate], dt, obstacle, 10.0)[0]
+    true_distance = np.linalg.norm(_arc_points(pose, speed, rate, dt, 400) - obstacle, axis=1).min()
+    assert bound <= true_distance + 1e-9
+
+
+# --- the safety filter ---------------------------------------------------------------------------
+
+
+def test_filter_turns_in_place_instead_of_hitting():
+    obstacles = np.array([[0.5, 0.0]])  # a 0.25 m step would end 0.25 m from its centre
+    assert filter_command(np.zeros(3), 1.0, 0.2, obstacles) == (0.0, 0.2)
+    assert filter_command(np.zeros(3), 1.0, 0.2, np.array([[5.0, 0.0]])) == (1.0, 0.2)
+    assert filter_command(np.zeros(3), 0.0, 0.0, obstacles) == (0.0, 0.0)
+
+
+def test_robot_inside_a_new_obstacle_never_moves_deeper():
+    obstacle = np.array([[0.2, 0.0]])  # discovered 0.2 m away, inside its blocking disc
+    pose = np.array([0.0, 0.0, 0.0])
+    distance = 0.2
+    for _ in range(20):
+        command = track_particle(pose, np.array([3.0, 0.0]), obstacle)
+        arc = _arc_points(pose, command.linear_speed, command.turn_rate, SETTINGS.time_step)
+        assert np.linalg.norm(arc - obstacle, axis=1).min() >= distance - 1e-12
+        pose = unicycle_step(pose, command.linear_speed, command.turn_rate, SETTINGS.time_step)
+        distance = float(np.linalg.norm(pose[:2] - obstacle[0]))
+    assert distance > RADIUS  # it has backed out of the disc by turning and driving away
+
+
+def _cell_centres(cells):
+    return (np.asarray(sorted(cells), dtype=float) + 0.5) * 0.5
+
+
+# without the soft clearance the tracker skims obstacles and the filter does the work
+BOLD = TrackingSettings(clearance=0.0, clearance_weight=0.0)
+
+
+@given(
+    st.sets(st.tuples(st.integers(0, 15), st.integers(0, 15)), min_size=1, max_size=60),
+    st.tuples(st.floats(0.0, 8.0), st.floats(0.0, 8.0), st.floats(-np.pi, np.pi)),
+    st.tuples(st.floats(0.0, 8.0), st.floats(0.0, 8.0)),
+    st.sampled_from([SETTINGS, BOLD]),
+)
+def test_controller_never_enters_a_known_obstacle(cells, start, target, settings):
+    obstacles = _cell_centres(cells)
+    tree = cKDTree(obstacles)
+    pose = np.array(start)
+    assume(tree.query(pose[:2])[0] >= RADIUS)
+    for _ in range(15):
+        command = track_particle(pose, np.array(target), tree, settings)
+        arc = _arc_points(pose, command.linear_speed, command.turn_rate, settings.time_step, 32)
+        assert tree.query(arc)[0].min() >= RADIUS - 1e-9
+        pose = unicycle_step(pose, command.linear_speed, command.turn_rate, settings.time_step)
+
+
+def test_robot_facing_a_wall_at_full_speed_stays_out():
+    wall = _cell_centres({(8, row) for row in range(16)})  # a wall of cells at x = 4.25
+    pose = np.array([4.25 - RADIUS - 1e-6, 4.0, 0.0])  # touching it, facing it
+    for _ in range(30):
+        command = track_particle(pose, np.array([7.0, 4.0]), wall)  # the goal is behind the wall
+        pose = unicycle_step(pose, command.linear_speed, command.turn_rate, SETTINGS.time_step)
+        assert cKDTree(wall).query(pose[:2])[0] >= RADIUS
+
+
+# --- tracking ------------------------------------------------------------------------------------
+
+
+def test_tracker_reaches_a_point_in_free_space():
+    pose = np.array([0.0, 0.0, np.pi])  # facing away from the target
+    target = np.array([4.0, 3.0])
+    for _ in range(60):
+        command = track_particle(pose, target, np.zeros((0, 2)))
+        pose = unicycle_step(pose, command.linear_speed, command.turn_rate, SETTINGS.time_step)
+    assert np.linalg.norm(pose[:2] - target) < 0.3
+
+
+def test_tracker_goes_round_a_wall_within_its_horizon():
+    # a 2 m wall across the way (x = 3.25, y in [3, 5]); longer walls are local minima that the
+    # planner's A* leaves, not the tracker
+    wall = _cell_centres({(6, row) for row in range(6, 10)})
+    pose = np.array([1.0, 4.0, 0.0])
+    target = np.array([6.0, 4.0])
+    tree = cKDTree(wall)
+    for _ in range(120):
+        command = track_particle(pose, target, tree)
+        pose = unicycle_step(pose, command.linear_speed, command.turn_rate, SETTINGS.time_step)
+        assert tree.query(pose[:2])[0] >= RADIUS
+    assert np.linalg.norm(pose[:2] - target) < 0.5
+
+
+def test_tracker_follows_a_predicted_trajectory():
+    horizon = SETTINGS.horizon_steps
+    moving = np.column_stack([np.linspace(0.25, 2.0, horizon), np.zeros(horizon)])
+    command = track_particle(np.zeros(3), moving, np.zeros((0, 2)))
+    assert command.predicted_poses.shape == (horizon, 3)
+    assert command.linear_speed > 0 and command.turn_rate == 0.0
+    with pytest.raises(TrackingError, match="target"):
+        track_particle(np.zeros(3), np.zeros((3, 2)), np.zeros((0, 2)))
+
+
+def test_filtered_flag_marks_a_blocked_best_command():
+    obstacles = np.array([[0.55, 0.0]])  # full speed ahead would cut the obstacle's disc
+    command = track_particle(np.zeros(3), np.array([0.55, 0.0]), obstacles)
+    arc = _arc_points(np.zeros(3), command.linear_speed, command.turn_rate, SETTINGS.time_step)
+    assert np.linalg.norm(arc - obstacles, axis=1).min() >= RADIUS - 1e-12
+    free = track_particle(np.zeros(3), np.array([3.0, 0.0]), np.zeros((0, 2)))
+    assert not free.filtered
+
+
+def test_settings_reject_turns_beyond_the_sagitta_bound():
+    with pytest.raises(TrackingError, match="pi"):
+        TrackingSettings(max_turn_rate=20.0, time_step=0.25)
+    with pytest.raises(TrackingError, match="speed_samples"):
+        TrackingSettings(speed_samples=1)
