@@ -192,6 +192,8 @@ def intersect_relations(relations: Sequence[Relation]) -> Relation:
     """
     if not relations:
         raise ValueError("cannot intersect an empty list of relations")
+    if len(relations) == 1:
+        return relations[0]
     partitions = [r for r in relations if isinstance(r, Partition)]
     matrices = [r.matrix for r in relations if isinstance(r, SparseRelation)]
     if not matrices:
