@@ -218,27 +218,27 @@ def astar_path(
 def grid_graph(traversable: np.ndarray, resolution: float = 0.5) -> sparse.csr_matrix:
     """The move graph of ``astar_path`` as a sparse matrix over flat cell indices (row-major).
 
-    Edge weights are metres; the same rules (8-connected, no corner cutting) as A*.
+    Edge weights are metres; the same rules (8-connected, no corner cutting) as A*. Built
+    directly in CSR form (the eight neighbour offsets in ascending order), with no sort.
     """
     mask = np.asarray(traversable, dtype=bool)
     rows, cols = mask.shape
     padded = np.zeros((rows + 2, cols + 2), dtype=bool)
     padded[1:-1, 1:-1] = mask
-    index = np.arange(rows * cols).reshape(rows, cols)
-    sources, targets, weights = [], [], []
-    for dy, dx in _ORTHOGONAL + _DIAGONAL:
-        allowed = mask & padded[1 + dy : rows + 1 + dy, 1 + dx : cols + 1 + dx]
+    moves = sorted(_ORTHOGONAL + _DIAGONAL)
+    allowed = np.empty((rows * cols, len(moves)), dtype=bool)
+    for column, (dy, dx) in enumerate(moves):
+        step = mask & padded[1 + dy : rows + 1 + dy, 1 + dx : cols + 1 + dx]
         if dy and dx:
-            allowed &= padded[1 + dy : rows + 1 + dy, 1 : cols + 1]
-            allowed &= padded[1 : rows + 1, 1 + dx : cols + 1 + dx]
-        origin = index[allowed]
-        sources.append(origin)
-        targets.append(origin + dy * cols + dx)
-        weights.append(np.full(len(origin), resolution * (_SQRT2 if dy and dx else 1.0)))
-    return sparse.csr_matrix(
-        (np.concatenate(weights), (np.concatenate(sources), np.concatenate(targets))),
-        shape=(rows * cols, rows * cols),
-    )
+            step &= padded[1 + dy : rows + 1 + dy, 1 : cols + 1]
+            step &= padded[1 : rows + 1, 1 + dx : cols + 1 + dx]
+        allowed[:, column] = step.ravel()
+    offsets = np.array([dy * cols + dx for dy, dx in moves])
+    weights = resolution * np.array([_SQRT2 if dy and dx else 1.0 for dy, dx in moves])
+    targets = np.arange(rows * cols)[:, None] + offsets[None, :]
+    pointers = np.concatenate([[0], np.cumsum(allowed.sum(axis=1))])
+    data = np.broadcast_to(weights, allowed.shape)[allowed]
+    return sparse.csr_matrix((data, targets[allowed], pointers), shape=(rows * cols, rows * cols))
 
 
 def distance_field(
@@ -251,8 +251,9 @@ def distance_field(
     """Grid path length in metres from each source point ``(K, 2)`` to every cell (Dijkstra).
 
     Returns a ``(K, ny, nx)`` array, ``inf`` at cells the source cannot reach (blocked cells
-    included). Sources in blocked cells are snapped as in ``astar_path``. The lengths equal
-    ``astar_path(...).length`` for every reachable cell.
+    included). Sources in blocked cells are snapped as in ``astar_path``; sources sharing a
+    cell share one Dijkstra run. The lengths equal ``astar_path(...).length`` for every
+    reachable cell.
 
     >>> field = distance_field(np.ones((1, 3), dtype=bool), np.array([[0.5, 0.5]]), resolution=1.0)
     >>> field.tolist()
@@ -264,11 +265,12 @@ def distance_field(
     if not mask.any() or not len(points):
         return field
     cells = [_grid_cell(mask, point, resolution, snap) for point in points]
-    usable = [k for k, cell in enumerate(cells) if mask[cell]]
-    if usable:
-        flat = [cells[k][0] * mask.shape[1] + cells[k][1] for k in usable]
-        lengths = csgraph.dijkstra(grid_graph(mask, resolution), indices=flat)
-        field[usable] = lengths.reshape(len(usable), *mask.shape)
+    usable = np.array([k for k, cell in enumerate(cells) if mask[cell]], dtype=np.intp)
+    if len(usable):
+        flat = np.array([cells[k][0] * mask.shape[1] + cells[k][1] for k in usable])
+        distinct, back = np.unique(flat, return_inverse=True)
+        lengths = csgraph.dijkstra(grid_graph(mask, resolution), indices=distinct)
+        field[usable] = lengths.reshape(len(distinct), *mask.shape)[back]
     return field
 
 

@@ -302,13 +302,12 @@ def scan_cells(
     length = np.linalg.norm(direction, axis=1, keepdims=True)
     nudge = np.divide(direction, length, out=np.zeros_like(direction), where=length > 0)
     hit_cells = points_to_cells(ends[hit_mask] + nudge * (_NUDGE * resolution), resolution)
-    hit_flat = np.unique(np.ravel_multi_index(hit_cells[_inside(hit_cells, shape)].T, shape))
-    miss_flat = np.unique(np.ravel_multi_index(crossed[_inside(crossed, shape)].T, shape))
-    miss_flat = np.setdiff1d(miss_flat, hit_flat, assume_unique=True)
-    return (
-        np.stack(np.unravel_index(miss_flat, shape), axis=1),
-        np.stack(np.unravel_index(hit_flat, shape), axis=1),
-    )
+    hit = np.zeros(shape, dtype=bool)
+    hit[tuple(hit_cells[_inside(hit_cells, shape)].T)] = True
+    miss = np.zeros(shape, dtype=bool)
+    miss[tuple(crossed[_inside(crossed, shape)].T)] = True
+    miss &= ~hit
+    return np.argwhere(miss), np.argwhere(hit)
 
 
 def apply_observations(

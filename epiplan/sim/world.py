@@ -161,19 +161,35 @@ class World:
         directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1).reshape(-1, 2)
         starts = np.broadcast_to(np.asarray(origins, dtype=float), directions.shape)
         nearest = np.full(len(directions), np.inf)
-        edge = self._edge_ends - self._edge_starts
-        offset = self._edge_starts[None, :, :] - starts[:, None, :]
+        # only surfaces whose bounding box comes within range of some origin can be hit
+        reach_low = starts.min(axis=0) - max_range
+        reach_high = starts.max(axis=0) + max_range
+        edge_starts, edge_ends = self._edge_starts, self._edge_ends
+        near_edges = (
+            (np.minimum(edge_starts, edge_ends) <= reach_high)
+            & (np.maximum(edge_starts, edge_ends) >= reach_low)
+        ).all(axis=1)
+        edge_starts, edge_ends = edge_starts[near_edges], edge_ends[near_edges]
+        circles = self.circles[
+            (
+                (self.circles[:, :2] - self.circles[:, 2:] <= reach_high)
+                & (self.circles[:, :2] + self.circles[:, 2:] >= reach_low)
+            ).all(axis=1)
+        ]
+        edge = edge_ends - edge_starts
+        offset = edge_starts[None, :, :] - starts[:, None, :]
         denominator = _cross(directions[:, None, :], edge[None, :, :])
         parallel = np.abs(denominator) < _TINY
         safe = np.where(parallel, 1.0, denominator)
         along_ray = _cross(offset, edge[None, :, :]) / safe
         along_edge = _cross(offset, directions[:, None, :]) / safe
         valid = ~parallel & (along_ray >= 0) & (along_edge >= -_TINY) & (along_edge <= 1 + _TINY)
-        nearest = np.minimum(nearest, np.where(valid, along_ray, np.inf).min(axis=1))
-        if len(self.circles):
-            relative = starts[:, None, :] - self.circles[None, :, :2]
+        if len(edge):
+            nearest = np.minimum(nearest, np.where(valid, along_ray, np.inf).min(axis=1))
+        if len(circles):
+            relative = starts[:, None, :] - circles[None, :, :2]
             half_b = np.einsum("rk,rck->rc", directions, relative)
-            c = np.einsum("rck,rck->rc", relative, relative) - self.circles[None, :, 2] ** 2
+            c = np.einsum("rck,rck->rc", relative, relative) - circles[None, :, 2] ** 2
             discriminant = half_b**2 - c
             root = np.sqrt(np.maximum(discriminant, 0.0))
             near, far = -half_b - root, -half_b + root

@@ -202,6 +202,17 @@ def test_distance_field_on_a_paper_sized_grid_and_sampling():
     assert not np.isfinite(field[0][25, 50])  # blocked cells are unreachable
 
 
+def test_sources_in_one_cell_share_a_field():
+    free = np.ones((6, 6), dtype=bool)
+    free[2:4, 3] = False
+    sources = np.array([[0.3, 0.3], [2.7, 2.9], [0.4, 0.2]])
+    field = distance_field(free, sources, resolution=1.0)
+    np.testing.assert_array_equal(field[0], field[2])
+    assert field[1][2, 2] == 0.0 and field[0][0, 0] == 0.0
+    single = distance_field(free, sources[1:2], resolution=1.0)
+    np.testing.assert_array_equal(field[1], single[0])
+
+
 def test_distance_field_with_no_sources_or_no_free_cell():
     assert distance_field(np.ones((2, 2), dtype=bool), np.zeros((0, 2))).shape == (0, 2, 2)
     field = distance_field(np.zeros((2, 2), dtype=bool), np.array([[0.1, 0.1]]))

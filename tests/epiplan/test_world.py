@@ -112,6 +112,13 @@ def test_lidar_range_caps_distances_and_clears_hit_flags():
     assert LidarSettings().max_range == 5.0
 
 
+def test_lidar_in_open_space_sees_nothing():
+    world = World(50.0, 50.0, (BLOCK,), np.array([[40.0, 40.0, 2.0]]))
+    scan = simulate_lidar(world, np.array([25.0, 25.0, 0.3]))
+    assert not scan.hits.any() and (scan.distances == 5.0).all()
+    assert len(scan.distances) == 360
+
+
 def test_lidar_field_of_view_is_centred_on_the_heading():
     angles = LidarSettings(beam_count=3, field_of_view=np.pi / 2).beam_angles(np.pi / 2)
     np.testing.assert_allclose(angles, [np.pi / 4, np.pi / 2, 3 * np.pi / 4])
