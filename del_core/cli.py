@@ -161,7 +161,8 @@ def _apply_steps(plan: Plan, minimize: bool) -> KripkeModel:
                 model = announce(model, payload, event_models=plan.event_models)
             else:
                 event_model, event = payload  # type: ignore[misc]
-                model = product_update(model, event_model, event=event)
+                model = product_update(model, event_model, event=event,
+                                       event_models=plan.event_models)
         except DelError as error:
             raise UsageError(f"{label}: {error}") from None
         if minimize:
@@ -203,7 +204,8 @@ def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace) -> list[
             from del_core.semantics.explain import explain
 
             failing = int(points[~extension[points]][0])
-            explanation = explain(model, failing, formula, event_models=plan.event_models)
+            explanation = explain(model, failing, formula, event_models=plan.event_models,
+                                  checker=checker)
         answers.append(Answer(formula, holds, worlds, explanation))
     return answers
 
