@@ -323,7 +323,9 @@ class StagnationDetector:
 
     Fed one position per step; the planner then switches the particle to an A* path until the
     path is done (a local minimum of the field in eq:taskTotalForce, cf. the paper's A* remark).
-    Mutable by nature (it remembers recent positions); ``reset`` forgets them.
+    Defaults: a window of 20 steps and 0.5 m (one cell), so at 2 m/s and 0.1 s steps a particle
+    that should have covered 4 m but stayed within one cell is stuck. Mutable by nature (it
+    remembers recent positions); ``reset`` forgets them.
 
     >>> detector = StagnationDetector(window=3, threshold=0.5)
     >>> [detector.update(np.array([x, 0.0])) for x in (0.0, 0.1, 0.2, 0.3, 1.0)]
