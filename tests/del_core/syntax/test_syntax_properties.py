@@ -3,6 +3,7 @@
 import contextlib
 import doctest
 import importlib
+from pathlib import Path
 
 import pytest
 from hypothesis import given
@@ -146,3 +147,10 @@ def test_docstring_examples(module):
     result = doctest.testmod(importlib.import_module(module))
     assert result.failed == 0
     assert result.attempted > 0
+
+
+def test_documentation_examples():
+    page = Path(__file__).resolve().parents[3] / "docs" / "formulas.md"
+    result = doctest.testfile(str(page), module_relative=False)
+    assert result.failed == 0
+    assert result.attempted >= 10
