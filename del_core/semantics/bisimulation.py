@@ -39,6 +39,7 @@ import scipy.sparse as sp
 from del_core.errors import ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
+from del_core.semantics.checker import world_index
 
 __all__ = ["bisimulation_classes", "contract", "bisimilar"]
 
@@ -173,14 +174,19 @@ def _successor_class_ids(relation: Relation, classes: np.ndarray, n_classes: int
 
 
 def _informative(relations: Sequence[Relation], n_worlds: int) -> list[Relation]:
-    """The distinct relations that can split a class: a partition with one block, or with every
-    world alone, gives every world of a class the same signature."""
-    kept: dict[int, Relation] = {}
+    """The distinct relations that can split a class. Equal relations split alike, and a
+    partition with one block or with every world alone, like an empty relation, gives every
+    world of a class the same signature."""
+    distinct: dict[tuple[type, int], list[Relation]] = {}
     for relation in relations:
         if isinstance(relation, Partition) and relation.n_blocks in (1, n_worlds):
             continue
-        kept.setdefault(id(relation), relation)
-    return list(kept.values())
+        if isinstance(relation, SparseRelation) and relation.edge_count() == 0:
+            continue
+        bucket = distinct.setdefault((type(relation), hash(relation)), [])
+        if not any(relation is other or relation == other for other in bucket):
+            bucket.append(relation)
+    return [relation for bucket in distinct.values() for relation in bucket]
 
 
 def _refine(valuation: np.ndarray, relations: Sequence[Relation]) -> np.ndarray:
@@ -264,7 +270,10 @@ def contract(model: KripkeModel) -> KripkeModel:
     smallest member name in plain string order (``"w10" < "w2"``); the valuation of any member;
     X R_a Y iff some member of X has some member of Y as an R_a-successor (for knowledge and for
     belief relations; partitions stay partitions); designated: the classes of the designated
-    worlds. Every world is bisimilar to its class, and ``contract(contract(m)) == contract(m)``.
+    worlds. Every world is bisimilar to its class, so every formula without distributed
+    knowledge has the same truth value at a world and at its class (``D_G`` quantifies over an
+    intersection of relations, which bisimulation does not preserve). Idempotent:
+    ``contract(contract(m)) == contract(m)``; a model that is already minimal comes back as is.
 
     >>> import numpy as np
     >>> from del_core.models.relations import Partition
@@ -295,13 +304,12 @@ def contract(model: KripkeModel) -> KripkeModel:
 
 # -- bisimilarity across models ---------------------------------------------------------------
 
-def _world_index(model: KripkeModel, world: int | str, position: str) -> int:
-    if isinstance(world, str):
-        return model.world(world)
-    index = int(world)
-    if not 0 <= index < model.n_worlds:
-        raise ModelError(f"{position} model has no world {index} (it has {model.n_worlds})")
-    return index
+def _world_of(model: KripkeModel, world: int | str, position: str) -> int:
+    """The index of a world given by index or name, errors naming which model it was for."""
+    try:
+        return world_index(model, world)
+    except ModelError as error:
+        raise ModelError(f"bisimilar: the {position} model: {error}") from None
 
 
 def _aligned_valuation(model: KripkeModel, atoms: Sequence[str]) -> np.ndarray:
@@ -340,8 +348,8 @@ def bisimilar(model1: KripkeModel, world1: int | str, model2: KripkeModel, world
         only_second = sorted(set(model2.agents) - set(model1.agents))
         raise ModelError(f"bisimilar: the models have different agents (only in the first: "
                          f"{only_first}; only in the second: {only_second})")
-    index1 = _world_index(model1, world1, "the first")
-    index2 = _world_index(model2, world2, "the second")
+    index1 = _world_of(model1, world1, "first")
+    index2 = _world_of(model2, world2, "second")
     atoms = sorted(set(model1.atoms) | set(model2.atoms))
     valuation = np.vstack([_aligned_valuation(model1, atoms), _aligned_valuation(model2, atoms)])
     relations = [

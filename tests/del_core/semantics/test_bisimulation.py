@@ -7,7 +7,7 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import del_core.semantics.bisimulation as bisimulation_module
@@ -15,6 +15,11 @@ from del_core.errors import DelError, ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, SparseRelation
 from del_core.semantics.bisimulation import bisimilar, bisimulation_classes, contract
+from del_core.semantics.checker import extension
+from del_core.syntax.analysis import subformulas
+from del_core.syntax.formula import DistributedKnowledge
+from del_core.testing.formulas import formulas
+from del_core.testing.models import FRAMES, kripke_models
 
 # -- a naive reference ------------------------------------------------------------------------
 
@@ -60,34 +65,25 @@ def reference_class_count(model: KripkeModel) -> int:
                 for x in range(model.n_worlds)})
 
 
-# -- a local strategy for small models --------------------------------------------------------
+# -- models: the library's strategy, with worlds renamed in a random order ------------------
+
+
+def renamed(model: KripkeModel, names: list[str]) -> KripkeModel:
+    return KripkeModel(model.agents, tuple(names), model.atoms, model.valuation, model.knowledge,
+                       model.designated, model.belief)
 
 
 @st.composite
-def relations(draw, n_worlds: int):
-    if draw(st.booleans()):
-        labels = draw(st.lists(st.integers(0, n_worlds - 1), min_size=n_worlds,
-                               max_size=n_worlds))
-        return Partition(np.array(labels))
-    all_pairs = list(itertools.product(range(n_worlds), repeat=2))
-    edges = draw(st.lists(st.sampled_from(all_pairs), max_size=3 * n_worlds, unique=True))
-    return SparseRelation.from_edges(edges, n_worlds)
-
-
-@st.composite
-def kripke_models(draw, max_worlds: int = 7, agents: tuple[str, ...] = ("a", "b")):
-    n_worlds = draw(st.integers(1, max_worlds))
-    atoms = draw(st.sampled_from([(), ("p",), ("p", "q"), ("q", "p", "r")]))
-    valuation = np.array(draw(st.lists(
-        st.lists(st.booleans(), min_size=len(atoms), max_size=len(atoms)),
-        min_size=n_worlds, max_size=n_worlds)), dtype=bool).reshape(n_worlds, len(atoms))
-    knowledge = {agent: draw(relations(n_worlds)) for agent in agents}
-    believers = draw(st.lists(st.sampled_from(agents), unique=True))
-    belief = {agent: draw(relations(n_worlds)) for agent in believers}
-    designated = draw(st.lists(st.integers(0, n_worlds - 1), min_size=1, unique=True))
-    names = draw(st.permutations([f"w{k}" for k in range(n_worlds)]))
-    return KripkeModel(tuple(agents), tuple(names), atoms, valuation, knowledge,
-                       tuple(designated), belief)
+def models(draw, max_worlds: int = 7, pointed: bool = True):
+    """Models of every frame class (partitions, sparse, KD45, mixed), with or without separate
+    beliefs, their worlds named in a random order so that string order and index order differ."""
+    model = draw(kripke_models(
+        agents=("a", "b"), atoms=draw(st.sampled_from([(), ("p",), ("q", "p")])),
+        max_worlds=max_worlds, frames=draw(st.sampled_from(FRAMES)),
+        separate_beliefs=draw(st.booleans()), belief_frames=draw(st.sampled_from(FRAMES)),
+        pointed=pointed))
+    names = [f"w{k}" for k in range(0, 3 * model.n_worlds, 3)]
+    return renamed(model, draw(st.permutations(names)))
 
 
 def _model(valuation, knowledge, belief=None, names=None, designated=(0,), atoms=("p",)):
@@ -256,7 +252,7 @@ def test_unknown_worlds_are_an_error():
     model = _model([[True]], {"a": Partition.total(1)})
     with pytest.raises(ModelError, match="unknown world 'nowhere'"):
         bisimilar(model, "nowhere", model, 0)
-    with pytest.raises(ModelError, match="second model has no world 3"):
+    with pytest.raises(ModelError, match="the second model: world index 3 out of range"):
         bisimilar(model, 0, model, 3)
 
 
@@ -275,7 +271,7 @@ def test_hash_collisions_never_merge_worlds(monkeypatch):
 # -- properties -------------------------------------------------------------------------------
 
 
-@given(kripke_models())
+@given(models())
 def test_classes_are_the_reference_bisimulation(model):
     classes = bisimulation_classes(model)
     pairs = reference_bisimulation(model, model)
@@ -287,7 +283,7 @@ def test_classes_are_the_reference_bisimulation(model):
     assert np.all(np.diff(first) > 0)
 
 
-@given(kripke_models())
+@given(models())
 def test_every_world_is_bisimilar_to_its_class_in_the_contraction(model):
     small = contract(model)
     classes = bisimulation_classes(model)
@@ -301,7 +297,7 @@ def test_every_world_is_bisimilar_to_its_class_in_the_contraction(model):
         for w in model.designated}
 
 
-@given(kripke_models())
+@given(models())
 def test_contraction_is_idempotent_and_minimal(model):
     small = contract(model)
     assert contract(small) == small
@@ -310,7 +306,7 @@ def test_contraction_is_idempotent_and_minimal(model):
         assert isinstance(small.knowledge[agent], type(relation))
 
 
-@given(kripke_models())
+@given(models())
 def test_classes_are_named_after_their_smallest_member(model):
     small = contract(model)
     classes = bisimulation_classes(model)
@@ -319,7 +315,7 @@ def test_classes_are_named_after_their_smallest_member(model):
         assert name == min(members)
 
 
-@given(kripke_models(max_worlds=5), st.randoms(use_true_random=False))
+@given(models(max_worlds=5), st.randoms(use_true_random=False))
 def test_renaming_worlds_and_reordering_atoms_keeps_bisimilarity(model, random):
     order = list(range(model.n_worlds))
     random.shuffle(order)
@@ -341,8 +337,90 @@ def test_renaming_worlds_and_reordering_atoms_keeps_bisimilarity(model, random):
             assert bisimilar(model, other, shuffled, new) == ((other, old) in pairs)
 
 
-@given(kripke_models(max_worlds=5), kripke_models(max_worlds=5))
+@given(models(max_worlds=5), models(max_worlds=5, pointed=False))
 def test_bisimilar_agrees_with_the_reference_across_two_models(model1, model2):
     pairs = reference_bisimulation(model1, model2)
     for x, y in itertools.product(range(model1.n_worlds), range(model2.n_worlds)):
         assert bisimilar(model1, x, model2, y) == ((x, y) in pairs)
+
+
+def _without_distributed_knowledge(formula) -> bool:
+    return not any(isinstance(part, DistributedKnowledge) for part in subformulas(formula))
+
+
+modal_formulas = formulas(agents=("a", "b"), atoms=("p", "q"), max_depth=4, dynamic=True)
+
+
+@given(models(), modal_formulas)
+def test_formulas_keep_their_truth_value_at_a_worlds_class(model, formula):
+    assume(_without_distributed_knowledge(formula))
+    classes = bisimulation_classes(model)
+    before = extension(model, formula)
+    after = extension(contract(model), formula)
+    assert before.tolist() == after[classes].tolist()
+
+
+@given(models(max_worlds=5), models(max_worlds=5), modal_formulas)
+def test_bisimilar_worlds_satisfy_the_same_formulas(model1, model2, formula):
+    assume(_without_distributed_knowledge(formula))
+    first, second = extension(model1, formula), extension(model2, formula)
+    for x, y in itertools.product(range(model1.n_worlds), range(model2.n_worlds)):
+        if bisimilar(model1, x, model2, y):
+            assert first[x] == second[y]
+
+
+def test_distributed_knowledge_is_not_invariant_under_contraction():
+    # a and b each see one of two bisimilar p-worlds; together they see none, until the two are
+    # merged into one world both see.
+    model = _model([[False], [True], [True]],
+                   {"a": SparseRelation.from_edges([(0, 1)], 3),
+                    "b": SparseRelation.from_edges([(0, 2)], 3)})
+    small = contract(model)
+    assert small.n_worlds == 2
+    assert extension(model, "D_{a,b} false").tolist()[0]
+    assert not extension(small, "D_{a,b} false").tolist()[0]
+
+
+def _twisted_cover_relation(relation, twist: np.ndarray, position: np.ndarray):
+    """A relation on two copies of the worlds, each edge w -> v lifted to (w, i) -> (v, i ^ t)
+    with its own twist bit t (for a partition: one bit per world, which keeps it a partition).
+    ``position[w, i]`` is the index of (w, i) in the cover."""
+    n_worlds = relation.n_worlds
+    if isinstance(relation, Partition):
+        labels = np.empty(2 * n_worlds, dtype=np.int64)
+        for sheet in (0, 1):
+            labels[position[:, sheet]] = 2 * relation.labels + (sheet ^ twist[:n_worlds])
+        return Partition(labels)
+    edges = relation.edges()
+    bits = twist[:len(edges)]
+    lifted = [(position[w, sheet], position[v, sheet ^ bit])
+              for (w, v), bit in zip(edges.tolist(), bits.tolist(), strict=True)
+              for sheet in (0, 1)]
+    return SparseRelation.from_edges(lifted, 2 * n_worlds)
+
+
+@given(models(max_worlds=6), st.randoms(use_true_random=False))
+def test_a_twisted_double_cover_contracts_like_the_model_it_covers(model, random):
+    # Both copies of a world are bisimilar to it (projection is a bounded morphism), but the
+    # copies are shuffled and their blocks and edges cross between the sheets, so the members
+    # of one class need not share a block with the members of the next.
+    n_worlds = model.n_worlds
+    order = list(range(2 * n_worlds))
+    random.shuffle(order)
+    position = np.array(order).reshape(n_worlds, 2)
+    def twist():
+        return np.array([random.randint(0, 1) for _ in range(n_worlds * n_worlds)])
+    covering = {kind: {agent: _twisted_cover_relation(relation, twist(), position)
+                       for agent, relation in relations.items()}
+                for kind, relations in (("knowledge", model.knowledge), ("belief", model.belief))}
+    valuation = np.empty((2 * n_worlds, len(model.atoms)), dtype=bool)
+    valuation[position.reshape(-1)] = np.repeat(model.valuation, 2, axis=0)
+    cover = KripkeModel(model.agents, tuple(f"c{k}" for k in range(2 * n_worlds)), model.atoms,
+                        valuation, covering["knowledge"], (), covering["belief"])
+    small = contract(cover)
+    assert small.n_worlds == contract(model).n_worlds
+    classes = bisimulation_classes(cover)
+    pairs = reference_bisimulation(small, model)
+    for world, sheet in itertools.product(range(n_worlds), (0, 1)):
+        assert bisimilar(cover, int(position[world, sheet]), model, world)
+        assert (int(classes[position[world, sheet]]), world) in pairs
