@@ -5,7 +5,6 @@ from pathlib import Path
 
 import pytest
 
-import del_core
 from del_core.errors import FormulaSyntaxError
 from del_core.syntax import parser as parser_module
 from del_core.syntax.formula import (
@@ -44,8 +43,9 @@ def test_grammar_builds_in_strict_mode():
     )
 
 
-def test_grammar_is_read_from_the_grammar_folder():
-    source = Path(del_core.__file__).resolve().parent.parent / "grammar" / "del.lark"
+def test_the_grammar_used_is_the_grammar_folders_file():
+    """Installed, the grammar comes from package data; in a checkout, from grammar/."""
+    source = Path(__file__).resolve().parents[3] / "grammar" / "del.lark"
     assert grammar_text() == source.read_text(encoding="utf-8")
 
 
