@@ -79,6 +79,7 @@ _EVENT_KEYS = ("pre", "post")
 _RELATION_KINDS = ("partition", "edges")
 _WORLD_NAME = re.compile(r"\S+")
 _PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
+_SHOWN_TEXT = 60
 _ATOM_FORMS = "an atom is a name p, a predicate track(A1,p11_2) or an observation A1@A2"
 
 
@@ -192,7 +193,8 @@ class _Reader:
 
     def syntax_error(self, path: str, what: str, text: str, error: DelError) -> ModelError:
         """A formula or atom that does not parse, with the parser's line, column and caret."""
-        return self.error(path, f"{what} {text!r} does not parse: {error}")
+        shown = text if len(text) <= _SHOWN_TEXT else text[:_SHOWN_TEXT - 3] + "..."
+        return self.error(path, f"{what} {shown!r} does not parse: {error}")
 
     def atom_key(self, text: str, path: str, what: str = "atom") -> str:
         """The valuation key of an atom's text (``A2 @ A1`` -> ``A1@A2``)."""
@@ -378,8 +380,9 @@ def _read_edges(reader: _Reader, value: object, path: str, index: Mapping[str, i
     wrong = np.flatnonzero(flat.lengths != 2)
     if wrong.size:
         position = int(wrong[0])
-        raise reader.error(_item(path, position), f"expected {pair}, got an array of "
-                           f"{int(flat.lengths[position])} items")
+        count = int(flat.lengths[position])
+        raise reader.error(_item(path, position), f"expected {pair}, got an array of {count} "
+                           f"item{'' if count == 1 else 's'}")
     ends = _indices(reader, flat, index, kind).reshape(-1, 2)
     n = len(index)
     repeat = _first_repeat(ends[:, 0] * n + ends[:, 1])
@@ -414,8 +417,7 @@ def _read_relations(reader: _Reader, value: object, path: str, agents: Sequence[
     relations = reader.object(value, path, "an object (agent -> relation)")
     for agent in relations:
         if agent not in agents:
-            raise reader.error(_child(path, agent), f"unknown agent {agent!r} (the agents: "
-                               f"{', '.join(agents) or 'none'})")
+            raise reader.error(_child(path, agent), f"unknown agent {agent!r}")
     if required:
         for agent in agents:
             if agent not in relations:
@@ -455,7 +457,7 @@ def _read_event(reader: _Reader, value: object, path: str
         for text, formula in post.items():
             key = reader.atom_key(text, _child(post_path, text), "postcondition atom")
             if key in written:
-                raise reader.error(post_path, f"atom {key} assigned twice (as {written[key]!r} "
+                raise reader.error(post_path, f"atom {key!r} assigned twice (as {written[key]!r} "
                                    f"and {text!r})")
             written[key] = text
             postcondition[key] = reader.formula(formula, _child(post_path, text))
