@@ -95,17 +95,20 @@ class Formula:
 
     __slots__ = ("_hash",)
     _field_names: ClassVar[tuple[str, ...]] = ()
+    _fields_known: ClassVar[bool] = False
 
     def __init_subclass__(cls, **kwargs: object) -> None:
         super().__init_subclass__(**kwargs)
         cls._field_names = ()
+        cls._fields_known = False
 
     def __post_init__(self) -> None:
         cls = type(self)
-        if not cls._field_names:
+        if not cls._fields_known:
             cls._field_names = tuple(f.name for f in fields(cls) if f.init)
+            cls._fields_known = True
         self._normalise()
-        parts = tuple(_child_hash(getattr(self, name)) for name in cls._field_names)
+        parts = tuple([_child_hash(getattr(self, name)) for name in cls._field_names])
         object.__setattr__(self, "_hash", hash((cls.__name__, parts)))
 
     def _normalise(self) -> None:

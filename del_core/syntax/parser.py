@@ -288,7 +288,7 @@ def _literal(parser: Lark, terminal: str) -> str:
 
 
 def _token_text(token: Token) -> str:
-    """How a token is quoted in a message: its text, ``{`` for a group opener's brace."""
+    """How a token is quoted in a message: its text in quotes, or the end of the formula."""
     return "the end of the formula" if token.type == _END else f"'{token}'"
 
 
