@@ -12,8 +12,8 @@ The product of a Kripke model M and an event model E (models.md, "Product update
 Nothing loops over worlds or edges in Python: preconditions form a boolean matrix P[w, e] (one
 extension per distinct formula, by one ``Checker`` whose memo the postconditions share), the
 surviving pairs are ``np.nonzero(P)``, two partitions multiply into the partition of (block of
-w, block of e) pairs, and any other pair of relations into the rows of their Kronecker product
-restricted to the surviving pairs.
+w, block of e) pairs, and any other pair of relations into their Kronecker product indexed by
+the surviving pairs.
 
 A public announcement of φ restricts the model to the φ-worlds and keeps their names; it is the
 update with the one-event model whose precondition is φ (``announcement_event``), up to names.
@@ -89,11 +89,9 @@ def product_with_origins(
         [before.extension(pre) for pre in event_model.preconditions]
     ).reshape(model.n_worlds, event_model.n_events)
     world_of, event_of = np.nonzero(preconditions)
-    position = np.full(preconditions.shape, -1, dtype=np.int64)
-    position[world_of, event_of] = np.arange(len(world_of))
 
     def multiply(world_relation: Relation, event_relation: Relation) -> Relation:
-        return _relation_product(world_relation, event_relation, world_of, event_of, position)
+        return _relation_product(world_relation, event_relation, world_of, event_of)
 
     knowledge = {
         agent: multiply(model.knowledge[agent], event_model.knowledge[agent])
@@ -211,37 +209,26 @@ def _relation_product(
     event_relation: Relation,
     world_of: np.ndarray,
     event_of: np.ndarray,
-    position: np.ndarray,
 ) -> Relation:
     """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs.
 
-    Two partitions give the partition of (block of w, block of e) pairs. Otherwise row k of the
-    result is row (w_k, e_k) of the Kronecker product of the two relation matrices, its columns
-    restricted to the surviving pairs: every successor v of w_k paired with every successor f
-    of e_k, kept where (v, f) survived (``position[v, f]`` is its new index, -1 if none)."""
+    Two partitions give the partition of (block of w, block of e) pairs. Otherwise the result is
+    the Kronecker product of the two relation matrices indexed by the surviving pairs: the world
+    relation restricted to ``world_of`` (a world once per surviving event), each of its entries
+    kept where the (small, dense) event relation relates the two entries' events."""
     if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
         pair_key = (world_relation.labels[world_of] * event_relation.n_blocks
                     + event_relation.labels[event_of])
         _, labels = np.unique(pair_key, return_inverse=True)
         return Partition(labels)
-    world_rows = world_relation.to_csr()[world_of]
-    event_rows = event_relation.to_csr()[event_of]
-    n_new = len(world_of)
-    world_degree = np.diff(world_rows.indptr)
-    event_degree = np.diff(event_rows.indptr)
-    candidates = world_degree * event_degree
-    source = np.repeat(np.arange(n_new), candidates)
-    offset = np.arange(int(candidates.sum())) - np.repeat(np.cumsum(candidates) - candidates,
-                                                          candidates)
-    per_world = event_degree[source]
-    successor_world = world_rows.indices[world_rows.indptr[source] + offset // per_world]
-    successor_event = event_rows.indices[event_rows.indptr[source] + offset % per_world]
-    target = position[successor_world, successor_event]
-    kept = target >= 0
-    indptr = np.concatenate([[0], np.cumsum(np.bincount(source[kept], minlength=n_new))])
-    matrix = sp.csr_matrix((np.ones(int(kept.sum()), dtype=bool), target[kept], indptr),
-                           shape=(n_new, n_new))
-    return SparseRelation(matrix)
+    restricted = world_relation.restrict(world_of).to_csr()
+    rows = np.repeat(np.arange(len(world_of)), np.diff(restricted.indptr))
+    event_matrix = event_relation.to_csr().toarray()
+    kept = event_matrix[event_of[rows], event_of[restricted.indices]]
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(rows[kept], minlength=len(world_of)))])
+    return SparseRelation(sp.csr_matrix(
+        (np.ones(int(kept.sum()), dtype=bool), restricted.indices[kept], indptr),
+        shape=restricted.shape))
 
 
 def _updated_valuation(
