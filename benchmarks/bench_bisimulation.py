@@ -72,18 +72,35 @@ def random_sparse_model(n_worlds: int, seed: int, copies: int = 1) -> KripkeMode
     return KripkeModel(("a", "b"), names, ("p", "q"), base_valuation[origin], knowledge, (0,))
 
 
-def small_partition_models(count: int, seed: int) -> list[KripkeModel]:
-    """``count`` random 64-world models: three agents with random partitions of 8 to 32 blocks,
-    two atoms; most contract to fewer worlds."""
+def small_models(count: int, seed: int) -> list[KripkeModel]:
+    """``count`` 64-world models, each four shuffled bisimilar copies of a random 16-world model:
+    three agents with random partitions (2 to 8 blocks), a sparse belief relation for one of
+    them (edges to random copies), two atoms. Each contracts to at most 16 worlds."""
     rng = np.random.default_rng(seed)
     models = []
     for _ in range(count):
-        atoms = rng.random((64, 2)) < 0.5
-        knowledge = {agent: Partition(rng.integers(0, rng.integers(8, 33), 64))
+        origin = rng.permutation(64) % 16
+        atoms = (rng.random((16, 2)) < 0.5)[origin]
+        knowledge = {agent: Partition(rng.integers(0, rng.integers(2, 9), 16)[origin])
                      for agent in ("a", "b", "c")}
+        sources, targets = rng.integers(0, 16, 24), rng.integers(0, 16, 24)
+        copy_of = np.argsort(origin, kind="stable").reshape(16, 4)
+        rows = np.flatnonzero(np.isin(origin, sources))
+        edges = [(int(w), int(copy_of[t, rng.integers(0, 4)]))
+                 for w in rows for t in targets[sources == origin[w]]]
+        belief = {"a": SparseRelation.from_edges(edges, 64)}
         models.append(KripkeModel(("a", "b", "c"), tuple(f"w{k}" for k in range(64)),
-                                  ("p", "q"), atoms, knowledge, (0,)))
+                                  ("p", "q"), atoms, knowledge, (0,), belief))
     return models
+
+
+def chain_model(n_worlds: int) -> KripkeModel:
+    """One agent, edges w -> w+1, no atom: the worst case of refinement by rounds, where each
+    round splits one world off the end of the chain (n rounds)."""
+    edges = np.column_stack([np.arange(n_worlds - 1), np.arange(1, n_worlds)])
+    relation = SparseRelation.from_edges(edges.tolist(), n_worlds)
+    return KripkeModel(("a",), tuple(f"w{k}" for k in range(n_worlds)), (),
+                       np.zeros((n_worlds, 0), dtype=bool), {"a": relation}, (0,))
 
 
 def main() -> None:
@@ -109,10 +126,17 @@ def main() -> None:
             print(f"{n_worlds:>7} {copies:>6} {contract(model).n_worlds:>7} {seconds:>9.4f} "
                   f"{1e6 * seconds / n_worlds:>8.2f}")
 
-    models = small_partition_models(1_000, seed=0)
+    print("\nworst case: a chain, one world split off per round")
+    print(f"{'worlds':>7} {'median s':>9} {'ms/round':>8}")
+    for n_worlds in (250, 1_000, 4_000):
+        model = chain_model(n_worlds)
+        seconds = median_seconds(lambda model=model: contract(model), repeats)
+        print(f"{n_worlds:>7} {seconds:>9.4f} {1e3 * seconds / n_worlds:>8.3f}")
+
+    models = small_models(1_000, seed=0)
     seconds = median_seconds(lambda: [contract(m) for m in models], repeats)
     sizes = [contract(m).n_worlds for m in models]
-    print(f"\n1,000 small models (64 worlds, 3 agents): {seconds:.3f} s in all, "
+    print(f"\n1,000 small models (64 worlds, 3 agents, one belief): {seconds:.3f} s in all, "
           f"{1e3 * seconds / len(models):.3f} ms per contraction "
           f"(contracted sizes {min(sizes)}..{max(sizes)})")
 
