@@ -469,7 +469,8 @@ def paper_example(n_robots: int = 3, n_particles: int = 4,
     """Every stage of the example: f_0, the failures (``failures`` maps a robot to the particle
     it tracks after failing; by default A3 to particle 2; every robot may fail unseen), the
     anchor rule (f'_0), the meeting of the first particles (before and after belief revision)
-    and the anchor advance (f_1 = f'_0 ⊗ a_s).
+    and the anchor advance (f_1 = f'_0 ⊗ a_s). Without any failure the meeting reunites the
+    team and the advance raises ``UpdateError``: the strategy stops there.
 
     >>> small = paper_example(2, 2, {2: 2})
     >>> [small.stage(name).n_worlds for name in STAGES]
