@@ -10,7 +10,7 @@ relations as sets of name pairs. ``reference_product_update`` builds M ⊗ E pai
 - designated: the pairs of designated worlds and designated events.
 
 Formulas are evaluated by ``holds(model, world, formula)``; the default is the reference formula
-evaluator of ``reference_semantics`` on the model rebuilt as a KripkeModel.
+evaluator of ``reference_semantics``.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from reference_semantics import ReferenceModel, evaluate
 
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
@@ -84,12 +85,23 @@ def kripke_model(plain: PlainModel) -> KripkeModel:
     )
 
 
+def reference_model(plain: PlainModel) -> ReferenceModel:
+    """The plain model in the reference evaluator's form (worlds are the names)."""
+
+    def successors(pairs: Pairs) -> dict[str, frozenset[str]]:
+        return {w: frozenset(v for u, v in pairs if u == w) for w in plain.worlds}
+
+    return ReferenceModel(
+        worlds=plain.worlds,
+        valuation=plain.true_atoms,
+        knowledge={a: successors(plain.knowledge[a]) for a in plain.agents},
+        belief={a: successors(plain.belief_or_knowledge(a)) for a in plain.agents},
+    )
+
+
 def reference_holds(plain: PlainModel, world: str, formula: Formula) -> bool:
     """Whether the formula holds at the world, by the reference formula evaluator."""
-    from reference_semantics import evaluate
-
-    model = kripke_model(plain)
-    return bool(evaluate(model, model.world(world), formula))
+    return evaluate(reference_model(plain), world, formula)
 
 
 def reference_product_update(
