@@ -68,11 +68,14 @@ Models, worlds and relations:
    every robot in turn, ``skip`` actual for A1 and A2: N_b^N_a = 64 worlds. The figure
    probably drew only the few worlds of the actual failure (w0 as A1 and A2 believe it, w1,
    w2); the others are needed because the text says what A3 does *not* know about A1 and A2,
-   which is only false-able if A3 considers their failures possible.
+   which requires A3 to consider their failures possible. Assumptions: a robot fails at most
+   once, from its first particle (precondition ``track(Ar, prr_1)``), before the meeting; the
+   three private events touch disjoint atoms, so their order does not matter.
 7. "updates its common belief (w1)": a failing robot anchors at once on its new particle and
    keeps the others' (``anchor(A3, p31_1, p32_1, p33_2)``): part of the failure event's
    postconditions. The text's w1 is world ``w0.skip.skip.fail_2`` of the model after the
-   failures.
+   failures. (Reading "updates its common belief" as moving all of A3's anchor to particles 2
+   would change only this intermediate stage: the rule of 8 undoes either.)
 8. "A3 subsequently reasons that A1 and A2 hold a false belief ... Thus, A3 reverts its common
    belief in w2": the anchor rule (:func:`reconsider_anchors`). A robot whose anchor moved
    returns to the common one when it believes that each teammate still believes it tracks its
@@ -88,18 +91,24 @@ Models, worlds and relations:
    absent teammate missing (cases i and ii); an absent robot sees nothing (case iii). One event
    per set of present robots (``meet_A1_A2``, ``meet_none``), precondition "exactly these track
    their b-th particle", every event designated; robot i tells apart the events where it is
-   present, and confuses all those where it is not.
+   present, and confuses all those where it is not. "A1 relays that A1∢p13_1 ∧ A1∢¬A3" is read
+   as ``A1 @ p13_1 & !(A1 @ A3)``; A2, present too, sees what A1 sees, so the relay is part of
+   their shared observation and no separate communication event is needed.
 10. The meeting contradicts A1's and A2's beliefs (they believed A3 on particle 1), and the
     product update leaves them believing nothing (``B_A1 false``). Assumption: a robot whose
     beliefs became empty falls back on what it knows (:func:`revise_beliefs`); the paper's
-    "updating its belief after observing" is no more specific.
+    "updating its belief after observing" is no more specific. In this example the revised
+    beliefs are KD45 again.
 11. a_1 = ``anchor(A_j, p_ij,b+1 ∀ j)`` (:func:`anchor_advance`): a public factual change,
     every robot's anchor moves from particles b to particles b + 1. Its precondition is that
     the meeting did not reconnect the whole team ("This strategy is used until all robots
     communicate", after which particles are reset, outside this model).
-12. eq:strategy, f_{b+1} = f_b ⊗ a_s with a_s = a_0 ⊗ a_1 (:func:`consensus_step`): the
-    updates are applied in sequence, which equals the update with the composed event model;
-    belief revision (10) sits between them.
+12. eq:strategy, f_{b+1} = f_b ⊗ a_s with a_s = a_0 ⊗ a_1 (:func:`consensus_step`): the two
+    updates are applied in sequence (updating with the composition of two event models gives
+    the same model up to bisimulation), with the belief revision of 10 between them, which no
+    single event model expresses. Only the first step, b = 1, is in the text; for later b the
+    meeting of 9 takes "present" to mean "tracking the b-th particle", an assumption the text
+    does not test.
 
 >>> example = paper_example()
 >>> example.after_failure.world_names[example.after_failure.designated[0]]
