@@ -45,7 +45,7 @@ def event_models(
     event is designated.
 
     >>> from hypothesis import find
-    >>> find(event_models(max_events=2), lambda e: e.n_events == 2 and e.belief).event_names
+    >>> find(event_models(max_events=2), lambda e: e.n_events == 2).event_names
     ('e0', 'e1')
     """
     if frames not in FRAMES or belief_frames not in FRAMES:

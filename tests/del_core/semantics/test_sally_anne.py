@@ -5,9 +5,12 @@ the box."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
+from del_core.io import load_event_model, load_model
 from del_core.models.event_builders import factual_change_event, observed_action_event
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
@@ -15,6 +18,10 @@ from del_core.models.relations import SparseRelation
 from del_core.semantics.update import product_update
 from del_core.syntax.formula import Atom, Believes, Bottom, Formula, Not, Top
 
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+STEPS = ("sally_put.json", "sally_leaves.json", "anne_moves.json", "sally_returns.json")
+TEXT_CHECKS = [("!t", True), ("B_S t", True), ("B_A !t", True), ("B_A B_S t", True),
+               ("B_S !t", False)]
 p, t = Atom("p"), Atom("t")
 AGENTS = ("S", "A")
 CHECKS = [
@@ -70,6 +77,24 @@ def story_with_builders() -> KripkeModel:
     move = factual_change_event({"t": False}, AGENTS, precondition=t)
     model = product_update(model, observed_action_event(move, "A"))
     return product_update(model, factual_change_event({"p": True}, AGENTS))
+
+
+def story_from_the_files() -> KripkeModel:
+    model = load_model(EXAMPLES / "sally_start.json")
+    for step in STEPS:
+        model = product_update(model, load_event_model(EXAMPLES / step))
+    return model
+
+
+@pytest.mark.parametrize(("formula", "expected"), TEXT_CHECKS)
+def test_sally_anne_loaded_from_the_example_files(formula, expected):
+    assert story_from_the_files().check(formula) is expected
+
+
+def test_the_example_files_hold_the_models_built_here():
+    assert load_model(EXAMPLES / "sally_start.json") == start()
+    assert load_event_model(EXAMPLES / "anne_moves.json") == anne_moves()
+    assert story_from_the_files() == story_as_in_the_files()
 
 
 @pytest.mark.parametrize(("formula", "expected"), CHECKS, ids=[str(f) for f, _ in CHECKS])
