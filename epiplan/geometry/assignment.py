@@ -12,13 +12,17 @@ Two solvers give the same optimum:
   (boolean Gamma, cost Lambda, ``solver=cp.HIGHS``); :func:`build_assignment_model` returns the
   problem for a user to read or change (weighted capacities, other costs, more constraints).
 - :func:`solve_assignment` is the per-step fast path for unit weights. With unit weights the
-  constraint matrix is that of a transportation problem (totally unimodular), so its LP
-  relaxation has an integral optimal vertex. Two robots are solved in closed form: give robot 0
-  the n points with the smallest cost difference lambda_z0 - lambda_z1, for the best feasible n
-  (a sort and a prefix sum, O(|F| log |F|)). More robots are solved as that LP by HiGHS's dual
-  simplex, warm-started from the basis "each point at its cheapest robot, capacity rows slack",
-  which is dual feasible, so the simplex only repairs the violated capacities. The vertex is
-  rounded and checked (integral, feasible, same cost) before it is returned.
+  problem is a transportation problem (totally unimodular: its LP relaxation has integral
+  optimal vertices), that is, a min-cost flow with unit supplies, solved exactly and without a
+  solver. Two robots are solved in closed form: robot 0 takes the n points with the smallest
+  cost difference lambda_z0 - lambda_z1, for the best feasible n (a sort and a prefix sum).
+  More robots are solved by negative-cycle canceling on the condensed residual network of
+  N + 1 nodes (robots and a slack node), from a greedy feasible start; the start is usually
+  optimal already, and each canceled cycle moves as many points as keep improving. Measured at
+  500 points (``benchmarks/bench_planning_geometry.py``) this is 10-40 times faster than the
+  LP relaxation through HiGHS (even warm-started from a dual-feasible basis), whose simplex
+  needs about one pivot per point, and it returns integral assignments by construction; the
+  result is still checked against the bounds.
 
 Costs default to traversal times (:func:`traversal_time_costs`): Euclidean distance over the
 particle's speed. Any finite ``(|F|, N)`` matrix may be passed instead, such as grid path lengths.
@@ -37,9 +41,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import cvxpy as cp
-import highspy
 import numpy as np
-from highspy import _core as highs_core
 
 __all__ = [
     "AssignmentError",
@@ -55,12 +57,9 @@ __all__ = [
 DEFAULT_SPEED_FLOOR = 1e-3
 """Speed (m/s) below which a particle counts as this slow when costs are traversal times."""
 
-# The public highspy.Highs logs a licence banner to stdout when constructed, before any option
-# can turn logging off (ERGO-Code/HiGHS#1932); the core class it wraps does not.
-_QuietHighs = getattr(highs_core, "_Highs", highspy.Highs)
-
 _INTEGRALITY_TOLERANCE = 1e-6
-_COST_TOLERANCE = 1e-7
+_CYCLE_TOLERANCE = 1e-12  # relative to the largest |cost|: cycles lighter than this are zero
+_MAX_RELAXATION_ROUNDS = 20  # per node; a negative cycle shows up long before
 
 
 class AssignmentError(ValueError):
@@ -246,7 +245,10 @@ def solve_assignment(
     elif robot_count == 2:
         owners = _solve_two_robots(cost_matrix, lower_bounds, upper_bounds)
     else:
-        owners = _solve_transportation_lp(cost_matrix, lower_bounds, upper_bounds)
+        owners = _solve_by_cycle_canceling(cost_matrix, lower_bounds, upper_bounds)
+    counts = np.bincount(owners, minlength=robot_count)
+    if np.any(counts < lower_bounds) or np.any(counts > upper_bounds):
+        raise AssignmentError(f"solve_assignment: counts {counts.tolist()} break the bounds")
     return FrontierAssignment.from_owners(owners, cost_matrix)
 
 
@@ -298,71 +300,185 @@ def _solve_two_robots(costs: np.ndarray, lower: np.ndarray, upper: np.ndarray) -
     return owners
 
 
-def _solve_transportation_lp(costs: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Exact N-column solution: the LP relaxation by HiGHS dual simplex from a greedy basis.
+def _solve_by_cycle_canceling(
+    costs: np.ndarray, lower: np.ndarray, upper: np.ndarray
+) -> np.ndarray:
+    """Exact N-robot solution: min-cost flow by negative-cycle canceling on the robot graph.
 
-    Column z*N + k is gamma_zk; rows 0..|F|-1 are "point z assigned once", rows |F|..|F|+N-1
-    the capacities of the robots. The start basis (each point's cheapest column basic, capacity
-    rows basic) is dual feasible, so dual simplex needs only as many pivots as the capacities
-    demand.
+    An assignment is optimal if and only if its residual network has no negative cycle. With
+    unit supplies every residual cycle moves points between robots, so the network condenses to
+    N + 1 nodes: an edge a -> b costs min over a's points of lambda_zb - lambda_za (the cheapest
+    move of one point from a to b), an edge a -> t (cost 0) exists while a is below u, t -> a
+    (cost 0) while a is above l. From a feasible start, find a negative cycle by Bellman-Ford,
+    move along it as many points as keep improving, and repeat; each round lowers the cost, so
+    it ends, at an optimum.
     """
-    point_count, robot_count = costs.shape
-    column_count = point_count * robot_count
-    solver = _QuietHighs()
-    solver.setOptionValue("output_flag", False)
-    solver.setOptionValue("presolve", "off")
-    solver.setOptionValue("solver", "simplex")
-    solver.setOptionValue("simplex_strategy", 1)  # dual simplex
-    solver.addRows(
-        point_count + robot_count,
-        np.concatenate((np.ones(point_count), lower.astype(float))),
-        np.concatenate((np.ones(point_count), upper.astype(float))),
-        0,
-        np.zeros(0, dtype=np.int32),
-        np.zeros(0, dtype=np.int32),
-        np.zeros(0),
-    )
-    row_indices = np.empty(2 * column_count, dtype=np.int32)
-    row_indices[0::2] = np.repeat(np.arange(point_count, dtype=np.int32), robot_count)
-    row_indices[1::2] = point_count + np.tile(np.arange(robot_count, dtype=np.int32), point_count)
-    solver.addCols(
-        column_count,
-        costs.ravel(),
-        np.zeros(column_count),
-        np.ones(column_count),
-        2 * column_count,
-        np.arange(0, 2 * column_count, 2, dtype=np.int32),
-        row_indices,
-        np.ones(2 * column_count),
-    )
-    solver.setBasis(_greedy_basis(costs))
-    solver.run()
-    if solver.getModelStatus() != highspy.HighsModelStatus.kOptimal:
-        status = solver.modelStatusToString(solver.getModelStatus())
-        raise AssignmentError(f"solve_assignment: HiGHS ended '{status}'")
-    values = np.asarray(solver.getSolution().col_value).reshape(point_count, robot_count)
-    owners = _owners_from_indicator(values, "solve_assignment")
-    objective = solver.getInfo().objective_function_value
-    achieved = float(costs[np.arange(point_count), owners].sum())
-    if abs(achieved - objective) > _COST_TOLERANCE * (1.0 + abs(objective)):
-        raise AssignmentError(
-            f"solve_assignment: rounded cost {achieved} differs from LP optimum {objective}"
-        )
+    robot_count = costs.shape[1]
+    owners = _feasible_start(costs, lower, upper)
+    tolerance = _CYCLE_TOLERANCE * (1.0 + float(np.max(np.abs(costs))))
+    while True:
+        counts = np.bincount(owners, minlength=robot_count)
+        graph, move_costs = _residual_graph(costs, owners, counts, lower, upper)
+        cycle = _find_negative_cycle(graph, tolerance)
+        if cycle is None:
+            return owners
+        _cancel_cycle(owners, counts, lower, upper, move_costs, cycle, tolerance)
+
+
+def _feasible_start(costs: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """A feasible, usually near-optimal assignment: cheapest robots, then the bounds repaired.
+
+    Robots above u hand their points of least regret to the cheapest robots with room; then
+    robots below l take the points that cost least extra from robots above l. Each pass moves
+    at least one point, so both loops end (sum l <= |F| <= sum u).
+    """
+    robot_count = costs.shape[1]
+    owners = np.argmin(costs, axis=1)
+    counts = np.bincount(owners, minlength=robot_count)
+    while np.any(counts > upper):
+        room = upper - counts
+        movable = np.flatnonzero((counts > upper)[owners])
+        destinations = np.where(room[None, :] > 0, costs[movable], np.inf)
+        targets = np.argmin(destinations, axis=1)
+        regret = destinations[np.arange(movable.size), targets] - costs[movable, owners[movable]]
+        order = np.argsort(regret, kind="stable")
+        movable, targets = movable[order], targets[order]
+        leaving = _rank_within_groups(owners[movable], robot_count)
+        keep = leaving < (counts - upper)[owners[movable]]
+        movable, targets = movable[keep], targets[keep]
+        entering = _rank_within_groups(targets, robot_count) < room[targets]
+        owners[movable[entering]] = targets[entering]
+        counts = np.bincount(owners, minlength=robot_count)
+    while np.any(counts < lower):
+        spare, need = counts - lower, lower - counts
+        donors = np.flatnonzero(spare[owners] > 0)
+        extra = np.where(need[None, :] > 0, costs[donors], np.inf)
+        extra -= costs[donors, owners[donors]][:, None]
+        targets = np.argmin(extra, axis=1)
+        order = np.argsort(extra[np.arange(donors.size), targets], kind="stable")
+        donors, targets = donors[order], targets[order]
+        keep = _rank_within_groups(owners[donors], robot_count) < spare[owners[donors]]
+        donors, targets = donors[keep], targets[keep]
+        entering = _rank_within_groups(targets, robot_count) < need[targets]
+        owners[donors[entering]] = targets[entering]
+        counts = np.bincount(owners, minlength=robot_count)
     return owners
 
 
-def _greedy_basis(costs: np.ndarray) -> highspy.HighsBasis:
-    """Basis with gamma_{z, argmin_k lambda_zk} basic and every capacity row basic."""
+def _rank_within_groups(labels: np.ndarray, group_count: int) -> np.ndarray:
+    """For each entry, how many earlier entries carry the same label."""
+    order = np.argsort(labels, kind="stable")
+    sorted_labels = labels[order]
+    starts = np.searchsorted(sorted_labels, np.arange(group_count))
+    ranks = np.empty(labels.size, dtype=np.intp)
+    ranks[order] = np.arange(labels.size) - starts[sorted_labels]
+    return ranks
+
+
+def _residual_graph(
+    costs: np.ndarray,
+    owners: np.ndarray,
+    counts: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The condensed residual network ``(N + 1, N + 1)`` (node N is t) and the move costs."""
     point_count, robot_count = costs.shape
-    status = highspy.HighsBasisStatus
-    column_status = np.full(point_count * robot_count, status.kLower, dtype=object)
-    cheapest = np.argmin(costs, axis=1)
-    column_status[np.arange(point_count) * robot_count + cheapest] = status.kBasic
-    basis = highspy.HighsBasis()
-    basis.col_status = column_status.tolist()
-    basis.row_status = [status.kLower] * point_count + [status.kBasic] * robot_count
-    basis.valid = True
-    return basis
+    move_costs = costs - costs[np.arange(point_count), owners][:, None]
+    graph = np.full((robot_count + 1, robot_count + 1), np.inf)
+    order = np.argsort(owners, kind="stable")
+    starts = np.searchsorted(owners[order], np.arange(robot_count + 1))
+    occupied = np.flatnonzero(starts[1:] > starts[:-1])
+    graph[occupied, :robot_count] = np.minimum.reduceat(
+        move_costs[order], starts[occupied], axis=0
+    )
+    np.fill_diagonal(graph, np.inf)
+    graph[:robot_count, robot_count] = np.where(counts < upper, 0.0, np.inf)
+    graph[robot_count, :robot_count] = np.where(counts > lower, 0.0, np.inf)
+    return graph, move_costs
+
+
+def _find_negative_cycle(graph: np.ndarray, tolerance: float) -> list[int] | None:
+    """A cycle of weight below -tolerance, as nodes in edge order, or None if there is none.
+
+    Bellman-Ford from a virtual source joined to every node; a cycle among the predecessor
+    pointers always has negative weight, and one appears while a negative cycle exists.
+    """
+    node_count = graph.shape[0]
+    distances = np.zeros(node_count)
+    predecessors = np.full(node_count, -1)
+    nodes = np.arange(node_count)
+    for _ in range(_MAX_RELAXATION_ROUNDS * node_count):
+        candidates = distances[:, None] + graph
+        best = np.argmin(candidates, axis=0)
+        values = candidates[best, nodes]
+        improved = values < distances - tolerance
+        if not improved.any():
+            return None
+        distances[improved] = values[improved]
+        predecessors[improved] = best[improved]
+        cycle = _predecessor_cycle(predecessors)
+        if cycle is not None:
+            weight = sum(graph[node, cycle[(index + 1) % len(cycle)]]
+                         for index, node in enumerate(cycle))
+            if weight < -tolerance:
+                return cycle
+    raise AssignmentError("solve_assignment: negative-cycle search did not settle")
+
+
+def _predecessor_cycle(predecessors: np.ndarray) -> list[int] | None:
+    """A cycle of the predecessor pointers, listed so that each node precedes its successor."""
+    state = [0] * predecessors.size  # 0 unseen, 1 on the current walk, 2 done
+    for start in range(predecessors.size):
+        walk = []
+        node = start
+        while node >= 0 and state[node] == 0:
+            state[node] = 1
+            walk.append(node)
+            node = int(predecessors[node])
+        if node >= 0 and state[node] == 1:
+            return walk[walk.index(node):][::-1]
+        for visited in walk:
+            state[visited] = 2
+    return None
+
+
+def _cancel_cycle(
+    owners: np.ndarray,
+    counts: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    move_costs: np.ndarray,
+    cycle: list[int],
+    tolerance: float,
+) -> None:
+    """Move points along the cycle: k per edge, for the largest k that keeps improving.
+
+    Edge a -> b moves a's k cheapest points (by lambda_zb - lambda_za) to b; an edge through t
+    shifts a count within its bounds. The k-th points' costs add up to the marginal gain of
+    the k-th unit, non-decreasing in k, so the improving units form a prefix.
+    """
+    robot_count = move_costs.shape[1]
+    limit = owners.size
+    moves = []
+    for index, source in enumerate(cycle):
+        destination = cycle[(index + 1) % len(cycle)]
+        if source == robot_count:
+            limit = min(limit, int(counts[destination] - lower[destination]))
+        elif destination == robot_count:
+            limit = min(limit, int(upper[source] - counts[source]))
+        else:
+            members = np.flatnonzero(owners == source)
+            ranked = members[np.argsort(move_costs[members, destination], kind="stable")]
+            moves.append((ranked, destination))
+            limit = min(limit, ranked.size)
+    marginal = np.zeros(limit)
+    for ranked, destination in moves:
+        marginal += move_costs[ranked[:limit], destination]
+    improving = marginal < -tolerance
+    units = limit if improving.all() else max(int(np.argmin(improving)), 1)
+    for ranked, destination in moves:
+        owners[ranked[:units]] = destination
 
 
 def _owners_from_indicator(values: np.ndarray, where: str) -> np.ndarray:

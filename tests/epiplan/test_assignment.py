@@ -5,8 +5,10 @@ import doctest
 import cvxpy as cp
 import numpy as np
 import pytest
+import scipy.sparse as sparse
 from hypothesis import given
 from hypothesis import strategies as st
+from scipy.optimize import linprog
 
 from epiplan.geometry import assignment
 from epiplan.geometry.assignment import (
@@ -184,6 +186,50 @@ def test_fast_path_equals_model_optimum_on_random_instances():
         assert np.all(fast.counts() >= low) and np.all(fast.counts() <= high)
         robot_counts.add(costs.shape[1])
     assert robot_counts == {1, 2, 3, 4}  # closed form, LP and trivial paths all exercised
+
+
+def _relaxation_optimum(costs, lower, upper):
+    """The LP relaxation's optimum (equal to the integer optimum: the matrix is TU)."""
+    point_count, robot_count = costs.shape
+    columns = np.arange(point_count * robot_count)
+    once = sparse.csr_array(
+        (np.ones(columns.size), (np.repeat(np.arange(point_count), robot_count), columns)),
+        shape=(point_count, columns.size),
+    )
+    load = sparse.csr_array(
+        (np.ones(columns.size), (np.tile(np.arange(robot_count), point_count), columns)),
+        shape=(robot_count, columns.size),
+    )
+    result = linprog(costs.ravel(), A_ub=sparse.vstack([load, -load]),
+                     b_ub=np.concatenate([upper, -lower]), A_eq=once, b_eq=np.ones(point_count),
+                     bounds=(0, 1), method="highs")
+    return result.fun
+
+
+def test_fast_path_equals_lp_relaxation_on_larger_random_instances():
+    rng = np.random.default_rng(11)
+    for _ in range(150):
+        point_count, robot_count = int(rng.integers(1, 70)), int(rng.integers(3, 8))
+        kind = rng.random()
+        if kind < 0.3:
+            costs = rng.integers(0, 4, (point_count, robot_count)).astype(float)
+        elif kind < 0.6:
+            points = rng.uniform(0, 50, (point_count, 2))
+            costs = traversal_time_costs(points, rng.uniform(0, 50, (robot_count, 2)), 1.0)
+        else:
+            costs = rng.random((point_count, robot_count)) * 10
+        if rng.random() < 0.4:  # one robot much cheaper: the bounds force many moves
+            costs[:, int(rng.integers(robot_count))] -= rng.uniform(0, 10)
+        lower, upper = frontier_share_bounds(point_count, robot_count)
+        lower, upper = np.full(robot_count, lower), np.full(robot_count, upper)
+        if rng.random() < 0.5:
+            lower = rng.integers(0, point_count // robot_count + 1, robot_count)
+            upper = lower + rng.integers(0, point_count + 1, robot_count)
+            upper[0] = max(upper[0], point_count - upper[1:].sum())
+        fast = solve_assignment(costs, lower, upper)
+        assert np.all(fast.counts() >= lower) and np.all(fast.counts() <= upper)
+        assert fast.total_cost == pytest.approx(_relaxation_optimum(costs, lower, upper),
+                                                rel=1e-9, abs=1e-9)
 
 
 @pytest.mark.parametrize("robot_count", [2, 3, 5])
