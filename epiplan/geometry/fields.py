@@ -65,7 +65,8 @@ class FieldSettings:
     - ``obstacle_weight`` beta_3, 10.0: well above the frontier weight, so that a particle near a
       known obstacle is pushed off it before it is pulled on (as in the authors' code).
     - ``task_weight`` beta_4 (while a task is queued), 0.1: F4 grows linearly with the distance
-      to the task, so a small weight keeps obstacles dominant within about 2 m at 20 m range.
+      to the task, so the weight is small; an obstacle cell at the edge of the influence radius
+      (10 / 1.5^2 = 4.4) still outweighs a task 20 m away (0.1 x 20 = 2).
     - ``obstacle_influence_radius`` 1.5 m: only obstacle cells this close act on a particle.
     - ``rendezvous_threshold`` tau, 5.0 s (the authors' code).
     - ``rendezvous_gain`` 1.0, the bound of h; ``rendezvous_time_scale`` 30.0 s, how fast h
