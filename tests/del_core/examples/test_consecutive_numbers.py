@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import doctest
+
 import pytest
 
 from del_core.errors import ModelError
@@ -82,3 +84,8 @@ def test_conversations_agree_with_the_simulation_and_ignore_the_bound(first: str
 def test_bad_parameters(call, message: str) -> None:
     with pytest.raises(ModelError, match=message):
         call()
+
+
+def test_docstring_examples() -> None:
+    failures, tried = doctest.testmod(cn, optionflags=doctest.ELLIPSIS)
+    assert tried > 0 and failures == 0

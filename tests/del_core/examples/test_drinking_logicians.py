@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import doctest
 from itertools import product
 
 import pytest
@@ -55,3 +56,8 @@ def test_every_wish(n: int) -> None:
 def test_bad_parameters(call, message: str) -> None:
     with pytest.raises(ModelError, match=message):
         call()
+
+
+def test_docstring_examples() -> None:
+    failures, tried = doctest.testmod(dl, optionflags=doctest.ELLIPSIS)
+    assert tried > 0 and failures == 0

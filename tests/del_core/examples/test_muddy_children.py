@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import doctest
 from itertools import combinations
 from pathlib import Path
 
@@ -120,3 +121,8 @@ def test_eighteen_children_build() -> None:
 def test_bad_parameters_raise_model_errors(call, message: str) -> None:
     with pytest.raises(ModelError, match=message):
         call()
+
+
+def test_docstring_examples() -> None:
+    failures, tried = doctest.testmod(mc, optionflags=doctest.ELLIPSIS)
+    assert tried > 0 and failures == 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import doctest
 from pathlib import Path
 
 import pytest
@@ -71,3 +72,8 @@ def test_the_whole_story_as_one_dynamic_formula_agrees_with_the_reference() -> N
         formula = parse(text)
         assert check(start, formula, events) is expected, text
         assert evaluate(start, 0, formula, events) is expected, text
+
+
+def test_docstring_examples() -> None:
+    failures, tried = doctest.testmod(sa, optionflags=doctest.ELLIPSIS)
+    assert tried > 0 and failures == 0

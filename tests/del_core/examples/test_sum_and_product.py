@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import doctest
 from collections import defaultdict
 
 import pytest
@@ -96,3 +97,8 @@ def test_other_bounds_agree_with_sets(bound: int) -> None:
 def test_bad_parameters(call, message: str) -> None:
     with pytest.raises(ModelError, match=message):
         call()
+
+
+def test_docstring_examples() -> None:
+    failures, tried = doctest.testmod(sp, optionflags=doctest.ELLIPSIS)
+    assert tried > 0 and failures == 0
