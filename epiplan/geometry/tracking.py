@@ -61,7 +61,8 @@ class TrackingSettings:
     - ``speed_samples`` 5, ``turn_samples`` 11: grid of first commands (55 candidates).
     - ``follow_speed_samples`` 3, ``follow_turn_samples`` 5: grid of the command held for the
       rest of the horizon (15 per first command, 825 sequences in all).
-    - ``obstacle_radius`` 0.3536 m: radius of the disc each known occupied-cell centre blocks.
+    - ``obstacle_radius`` 0.3536 m: radius of the disc each known occupied-cell centre blocks
+      (half a 0.5 m cell's diagonal; add the robot's body radius for a robot of some size).
     - ``clearance`` 0.3 m: desired margin beyond that disc, enforced softly over the horizon
       with weight ``clearance_weight`` 10.0 (per m^2 of intrusion, per pose).
     - ``discount`` 0.8: weight gamma^h of the distance after step h + 1 in the tracking cost.
