@@ -35,7 +35,7 @@ from collections.abc import Iterable, Iterator
 
 import numpy as np
 
-from del_core.errors import ModelError
+from del_core.errors import ModelError, UpdateError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition
 from del_core.semantics.update import announce
@@ -193,7 +193,9 @@ def protocol(n: int, muddy: Muddy = None) -> Iterator[KripkeModel]:
                          "is muddy")
     nobody = nobody_knows(n)
     model = announce(initial_model(n, chosen), at_least_one_muddy(n))
-    yield model
-    while model.check(nobody):
-        model = announce(model, nobody)
+    while True:
         yield model
+        try:
+            model = announce(model, nobody)
+        except UpdateError:  # somebody knows: "nobody knows" cannot be announced
+            return
