@@ -191,7 +191,7 @@ class _Reader:
             if key not in data:
                 raise self.error(path, f"missing key {key!r}")
 
-    def syntax_error(self, path: str, what: str, text: str, error: DelError) -> ModelError:
+    def syntax_error(self, path: str, what: str, text: str, error: Exception) -> ModelError:
         """A formula or atom that does not parse, with the parser's line, column and caret."""
         shown = text if len(text) <= _SHOWN_TEXT else text[:_SHOWN_TEXT - 3] + "..."
         return self.error(path, f"{what} {shown!r} does not parse: {error}")
@@ -282,12 +282,11 @@ def _indices(reader: _Reader, flat: _Flat, index: Mapping[str, int], kind: str) 
         return np.fromiter(map(index.__getitem__, flat.items), dtype=np.int64,
                            count=len(flat.items))
     except (KeyError, TypeError):
-        pass
-    for position, name in enumerate(flat.items):
-        reader.string(name, flat.path(position), f"a string (a {kind} name)")
-        if name not in index:
-            raise reader.error(flat.path(position), f"unknown {kind} {name!r}") from None
-    raise AssertionError("unreachable: a lookup failed for a known name")
+        for position, name in enumerate(flat.items):
+            reader.string(name, flat.path(position), f"a string (a {kind} name)")
+            if name not in index:
+                raise reader.error(flat.path(position), f"unknown {kind} {name!r}") from None
+        raise
 
 
 # -- the parts of a file --------------------------------------------------------------------------
