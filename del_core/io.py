@@ -9,7 +9,7 @@ whose message names the file (``<stdin>`` for ``-``), the place inside it and wh
 
 Loading is vectorised where the files are large: the valuation and the relations are built by
 dictionary lookups and numpy, never by Python work per world beyond one lookup, so a file of
-2^16 worlds with 16 partitions loads in well under a second. Saving writes deterministic,
+2^16 worlds with 16 partitions (30 MB) loads in under a second. Saving writes deterministic,
 readable JSON (one world, one block or one edge per line) through a temporary file in the target
 folder that replaces the target only once it is complete. Nothing is ever evaluated or
 unpickled: atoms and formulas go through the formula parser.
@@ -599,9 +599,12 @@ def load_model_file(source: Source, *, name: str | None = None) -> ModelFile:
     naming the file, the place inside it and what is wrong.
     """
     display = _source_name(source, name)
-    data = _decode(_read_text(source, display), display)
+    text = _read_text(source, display)
     with _collection_paused():
-        return _read_model_file(_Reader(display), data)
+        data = _decode(text, display)
+        loaded = _read_model_file(_Reader(display), data)
+        del data  # freed by reference counting, before the collector would walk it
+    return loaded
 
 
 def load_model(source: Source, *, name: str | None = None) -> KripkeModel:
