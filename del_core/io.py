@@ -556,6 +556,8 @@ def _read_text(source: Source, display: str) -> str:
     except OSError as error:
         raise ModelError(f"{display}: cannot read the file: {error.strerror or error}"
                          ) from None
+    except UnicodeDecodeError as error:  # a text stream with a strict decoder
+        raise ModelError(f"{display}: not UTF-8 text ({error.reason})") from None
     if isinstance(raw, str):
         return raw
     try:

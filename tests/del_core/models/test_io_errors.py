@@ -124,6 +124,13 @@ def test_stdin_bytes_are_checked_for_utf8(monkeypatch):
         load_model("-")
 
 
+def test_a_text_stream_that_is_not_utf8():
+    path = BAD_MODELS / "not_utf8.json"
+    with path.open(encoding="utf-8") as stream, pytest.raises(ModelError) as caught:
+        load_model(stream)
+    assert str(caught.value) == f"{path}: not UTF-8 text (invalid start byte)"
+
+
 def test_a_file_that_cannot_be_read(tmp_path):
     missing = tmp_path / "absent.json"
     with pytest.raises(ModelError) as caught:
