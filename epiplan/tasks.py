@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from epiplan.errors import EpiplanError
+
 __all__ = [
     "DEFAULT_COMPLETION_RADIUS",
     "DEFAULT_OBSERVATION_RADIUS",
@@ -51,7 +53,7 @@ DEFAULT_COMPLETION_RADIUS = 1.0
 _SPEED_FLOOR = 1e-3  # m/s: a stopped robot bids as if this slow (large, finite times)
 
 
-class TaskError(ValueError):
+class TaskError(EpiplanError):
     """Bad input to a task function: a position, a radius, a speed or a cost matrix."""
 
 

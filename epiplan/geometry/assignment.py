@@ -43,6 +43,8 @@ from dataclasses import dataclass
 import cvxpy as cp
 import numpy as np
 
+from epiplan.errors import EpiplanError
+
 __all__ = [
     "AssignmentError",
     "FrontierAssignment",
@@ -62,7 +64,7 @@ _CYCLE_TOLERANCE = 1e-12  # relative to the largest |cost|: cycles lighter than 
 _MAX_RELAXATION_ROUNDS = 20  # per node; a negative cycle shows up long before
 
 
-class AssignmentError(ValueError):
+class AssignmentError(EpiplanError):
     """Bad input to the frontier assignment: shapes, bounds, costs, or a solver failure."""
 
 

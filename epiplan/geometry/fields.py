@@ -33,6 +33,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from epiplan.errors import EpiplanError
+
 __all__ = [
     "FieldError",
     "FieldSettings",
@@ -52,7 +54,7 @@ _COINCIDENT = 1e-9  # m: closer than this, two points are the same point and the
 _FORCE_FLOOR = 1e-12  # a total force weaker than this leaves the particle where it is
 
 
-class FieldError(ValueError):
+class FieldError(EpiplanError):
     """Bad input to a potential field function: a shape, a setting or a mismatched index."""
 
 

@@ -15,10 +15,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from epiplan.errors import EpiplanError
+
 __all__ = ["KinematicsError", "unicycle_rollout", "unicycle_step", "wrap_angle"]
 
 
-class KinematicsError(ValueError):
+class KinematicsError(EpiplanError):
     """A pose or a command array of the wrong shape."""
 
 

@@ -31,6 +31,8 @@ from enum import IntEnum
 import numpy as np
 from scipy import ndimage
 
+from epiplan.errors import EpiplanError
+
 __all__ = [
     "CellState",
     "FrontierClusters",
@@ -55,7 +57,7 @@ _TINY = 1e-9
 _NUDGE = 1e-6  # fraction of a cell by which a hit point is pushed past the surface
 
 
-class GridError(ValueError):
+class GridError(EpiplanError):
     """Bad input to a grid function: a resolution, probability, shape or array out of range."""
 
 

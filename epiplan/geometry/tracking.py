@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from epiplan.errors import EpiplanError
 from epiplan.geometry.kinematics import unicycle_step
 
 __all__ = [
@@ -46,7 +47,7 @@ __all__ = [
 _HARD_PENALTY = 1e3  # added per horizon pose inside an obstacle disc (beyond the first step)
 
 
-class TrackingError(ValueError):
+class TrackingError(EpiplanError):
     """Bad input to the tracking controller: a shape or a setting out of range."""
 
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
+from epiplan.errors import EpiplanError
 from epiplan.geometry.kinematics import unicycle_step, wrap_angle
 from epiplan.geometry.occupancy import grid_shape, scan_cells
 
@@ -41,7 +42,7 @@ __all__ = [
 _TINY = 1e-12
 
 
-class WorldError(ValueError):
+class WorldError(EpiplanError):
     """A world, its settings or a query on it is malformed; the message names the item."""
 
 
