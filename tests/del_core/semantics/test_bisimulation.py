@@ -424,3 +424,66 @@ def test_a_twisted_double_cover_contracts_like_the_model_it_covers(model, random
     for world, sheet in itertools.product(range(n_worlds), (0, 1)):
         assert bisimilar(cover, int(position[world, sheet]), model, world)
         assert (int(classes[position[world, sheet]]), world) in pairs
+
+
+# -- larger models against a plain signature refinement ---------------------------------------
+
+
+def signature_refinement(model: KripkeModel) -> list[int]:
+    """Class ids by the textbook refinement with Python sets: split by (class, frozenset of
+    successor classes per relation) until the number of classes stays put."""
+    successors = _frame(model)[1]
+    ids: dict = {}
+    classes = [ids.setdefault(tuple(row), len(ids)) for row in model.valuation.tolist()]
+    while True:
+        ids = {}
+        refined = [ids.setdefault((classes[w], *(frozenset(classes[v] for v in relation[w])
+                                                  for relation in successors)), len(ids))
+                   for w in range(model.n_worlds)]
+        if len(ids) == len(set(classes)):
+            return classes
+        classes = refined
+
+
+def _same_partition(labels: np.ndarray, other: list[int]) -> bool:
+    pairs = set(zip(labels.tolist(), other, strict=True))
+    return len(pairs) == len(set(other)) == len(set(labels.tolist()))
+
+
+def _muddy_like(n_children: int) -> KripkeModel:
+    worlds = np.arange(2 ** n_children)
+    knowledge = {f"c{i}": Partition(worlds & ~(1 << i)) for i in range(n_children)}
+    return KripkeModel(tuple(knowledge), tuple(f"w{w}" for w in worlds), ("nobody", "odd"),
+                       np.column_stack([worlds == 0, worlds % 3 == 1]), knowledge, (0,))
+
+
+def _blown_up(n_base: int, copies: int, seed: int) -> KripkeModel:
+    rng = np.random.default_rng(seed)
+    n_worlds = n_base * copies
+    origin = rng.permutation(n_worlds) % n_base
+    copy_of = np.argsort(origin, kind="stable").reshape(n_base, copies)
+    relations = {}
+    for agent in ("a", "b"):
+        base_edges = rng.integers(0, n_base, (2 * n_base, 2))
+        edges = [(int(w), int(copy_of[target, rng.integers(copies)]))
+                 for w in range(n_worlds) for source, target in base_edges.tolist()
+                 if source == origin[w]]
+        relations[agent] = SparseRelation.from_edges(edges, n_worlds)
+    valuation = (rng.random((n_base, 1)) < 0.3)[origin]
+    return KripkeModel(("a", "b"), tuple(f"w{k}" for k in range(n_worlds)), ("p",), valuation,
+                       {"a": relations["a"], "b": Partition(origin % 5)}, (0,),
+                       {"b": relations["b"]})
+
+
+@pytest.mark.parametrize("model", [
+    _muddy_like(7),
+    _blown_up(40, 6, seed=1),
+    _blown_up(60, 3, seed=2),
+    _model([[k == 0] for k in range(80)], {"a": _chain(80, cycle=True)}),
+], ids=["muddy-like", "blown-up-6", "blown-up-3", "long-cycle"])
+def test_larger_models_agree_with_a_plain_signature_refinement(model):
+    classes = bisimulation_classes(model)
+    assert _same_partition(classes, signature_refinement(model))
+    small = contract(model)
+    assert small.n_worlds == classes.max() + 1
+    assert contract(small) == small
