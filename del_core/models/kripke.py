@@ -57,7 +57,7 @@ class KripkeModel:
     designated: tuple[int, ...]
     belief: Mapping[str, Relation] = field(default_factory=dict)
     _atom_index: Mapping[str, int] = field(init=False, repr=False)
-    _world_index: Mapping[str, int] = field(init=False, repr=False)
+    _world_index: Mapping[str, int] | None = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         agents = tuple(self.agents)
@@ -97,9 +97,8 @@ class KripkeModel:
         object.__setattr__(self, "belief", belief)
         object.__setattr__(self, "designated", tuple(sorted(set(designated))))
         atom_index = {a: k for k, a in enumerate(atoms)}
-        world_index = {w: k for k, w in enumerate(names)}
         object.__setattr__(self, "_atom_index", MappingProxyType(atom_index))
-        object.__setattr__(self, "_world_index", MappingProxyType(world_index))
+        object.__setattr__(self, "_world_index", None)  # built on first lookup by name
 
     # -- sizes and lookups ------------------------------------------------------------------
 
@@ -109,6 +108,9 @@ class KripkeModel:
 
     def world(self, name: str) -> int:
         """The index of the world called ``name``."""
+        if self._world_index is None:
+            index = {w: k for k, w in enumerate(self.world_names)}
+            object.__setattr__(self, "_world_index", MappingProxyType(index))
         try:
             return self._world_index[name]
         except KeyError:

@@ -29,6 +29,29 @@ def _readonly(array: np.ndarray) -> np.ndarray:
     return array
 
 
+def _canonical_labels(labels: np.ndarray) -> np.ndarray:
+    """Renumber blocks 0..k-1 in order of their smallest world, in O(n) when labels are small
+    non-negative integers (the common case: restrictions and products of canonical labels)."""
+    n = labels.shape[0]
+    if n == 0:
+        return labels.copy()
+    low, high = int(labels.min()), int(labels.max())
+    if low < 0 or high > 4 * n:
+        _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+        rank = np.empty(len(first), dtype=np.int64)
+        rank[np.argsort(first, kind="stable")] = np.arange(len(first))
+        return rank[inverse].reshape(-1)
+    seen_before = np.maximum.accumulate(labels)
+    if labels[0] == 0 and np.all(labels[1:] <= seen_before[:-1] + 1):
+        return labels.copy()  # already numbered by first appearance
+    first = np.full(high + 1, n, dtype=np.int64)
+    first[labels[::-1]] = np.arange(n - 1, -1, -1)  # the last write is the first appearance
+    present = np.flatnonzero(first < n)
+    rank = np.empty(high + 1, dtype=np.int64)
+    rank[present[np.argsort(first[present], kind="stable")]] = np.arange(len(present))
+    return rank[labels]
+
+
 @dataclass(frozen=True, eq=False)
 class Partition:
     """An equivalence relation given by a block label per world (labels are 0..k-1 in order of
@@ -40,11 +63,7 @@ class Partition:
         labels = np.asarray(self.labels, dtype=np.int64)
         if labels.ndim != 1:
             raise ValueError("partition labels must be one-dimensional")
-        # Canonical labels: blocks numbered in order of their smallest world.
-        _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
-        rank = np.empty(len(first), dtype=np.int64)
-        rank[np.argsort(first, kind="stable")] = np.arange(len(first))
-        object.__setattr__(self, "labels", _readonly(rank[inverse].reshape(-1)))
+        object.__setattr__(self, "labels", _readonly(_canonical_labels(labels)))
 
     @classmethod
     def from_blocks(cls, blocks: Iterable[Iterable[int]], n_worlds: int) -> Partition:
