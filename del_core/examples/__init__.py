@@ -1,0 +1,23 @@
+"""The classic DEL puzzles as parametrised library modules, shared by tests, benchmarks and
+docs: muddy children, Sally-Anne, Russian cards, consecutive numbers, drinking logicians, sum
+and product, and the paper's three-robot consensus example."""
+
+from del_core.examples import (
+    consecutive_numbers,
+    drinking_logicians,
+    muddy_children,
+    robots,
+    russian_cards,
+    sally_anne,
+    sum_and_product,
+)
+
+__all__ = [
+    "consecutive_numbers",
+    "drinking_logicians",
+    "muddy_children",
+    "robots",
+    "russian_cards",
+    "sally_anne",
+    "sum_and_product",
+]
