@@ -3,11 +3,11 @@
 At the paper's scale (50 m x 50 m map, 0.5 m cells, 2 robots x 3 behaviours) and at 5 robots:
 
 - GAP (eq:gapProb) with 500 frontier points, as the cvxpy model (MILP, HiGHS), as its LP
-  relaxation through scipy's HiGHS (sparse matrices: the obvious exact alternative, for
-  comparison) and by the fast path, on three kinds of instance: "spread" (robots apart, the
-  frontier around them: the usual case), "uniform" (uniform random costs), "skewed" (every
-  point nearest to one robot, so the capacities force the most re-assignment: the fast path's
-  worst case);
+  relaxation through scipy's HiGHS (sparse matrices: the other exact alternative, for
+  comparison) and by the fast path (OR-Tools min-cost flow), on three kinds of instance:
+  "spread" (robots apart, the frontier around them: the usual case), "uniform" (uniform random
+  costs), "skewed" (every point nearest to one robot, so the capacities force the most
+  re-assignment);
 - one robot's whole step of GAPs and forces: N_b = 3 GAPs (traversal-time costs included) and
   the four forces plus propagation for its N_a x 3 particles, with 1500 known obstacle cells;
 - one receding-horizon controller solve (825 sequences of 8 steps, safety filter included),
@@ -154,7 +154,7 @@ def main() -> None:
     print(f"GAP, {FRONTIER_POINTS} frontier points (median ms over {repeats} repeats; "
           f"cvxpy over {max(repeats // 10, 3)})")
     print(f"{'robots':>6} {'instance':>8} {'cvxpy model':>12} {'LP relaxation':>14} "
-          f"{'fast path':>10} {'model/fast':>11}")
+          f"{'fast path':>10} {'model/fast':>11} {'LP/fast':>8}")
     for robot_count in (2, 5):
         for kind in ("spread", "uniform", "skewed"):
             costs = gap_instance(kind, robot_count, rng)
@@ -163,7 +163,7 @@ def main() -> None:
             relaxation = median_milliseconds(lambda c=costs: solve_relaxation(c), repeats)
             fast = median_milliseconds(lambda c=costs: solve_assignment(c), repeats)
             print(f"{robot_count:>6} {kind:>8} {model:>12.2f} {relaxation:>14.2f} "
-                  f"{fast:>10.3f} {model / fast:>10.0f}x")
+                  f"{fast:>10.3f} {model / fast:>10.0f}x {relaxation / fast:>7.1f}x")
 
     print(f"\nOne robot's step: {BEHAVIOURS} GAPs + forces + propagation "
           f"({OBSTACLE_CELLS} obstacle cells)")

@@ -12,17 +12,27 @@ Two solvers give the same optimum:
   (boolean Gamma, cost Lambda, ``solver=cp.HIGHS``); :func:`build_assignment_model` returns the
   problem for a user to read or change (weighted capacities, other costs, more constraints).
 - :func:`solve_assignment` is the per-step fast path for unit weights. With unit weights the
-  problem is a transportation problem (totally unimodular: its LP relaxation has integral
-  optimal vertices), that is, a min-cost flow with unit supplies, solved exactly and without a
-  solver. Two robots are solved in closed form: robot 0 takes the n points with the smallest
-  cost difference lambda_z0 - lambda_z1, for the best feasible n (a sort and a prefix sum).
-  More robots are solved by negative-cycle canceling on the condensed residual network of
-  N + 1 nodes (robots and a slack node), from a greedy feasible start; the start is usually
-  optimal already, and each canceled cycle moves as many points as keep improving. Measured at
-  500 points (``benchmarks/bench_planning_geometry.py``) this is 10-40 times faster than the
-  LP relaxation through HiGHS (even warm-started from a dual-feasible basis), whose simplex
-  needs about one pivot per point, and it returns integral assignments by construction; the
-  result is still checked against the bounds.
+  problem is a transportation problem (totally unimodular), that is, a min-cost flow: every
+  point is a node of supply 1, robot k a node of demand l_k, and one slack node takes the
+  remaining |F| - sum_k l_k points; arcs run from every point to every robot (capacity 1, cost
+  lambda_zk) and from robot k to the slack node (capacity u_k - l_k, cost 0). A flow meeting
+  these supplies is exactly an assignment within the bounds, and its cost is the objective.
+  It is solved by OR-Tools' min-cost flow (``SimpleMinCostFlow``, cost-scaling push-relabel):
+  exact, integral by construction (integer supplies and capacities give an integral optimal
+  flow), and the fastest of the exact library solvers measured. At 500 points
+  (``benchmarks/bench_planning_geometry.py``) it takes about 0.35 ms at 2 robots and under
+  1 ms at 5, 13-23 times faster than the LP relaxation through HiGHS and 50-300 times faster
+  than the cvxpy model.
+
+  OR-Tools needs integer costs. Each point's costs are shifted by their minimum (every
+  assignment then costs the same constant less, so the optimum is unchanged) and scaled by
+  ``s = C / spread`` onto the integers 0..C, where spread is the largest shifted cost and
+  C = floor((2^63 - 1) / (4 (n + 1)^2)) for the n = |F| + N + 1 nodes (about 9e12 at 500
+  points), which keeps the solver's internally scaled costs C (n + 1) and its node potentials
+  (a few n times those) within int64.
+  The assignment is optimal for the rounded costs; since each rounded cost is within 1/(2 s)
+  of the real one, its real cost exceeds the optimum by at most |F| / s = |F| spread / C (about
+  6e-11 spread at 500 points x 5 robots). ``total_cost`` is always summed from the real costs.
 
 Costs default to traversal times (:func:`traversal_time_costs`): Euclidean distance over the
 particle's speed. Any finite ``(|F|, N)`` matrix may be passed instead, such as grid path lengths.
@@ -42,6 +52,7 @@ from dataclasses import dataclass
 
 import cvxpy as cp
 import numpy as np
+from ortools.graph.python.min_cost_flow import SimpleMinCostFlow
 
 from epiplan.errors import EpiplanError
 
@@ -60,8 +71,7 @@ DEFAULT_SPEED_FLOOR = 1e-3
 """Speed (m/s) below which a particle counts as this slow when costs are traversal times."""
 
 _INTEGRALITY_TOLERANCE = 1e-6
-_CYCLE_TOLERANCE = 1e-12  # relative to the largest |cost|: cycles lighter than this are zero
-_MAX_RELAXATION_ROUNDS = 20  # per node; a negative cycle shows up long before
+_INT64_MAX = np.iinfo(np.int64).max
 
 
 class AssignmentError(EpiplanError):
@@ -225,9 +235,11 @@ def solve_assignment(
     lower: np.ndarray | int | None = None,
     upper: np.ndarray | int | None = None,
 ) -> FrontierAssignment:
-    """Solve eq:gapProb with unit weights exactly and fast (the module docstring says how).
+    """Solve eq:gapProb with unit weights exactly, as an OR-Tools min-cost flow (module docstring).
 
-    Bounds default to :func:`frontier_share_bounds`; they may be scalars or per robot.
+    Bounds default to :func:`frontier_share_bounds`; they may be scalars or per robot. The
+    result is optimal for the costs rounded to the solver's integer grid, within
+    ``|F| spread / C`` of the real optimum (module docstring); ``total_cost`` uses the real costs.
 
     >>> costs = np.array([[1.0, 5.0], [1.0, 4.0], [1.0, 9.0]])
     >>> solve_assignment(costs, lower=1, upper=2).owners.tolist()  # robot 1 must take one
@@ -235,22 +247,39 @@ def solve_assignment(
     """
     cost_matrix = _as_costs(costs)
     lower_bounds, upper_bounds = _bounds_or_defaults(cost_matrix, lower, upper)
-    # Counts are integers: l <= n is ceil(l) <= n, and n <= u is n <= floor(u).
-    lower_bounds = np.ceil(lower_bounds - _INTEGRALITY_TOLERANCE).astype(np.intp)
-    upper_bounds = np.floor(upper_bounds + _INTEGRALITY_TOLERANCE).astype(np.intp)
     point_count, robot_count = cost_matrix.shape
-    _check_feasible(lower_bounds, upper_bounds, point_count, "solve_assignment")
-    if point_count == 0:
-        owners = np.zeros(0, dtype=np.intp)
-    elif robot_count == 1:
-        owners = np.zeros(point_count, dtype=np.intp)
-    elif robot_count == 2:
-        owners = _solve_two_robots(cost_matrix, lower_bounds, upper_bounds)
-    else:
-        owners = _solve_by_cycle_canceling(cost_matrix, lower_bounds, upper_bounds)
-    counts = np.bincount(owners, minlength=robot_count)
-    if np.any(counts < lower_bounds) or np.any(counts > upper_bounds):
-        raise AssignmentError(f"solve_assignment: counts {counts.tolist()} break the bounds")
+    # Counts are integers: l <= n is ceil(l) <= n, and n <= u is n <= floor(u) (at most |F|).
+    lower_bounds = np.ceil(lower_bounds - _INTEGRALITY_TOLERANCE).astype(np.int64)
+    upper_bounds = np.floor(np.minimum(upper_bounds, point_count) + _INTEGRALITY_TOLERANCE)
+    upper_bounds = upper_bounds.astype(np.int64)
+    points = np.arange(point_count, dtype=np.int32)
+    robots = np.arange(point_count, point_count + robot_count, dtype=np.int32)
+    slack = point_count + robot_count
+    flow = SimpleMinCostFlow()
+    flow.add_arcs_with_capacity_and_unit_cost(
+        np.concatenate([np.repeat(points, robot_count), robots]),
+        np.concatenate([np.tile(robots, point_count), np.full(robot_count, slack, np.int32)]),
+        np.concatenate([np.ones(point_count * robot_count, np.int64), upper_bounds - lower_bounds]),
+        np.concatenate([_integer_costs(cost_matrix).ravel(), np.zeros(robot_count, np.int64)]),
+    )
+    flow.set_nodes_supplies(
+        np.arange(slack + 1, dtype=np.int32),
+        np.concatenate([np.ones(point_count, np.int64), -lower_bounds,
+                        [lower_bounds.sum() - point_count]]),
+    )
+    status = flow.solve()
+    if status == SimpleMinCostFlow.INFEASIBLE:
+        raise AssignmentError(
+            f"solve_assignment: no split of {point_count} points meets the bounds "
+            f"(sum of l = {lower_bounds.sum()}, sum of u = {upper_bounds.sum()})"
+        )
+    if status != SimpleMinCostFlow.OPTIMAL:
+        raise AssignmentError(
+            f"solve_assignment: OR-Tools min-cost flow ended {status.name} on "
+            f"{point_count} points x {robot_count} robots"
+        )
+    point_flows = flow.flows(np.arange(point_count * robot_count, dtype=np.int32))
+    owners = np.argmax(point_flows.reshape(point_count, robot_count), axis=1)
     return FrontierAssignment.from_owners(owners, cost_matrix)
 
 
@@ -283,204 +312,19 @@ def assign_frontiers(
     return solve_assignment(cost_matrix, lower, upper)
 
 
-def _solve_two_robots(costs: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Exact two-column solution: robot 0 takes the n points with smallest lambda_z0 - lambda_z1.
+def _integer_costs(costs: np.ndarray) -> np.ndarray:
+    """Costs shifted per point to start at 0 and scaled onto 0..C, C as in the module docstring.
 
-    Any split with n points at robot 0 costs sum_z lambda_z1 + (sum of the n chosen
-    differences), minimised for fixed n by the n smallest differences; n then ranges over the
-    feasible counts [max(l_0, |F| - u_1), min(u_0, |F| - l_1)].
+    The shift changes every assignment's cost by the same constant; C keeps the solver's scaled
+    costs (C (n + 1)) and node potentials (a few n times that) within int64.
     """
-    point_count = costs.shape[0]
-    differences = costs[:, 0] - costs[:, 1]
-    order = np.argsort(differences, kind="stable")
-    prefix = np.concatenate(([0.0], np.cumsum(differences[order])))
-    smallest = max(int(lower[0]), point_count - int(upper[1]))
-    largest = min(int(upper[0]), point_count - int(lower[1]))
-    chosen = smallest + int(np.argmin(prefix[smallest : largest + 1]))
-    owners = np.ones(point_count, dtype=np.intp)
-    owners[order[:chosen]] = 0
-    return owners
-
-
-def _solve_by_cycle_canceling(
-    costs: np.ndarray, lower: np.ndarray, upper: np.ndarray
-) -> np.ndarray:
-    """Exact N-robot solution: min-cost flow by negative-cycle canceling on the robot graph.
-
-    An assignment is optimal if and only if its residual network has no negative cycle. With
-    unit supplies every residual cycle moves points between robots, so the network condenses to
-    N + 1 nodes: an edge a -> b costs min over a's points of lambda_zb - lambda_za (the cheapest
-    move of one point from a to b), an edge a -> t (cost 0) exists while a is below u, t -> a
-    (cost 0) while a is above l. From a feasible start, find a negative cycle by Bellman-Ford,
-    move along it as many points as keep improving, and repeat; each round lowers the cost, so
-    it ends, at an optimum.
-    """
-    robot_count = costs.shape[1]
-    owners = _feasible_start(costs, lower, upper)
-    tolerance = _CYCLE_TOLERANCE * (1.0 + float(np.max(np.abs(costs))))
-    while True:
-        counts = np.bincount(owners, minlength=robot_count)
-        graph, move_costs = _residual_graph(costs, owners, counts, lower, upper)
-        cycle = _find_negative_cycle(graph, tolerance)
-        if cycle is None:
-            return owners
-        _cancel_cycle(owners, counts, lower, upper, move_costs, cycle, tolerance)
-
-
-def _feasible_start(costs: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """A feasible, usually near-optimal assignment: cheapest robots, then the bounds repaired.
-
-    Robots above u hand their points of least regret to the cheapest robots with room; then
-    robots below l take the points that cost least extra from robots above l. Each pass moves
-    at least one point, so both loops end (sum l <= |F| <= sum u).
-    """
-    robot_count = costs.shape[1]
-    owners = np.argmin(costs, axis=1)
-    counts = np.bincount(owners, minlength=robot_count)
-    while np.any(counts > upper):
-        room = upper - counts
-        movable = np.flatnonzero((counts > upper)[owners])
-        destinations = np.where(room[None, :] > 0, costs[movable], np.inf)
-        targets = np.argmin(destinations, axis=1)
-        regret = destinations[np.arange(movable.size), targets] - costs[movable, owners[movable]]
-        order = np.argsort(regret, kind="stable")
-        movable, targets = movable[order], targets[order]
-        leaving = _rank_within_groups(owners[movable], robot_count)
-        keep = leaving < (counts - upper)[owners[movable]]
-        movable, targets = movable[keep], targets[keep]
-        entering = _rank_within_groups(targets, robot_count) < room[targets]
-        owners[movable[entering]] = targets[entering]
-        counts = np.bincount(owners, minlength=robot_count)
-    while np.any(counts < lower):
-        spare, need = counts - lower, lower - counts
-        donors = np.flatnonzero(spare[owners] > 0)
-        extra = np.where(need[None, :] > 0, costs[donors], np.inf)
-        extra -= costs[donors, owners[donors]][:, None]
-        targets = np.argmin(extra, axis=1)
-        order = np.argsort(extra[np.arange(donors.size), targets], kind="stable")
-        donors, targets = donors[order], targets[order]
-        keep = _rank_within_groups(owners[donors], robot_count) < spare[owners[donors]]
-        donors, targets = donors[keep], targets[keep]
-        entering = _rank_within_groups(targets, robot_count) < need[targets]
-        owners[donors[entering]] = targets[entering]
-        counts = np.bincount(owners, minlength=robot_count)
-    return owners
-
-
-def _rank_within_groups(labels: np.ndarray, group_count: int) -> np.ndarray:
-    """For each entry, how many earlier entries carry the same label."""
-    order = np.argsort(labels, kind="stable")
-    sorted_labels = labels[order]
-    starts = np.searchsorted(sorted_labels, np.arange(group_count))
-    ranks = np.empty(labels.size, dtype=np.intp)
-    ranks[order] = np.arange(labels.size) - starts[sorted_labels]
-    return ranks
-
-
-def _residual_graph(
-    costs: np.ndarray,
-    owners: np.ndarray,
-    counts: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The condensed residual network ``(N + 1, N + 1)`` (node N is t) and the move costs."""
-    point_count, robot_count = costs.shape
-    move_costs = costs - costs[np.arange(point_count), owners][:, None]
-    graph = np.full((robot_count + 1, robot_count + 1), np.inf)
-    order = np.argsort(owners, kind="stable")
-    starts = np.searchsorted(owners[order], np.arange(robot_count + 1))
-    occupied = np.flatnonzero(starts[1:] > starts[:-1])
-    graph[occupied, :robot_count] = np.minimum.reduceat(
-        move_costs[order], starts[occupied], axis=0
-    )
-    np.fill_diagonal(graph, np.inf)
-    graph[:robot_count, robot_count] = np.where(counts < upper, 0.0, np.inf)
-    graph[robot_count, :robot_count] = np.where(counts > lower, 0.0, np.inf)
-    return graph, move_costs
-
-
-def _find_negative_cycle(graph: np.ndarray, tolerance: float) -> list[int] | None:
-    """A cycle of weight below -tolerance, as nodes in edge order, or None if there is none.
-
-    Bellman-Ford from a virtual source joined to every node; a cycle among the predecessor
-    pointers always has negative weight, and one appears while a negative cycle exists.
-    """
-    node_count = graph.shape[0]
-    distances = np.zeros(node_count)
-    predecessors = np.full(node_count, -1)
-    nodes = np.arange(node_count)
-    for _ in range(_MAX_RELAXATION_ROUNDS * node_count):
-        candidates = distances[:, None] + graph
-        best = np.argmin(candidates, axis=0)
-        values = candidates[best, nodes]
-        improved = values < distances - tolerance
-        if not improved.any():
-            return None
-        distances[improved] = values[improved]
-        predecessors[improved] = best[improved]
-        cycle = _predecessor_cycle(predecessors)
-        if cycle is not None:
-            weight = sum(graph[node, cycle[(index + 1) % len(cycle)]]
-                         for index, node in enumerate(cycle))
-            if weight < -tolerance:
-                return cycle
-    raise AssignmentError("solve_assignment: negative-cycle search did not settle")
-
-
-def _predecessor_cycle(predecessors: np.ndarray) -> list[int] | None:
-    """A cycle of the predecessor pointers, listed so that each node precedes its successor."""
-    state = [0] * predecessors.size  # 0 unseen, 1 on the current walk, 2 done
-    for start in range(predecessors.size):
-        walk = []
-        node = start
-        while node >= 0 and state[node] == 0:
-            state[node] = 1
-            walk.append(node)
-            node = int(predecessors[node])
-        if node >= 0 and state[node] == 1:
-            return walk[walk.index(node):][::-1]
-        for visited in walk:
-            state[visited] = 2
-    return None
-
-
-def _cancel_cycle(
-    owners: np.ndarray,
-    counts: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    move_costs: np.ndarray,
-    cycle: list[int],
-    tolerance: float,
-) -> None:
-    """Move points along the cycle: k per edge, for the largest k that keeps improving.
-
-    Edge a -> b moves a's k cheapest points (by lambda_zb - lambda_za) to b; an edge through t
-    shifts a count within its bounds. The k-th points' costs add up to the marginal gain of
-    the k-th unit, non-decreasing in k, so the improving units form a prefix.
-    """
-    robot_count = move_costs.shape[1]
-    limit = owners.size
-    moves = []
-    for index, source in enumerate(cycle):
-        destination = cycle[(index + 1) % len(cycle)]
-        if source == robot_count:
-            limit = min(limit, int(counts[destination] - lower[destination]))
-        elif destination == robot_count:
-            limit = min(limit, int(upper[source] - counts[source]))
-        else:
-            members = np.flatnonzero(owners == source)
-            ranked = members[np.argsort(move_costs[members, destination], kind="stable")]
-            moves.append((ranked, destination))
-            limit = min(limit, ranked.size)
-    marginal = np.zeros(limit)
-    for ranked, destination in moves:
-        marginal += move_costs[ranked[:limit], destination]
-    improving = marginal < -tolerance
-    units = limit if improving.all() else max(int(np.argmin(improving)), 1)
-    for ranked, destination in moves:
-        owners[ranked[:units]] = destination
+    shifted = costs - costs.min(axis=1, keepdims=True)
+    spread = float(shifted.max(initial=0.0))
+    if spread == 0.0:
+        return np.zeros(costs.shape, dtype=np.int64)
+    node_count = costs.shape[0] + costs.shape[1] + 1
+    largest = _INT64_MAX // (4 * (node_count + 1) ** 2)
+    return np.rint(shifted / spread * largest).astype(np.int64)
 
 
 def _owners_from_indicator(values: np.ndarray, where: str) -> np.ndarray:

@@ -13,6 +13,7 @@ from scipy.optimize import linprog
 from epiplan.geometry import assignment
 from epiplan.geometry.assignment import (
     AssignmentError,
+    FrontierAssignment,
     assign_frontiers,
     build_assignment_model,
     frontier_share_bounds,
@@ -157,6 +158,17 @@ def test_weighted_capacities_change_the_split():
 # --- fast path against the model ---------------------------------------------------------------
 
 
+def _rounding_tolerance(costs):
+    """The documented bound on the fast path's excess cost: |F| spread / C (module docstring).
+
+    Plus 1e-9 for floating-point summation and the reference solvers' own tolerances.
+    """
+    point_count, robot_count = costs.shape
+    spread = float(np.max(costs.max(axis=1) - costs.min(axis=1), initial=0.0))
+    largest = np.iinfo(np.int64).max // (4 * (point_count + robot_count + 2) ** 2)
+    return point_count * spread / largest + 1e-9
+
+
 def _random_instance(rng):
     point_count = int(rng.integers(0, 13))
     robot_count = int(rng.integers(1, 5))
@@ -179,13 +191,13 @@ def test_fast_path_equals_model_optimum_on_random_instances():
         costs, lower, upper = _random_instance(rng)
         fast = solve_assignment(costs, lower, upper)
         model = solve_assignment_model(costs, lower, upper)
-        assert fast.total_cost == pytest.approx(model.total_cost, abs=1e-9)
+        assert fast.total_cost == pytest.approx(model.total_cost, abs=_rounding_tolerance(costs))
         expected_lower, expected_upper = frontier_share_bounds(*costs.shape)
         low = expected_lower if lower is None else lower
         high = expected_upper if upper is None else upper
         assert np.all(fast.counts() >= low) and np.all(fast.counts() <= high)
         robot_counts.add(costs.shape[1])
-    assert robot_counts == {1, 2, 3, 4}  # closed form, LP and trivial paths all exercised
+    assert robot_counts == {1, 2, 3, 4}
 
 
 def _relaxation_optimum(costs, lower, upper):
@@ -229,7 +241,7 @@ def test_fast_path_equals_lp_relaxation_on_larger_random_instances():
         fast = solve_assignment(costs, lower, upper)
         assert np.all(fast.counts() >= lower) and np.all(fast.counts() <= upper)
         assert fast.total_cost == pytest.approx(_relaxation_optimum(costs, lower, upper),
-                                                rel=1e-9, abs=1e-9)
+                                                rel=1e-9, abs=_rounding_tolerance(costs))
 
 
 @pytest.mark.parametrize("robot_count", [2, 3, 5])
@@ -240,7 +252,8 @@ def test_fast_path_equals_model_optimum_on_geometric_instances(robot_count):
         robots = rng.uniform(0, 50, (robot_count, 2))
         costs = traversal_time_costs(points, robots, rng.uniform(0.5, 1.5, robot_count))
         fast = solve_assignment(costs)
-        assert fast.total_cost == pytest.approx(solve_assignment_model(costs).total_cost)
+        assert fast.total_cost == pytest.approx(solve_assignment_model(costs).total_cost,
+                                                abs=_rounding_tolerance(costs))
 
 
 @pytest.mark.parametrize("robot_count", [2, 3, 5])
@@ -273,3 +286,41 @@ def test_fractional_bounds_are_rounded_inward():
     costs = np.array([[0.0, 1.0], [0.0, 1.0], [0.0, 1.0]])
     result = solve_assignment(costs, lower=0.5, upper=2.5)  # counts in [1, 2]
     assert result.counts().tolist() == [2, 1]
+
+
+@pytest.mark.parametrize("robot_count", [2, 5])
+def test_fast_path_equals_lp_relaxation_at_benchmark_scale(robot_count):
+    rng = np.random.default_rng(500 + robot_count)
+    points = rng.uniform(0, 50, (500, 2))
+    costs = traversal_time_costs(points, rng.uniform(0, 50, (robot_count, 2)), 1.0)
+    costs[:, 0] -= 20.0  # robot 0 preferred everywhere: the upper bound binds
+    lower, upper = frontier_share_bounds(500, robot_count)
+    fast = solve_assignment(costs)
+    assert fast.counts()[0] == upper and np.all(fast.counts() >= lower)
+    relaxation = _relaxation_optimum(costs, np.full(robot_count, lower),
+                                     np.full(robot_count, upper))
+    assert fast.total_cost == pytest.approx(relaxation, rel=1e-9, abs=_rounding_tolerance(costs))
+
+
+@pytest.mark.parametrize("magnitude", [1e-9, 1.0, 1e12])
+def test_cost_magnitude_and_offset_do_not_change_the_optimum(magnitude):
+    rng = np.random.default_rng(3)
+    costs = rng.random((30, 3))
+    optimum = solve_assignment_model(costs, lower=5, upper=15).total_cost
+    offsets = rng.uniform(-50.0, 50.0, (30, 1))  # per point: removed before scaling
+    fast = solve_assignment(costs * magnitude + offsets * magnitude, lower=5, upper=15)
+    recosted = FrontierAssignment.from_owners(fast.owners, costs).total_cost
+    assert recosted == pytest.approx(optimum, abs=_rounding_tolerance(costs))
+
+
+def test_upper_bounds_beyond_the_frontier_size_are_accepted():
+    costs = np.array([[0.0, 1.0], [0.0, 1.0], [1.0, 0.0]])
+    result = solve_assignment(costs, lower=0, upper=np.array([10**15, np.inf]))
+    assert result.owners.tolist() == [0, 0, 1]
+
+
+def test_infeasible_per_robot_bounds_name_the_sums():
+    with pytest.raises(AssignmentError, match=r"no split of 5 points.*sum of l = 6"):
+        solve_assignment(np.ones((5, 3)), lower=np.array([2, 2, 2]), upper=5)
+    with pytest.raises(AssignmentError, match=r"sum of u = 2"):
+        solve_assignment(np.zeros((3, 2)), lower=0, upper=1)
