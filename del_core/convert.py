@@ -26,8 +26,8 @@ True
 from __future__ import annotations
 
 from collections.abc import Hashable, Iterable
+from typing import TYPE_CHECKING
 
-import networkx as nx
 import numpy as np
 import scipy.sparse as sp
 
@@ -37,6 +37,9 @@ from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Relation, SparseRelation
 from del_core.syntax.formula import is_name
 from del_core.syntax.parser import parse_atom
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["to_networkx", "from_networkx", "KINDS"]
 
@@ -50,6 +53,8 @@ def to_networkx(model: KripkeModel) -> nx.MultiDiGraph:
     Sizes: a partition block of k worlds gives k² edges, so this is for models whose relations
     have up to a few million pairs (drawing, exporting, graph algorithms).
     """
+    import networkx as nx  # optional heavy import, only where it is needed
+
     graph = nx.MultiDiGraph(agents=tuple(model.agents),
                             belief_agents=tuple(a for a in model.agents if a in model.belief))
     designated = model.designated_mask
@@ -102,6 +107,7 @@ def from_networkx(graph: nx.Graph, agents: Iterable[str] | None = None,
     explicit belief relation. ``designated`` (nodes) defaults to the nodes whose attribute
     ``designated`` is true, else every world.
 
+    >>> import networkx as nx
     >>> graph = nx.Graph([("sun", "rain")])
     >>> graph.add_edges_from([("sun", "sun"), ("rain", "rain")])
     >>> graph.nodes["sun"]["atoms"] = ["dry"]

@@ -22,7 +22,6 @@ from collections.abc import Callable
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components
 
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, as_relation
@@ -137,7 +136,8 @@ def equivalence_partition(relation: RelationLike) -> Partition | None:
         return relation
     if not is_equivalence(relation):
         return None
-    _, labels = connected_components(relation.to_csr(), directed=False)
+    from scipy.sparse import csgraph  # imported when first needed
+    _, labels = csgraph.connected_components(relation.to_csr(), directed=False)
     return Partition(labels)
 
 
