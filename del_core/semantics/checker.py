@@ -51,7 +51,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from del_core.errors import DelError, ModelError
 from del_core.models.kripke import KripkeModel
@@ -269,10 +268,18 @@ class TransitiveClosure:
             return None
         if len(self.relations) == 1:
             return self.relations[0]
-        graph = self._graph
-        count = graph.shape[0]
-        labels = connected_components(graph, directed=False)[1] if count else np.zeros(0)
-        return Partition(labels[: self.n_worlds])
+        # One edge from each world to its block node in each partition, built directly in CSR
+        # form (row w lists its k block nodes): nothing to sort.
+        n, k = self.n_worlds, len(self.relations)
+        offsets = np.cumsum([n] + [r.n_blocks for r in self.relations])
+        block_nodes = np.column_stack([offset + r.labels for offset, r in
+                                       zip(offsets[:-1], self.relations, strict=True)])
+        count = int(offsets[-1])
+        indptr = np.concatenate([np.arange(0, n * k + 1, k), np.full(count - n, n * k)])
+        graph = sp.csr_matrix((np.ones(n * k, dtype=np.int8), block_nodes.reshape(-1), indptr),
+                              shape=(count, count))
+        labels = _csgraph().connected_components(graph, directed=False)[1]
+        return Partition(labels[:n])
 
     @cached_property
     def _block_node_agents(self) -> np.ndarray:
@@ -345,8 +352,8 @@ class TransitiveClosure:
             return None
         start = graph.shape[0]
         extended = _with_source(graph, first)
-        order, predecessors = breadth_first_order(extended, start, directed=True,
-                                                  return_predecessors=True)
+        order, predecessors = _csgraph().breadth_first_order(extended, start, directed=True,
+                                                             return_predecessors=True)
         worlds_in_order = order[order < n]
         hits = worlds_in_order[np.asarray(targets, dtype=bool)[worlds_in_order]]
         if hits.size == 0:
@@ -375,6 +382,14 @@ class TransitiveClosure:
         raise AssertionError("a graph edge between worlds comes from a sparse relation")
 
 
+def _csgraph():
+    """``scipy.sparse.csgraph``, imported on first use (it adds a tenth of a second to the
+    start of every program that imports the checker, and most formulas never need it)."""
+    from scipy.sparse import csgraph
+
+    return csgraph
+
+
 def _with_source(graph: sp.csr_matrix, first: np.ndarray) -> sp.csr_matrix:
     """The graph with one more node, numbered last, whose edges go to the nodes ``first``."""
     count = graph.shape[0]
@@ -387,8 +402,8 @@ def _with_source(graph: sp.csr_matrix, first: np.ndarray) -> sp.csr_matrix:
 def _reached_from(graph: sp.csr_matrix, starts: np.ndarray) -> np.ndarray:
     """A boolean mask over the graph's nodes: reachable from ``starts`` in zero steps or more."""
     extended = _with_source(graph, starts)
-    order = breadth_first_order(extended, graph.shape[0], directed=True,
-                                return_predecessors=False)
+    order = _csgraph().breadth_first_order(extended, graph.shape[0], directed=True,
+                                           return_predecessors=False)
     reached = np.zeros(graph.shape[0] + 1, dtype=bool)
     reached[order] = True
     return reached[:-1]
