@@ -5,10 +5,10 @@
    (after which every child knows), for n = 10, 14, 16, 18; the same protocol by product
    update with the one-event announcement model, and for n = 10 once by the naive reference
    update of the tests (tests/helpers/reference_update.py) for the ratio.
-2. A chain of 1,000 product updates on a 64-world model (six atoms, three agents each seeing
-   two of them): semi-private peeks, public flips and privately observed flips in turn, with
-   the bisimulation contraction after each; and a chain of 1,000 size-preserving updates
-   (peeks and public flips) without contraction.
+2. Chains of 1,000 product updates on a 64-world model (six atoms, three agents each seeing
+   two of them): size-preserving peeks and public flips, without and with the bisimulation
+   contraction after each update; with private announcements added; with privately observed
+   flips added (false beliefs about facts: the contracted model plateaus near 10^4 worlds).
 
 Run: ``python benchmarks/bench_update.py [--repeats N] [--sizes 10 14 16 18]``. Figures are
 medians over the repeats (per step: the median over steps of one run, then over repeats).
@@ -28,6 +28,7 @@ from del_core.models.event_builders import (
     announcement_event,
     factual_change_event,
     observed_action_event,
+    private_announcement_event,
     semi_private_announcement_event,
 )
 from del_core.models.events import EventModel
@@ -111,7 +112,7 @@ def report_reference(n: int) -> None:
     reference_seconds = time.perf_counter() - start
     fast = statistics.median(_timed(lambda: by_product(model, at_least_one(n)))
                              for _ in range(5))
-    assert reference.world_names == by_product(model, at_least_one(n)).world_names
+    assert reference == by_product(model, at_least_one(n))
     print(f"reference update, n = {n}, father's announcement: {reference_seconds:.2f} s; "
           f"vectorised product {fast * 1000:.2f} ms; ratio {reference_seconds / fast:.0f}x")
 
@@ -140,27 +141,36 @@ def chain_model(seed: int) -> KripkeModel:
                        knowledge, (actual,))
 
 
-def chain_events(with_private: bool) -> list[EventModel]:
-    """The event models the chain cycles through."""
-    events = []
-    for k, atom in enumerate(CHAIN_ATOMS):
-        agent = CHAIN_AGENTS[(k + 1) % 3]
-        events.append(semi_private_announcement_event(Atom(atom), agent, CHAIN_AGENTS))
-        events.append(factual_change_event({atom: Not(Atom(atom))}, CHAIN_AGENTS))
-        if with_private:
-            flip = factual_change_event({atom: Not(Atom(atom))}, CHAIN_AGENTS)
-            events.append(observed_action_event(flip, CHAIN_AGENTS[k % 3]))
-    return events
+def chain_event(scenario: str, step: int, model: KripkeModel) -> EventModel:
+    """The step-th event model of a scenario, cycling over the atoms and agents.
+
+    ``public``: a semi-private peek (an agent learns whether p_k, the others see it) and a
+    public flip of p_k, in turn. ``private announcements``: those and, every third step, an agent
+    privately told the actual value of p_k (the others believe nothing happened). ``private
+    flips``: peeks, public flips and, every third step, a flip of p_k only one agent observes."""
+    atom = Atom(CHAIN_ATOMS[step % 6])
+    kind = step % (2 if scenario == "public" else 3)
+    if kind == 0:
+        return semi_private_announcement_event(atom, CHAIN_AGENTS[(step + 1) % 3], CHAIN_AGENTS)
+    if kind == 1:
+        return factual_change_event({atom.name: Not(atom)}, CHAIN_AGENTS)
+    agent = CHAIN_AGENTS[step % 3]
+    if scenario == "private announcements":
+        actual = model.designated[0]
+        told = atom if model.holds_at(actual, atom) else Not(atom)
+        return private_announcement_event(told, agent, CHAIN_AGENTS)
+    return observed_action_event(factual_change_event({atom.name: Not(atom)}, CHAIN_AGENTS), agent)
 
 
-def run_chain(length: int, minimize: bool, seed: int) -> tuple[list[float], list[float], list[int]]:
+def run_chain(scenario: str, length: int, minimize: bool, seed: int
+              ) -> tuple[list[float], list[float], list[int]]:
     """Update times, contraction times and model sizes along one chain."""
     model = chain_model(seed)
-    events = chain_events(with_private=minimize)
     update_times, contract_times, sizes = [], [], []
     for step in range(length):
+        event_model = chain_event(scenario, step, model)
         start = time.perf_counter()
-        model = product_update(model, events[step % len(events)])
+        model = product_update(model, event_model)
         update_times.append(time.perf_counter() - start)
         if minimize:
             start = time.perf_counter()
@@ -170,21 +180,27 @@ def run_chain(length: int, minimize: bool, seed: int) -> tuple[list[float], list
     return update_times, contract_times, sizes
 
 
+CHAINS = (("public", False), ("public", True), ("private announcements", True),
+          ("private flips", True))
+
+
 def report_chain(repeats: int, length: int = 1000) -> None:
-    print(f"\nchain of {length} product updates from a 64-world model")
-    for minimize in (False, True):
-        runs = [run_chain(length, minimize, seed) for seed in range(repeats)]
+    print(f"\nchain of {length} product updates from a 64-world model (medians)")
+    print(f"{'scenario':>22} {'contract':>8} {'update ms':>10} {'contract ms':>12} "
+          f"{'total s':>8} {'largest':>8} {'final':>6}")
+    for scenario, minimize in CHAINS:
+        # The private-flip chain plateaus at about 10^4 worlds: one run is enough.
+        runs = [run_chain(scenario, length, minimize, seed)
+                for seed in range(1 if scenario == "private flips" else repeats)]
         per_update = statistics.median(statistics.median(u) for u, _, _ in runs)
+        per_contract = (statistics.median(statistics.median(c) for _, c, _ in runs)
+                        if minimize else 0.0)
         total = statistics.median(sum(u) + sum(c) for u, c, _ in runs)
         largest = max(max(s) for _, _, s in runs)
         final = statistics.median(s[-1] for _, _, s in runs)
-        line = (f"  {'with' if minimize else 'without'} contraction: update "
-                f"{per_update * 1000:.3f} ms (median)")
-        if minimize:
-            per_contract = statistics.median(statistics.median(c) for _, c, _ in runs)
-            line += f", contract {per_contract * 1000:.3f} ms"
-        print(line + f"; total {total:.2f} s; largest model {largest} worlds, "
-              f"final {final:.0f}", flush=True)
+        print(f"{scenario:>22} {'yes' if minimize else 'no':>8} {per_update * 1000:>10.3f} "
+              f"{per_contract * 1000:>12.3f} {total:>8.2f} {largest:>8} {final:>6.0f}",
+              flush=True)
 
 
 def main() -> None:

@@ -217,10 +217,10 @@ def _relation_product(
     relation restricted to ``world_of`` (a world once per surviving event), each of its entries
     kept where the (small, dense) event relation relates the two entries' events."""
     if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
-        pair_key = (world_relation.labels[world_of] * event_relation.n_blocks
-                    + event_relation.labels[event_of])
-        _, labels = np.unique(pair_key, return_inverse=True)
-        return Partition(labels)
+        # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
+        # np.unique(..., return_inverse=True), in order of their first world.
+        return Partition(world_relation.labels[world_of] * event_relation.n_blocks
+                         + event_relation.labels[event_of])
     restricted = world_relation.restrict(world_of).to_csr()
     rows = np.repeat(np.arange(len(world_of)), np.diff(restricted.indptr))
     event_matrix = event_relation.to_csr().toarray()

@@ -9,8 +9,9 @@ relations as sets of name pairs. ``reference_product_update`` builds M ⊗ E pai
 - the atoms true at (w, e): those of w, each atom of post(e) set to its formula's value at w;
 - designated: the pairs of designated worlds and designated events.
 
-Formulas are evaluated by ``holds(model, world, formula)``; the default is the reference formula
-evaluator of ``reference_semantics``.
+Formulas are evaluated in the model before the update by ``holds(model, world, formula)`` on
+the ``reference_semantics.ReferenceModel`` form of the plain model (worlds are the names); the
+default is that module's reference evaluator.
 """
 
 from __future__ import annotations
@@ -89,7 +90,10 @@ def reference_model(plain: PlainModel) -> ReferenceModel:
     """The plain model in the reference evaluator's form (worlds are the names)."""
 
     def successors(pairs: Pairs) -> dict[str, frozenset[str]]:
-        return {w: frozenset(v for u, v in pairs if u == w) for w in plain.worlds}
+        found: dict[str, set[str]] = {w: set() for w in plain.worlds}
+        for w, v in pairs:
+            found[w].add(v)
+        return {w: frozenset(targets) for w, targets in found.items()}
 
     return ReferenceModel(
         worlds=plain.worlds,
@@ -99,23 +103,19 @@ def reference_model(plain: PlainModel) -> ReferenceModel:
     )
 
 
-def reference_holds(plain: PlainModel, world: str, formula: Formula) -> bool:
-    """Whether the formula holds at the world, by the reference formula evaluator."""
-    return evaluate(reference_model(plain), world, formula)
-
-
 def reference_product_update(
     plain: PlainModel,
     event_model: EventModel,
-    holds: Callable[[PlainModel, str, Formula], bool] = reference_holds,
+    holds: Callable[[ReferenceModel, str, Formula], bool] = evaluate,
 ) -> PlainModel:
     """M ⊗ E over every pair (w, e) with M, w ⊨ pre(e), by the definition, pair by pair."""
+    before = reference_model(plain)
     events = event_model.event_names
     event_knowledge = {a: _pairs(event_model.knowledge[a], events) for a in event_model.agents}
     event_belief = {a: _pairs(event_model.belief_relation(a), events) for a in event_model.agents}
     pairs = [
         (w, e) for w in plain.worlds for k, e in enumerate(events)
-        if holds(plain, w, event_model.preconditions[k])
+        if holds(before, w, event_model.preconditions[k])
     ]
 
     def name(pair: tuple[str, str]) -> str:
@@ -125,7 +125,7 @@ def reference_product_update(
     for w, e in pairs:
         atoms = set(plain.true_atoms[w])
         for atom, value in event_model.postconditions[event_model.event(e)].items():
-            if holds(plain, w, value):
+            if holds(before, w, value):
                 atoms.add(atom)
             else:
                 atoms.discard(atom)
