@@ -247,6 +247,12 @@ def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: Tex
                 out.write(f"  {line}\n")
 
 
+def _mentions_distributed_knowledge(formulas: Sequence[Formula]) -> bool:
+    from del_core.syntax.formula import DistributedKnowledge
+
+    return any(isinstance(node, DistributedKnowledge) for f in formulas for node in f.walk())
+
+
 def _guarded(run: Callable[[], int]) -> int:
     """Turn every failure into a one-line message and exit status 2 (never a traceback)."""
     try:
@@ -275,6 +281,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     def run() -> int:
         plan = _load_plan(args)
+        if args.minimize and plan.steps and _mentions_distributed_knowledge(plan.formulas):
+            print(f"{PROGRAM}: warning: --minimize can change the answers of D_ formulas "
+                  "(distributed knowledge is not invariant under bisimulation)", file=sys.stderr)
         model = _apply_steps(plan, args.minimize)
         answers = _evaluate(model, plan, args)
         _write_outputs(model, args)

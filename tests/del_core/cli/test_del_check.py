@@ -159,6 +159,13 @@ def test_minimize_contracts_after_updates(capsys, tmp_path):
     assert sizes == {False: 16, True: 8}
 
 
+def test_minimize_warns_about_distributed_knowledge(capsys):
+    status, out, err = run(capsys, MUDDY, "--announce", "m0", "--minimize", "D_{c1,c2} m0")
+    assert (status, out) == (0, "true\n")
+    assert "warning" in err and "D_" in err
+    assert run(capsys, MUDDY, "--announce", "m0", "--minimize", "K_c1 m0")[2] == ""
+
+
 def test_save_model_round_trip(capsys, tmp_path):
     saved = tmp_path / "after.json"
     run(capsys, MUDDY, "--announce", FATHER, "--announce", NOBODY, "--save-model", str(saved))
