@@ -515,8 +515,9 @@ class Checker:
 
     Every distinct sub-formula is evaluated once per checker; models derived by announcements
     and event updates inside formulas get checkers of their own, built once and kept.
-    Extensions are read-only arrays owned by the memo. ``event_models`` names the event models
-    that ``[E:e]ψ`` formulas refer to.
+    Extensions are read-only arrays owned by the memo, which keeps one byte per world for each
+    distinct sub-formula seen as long as the checker lives. ``event_models`` names the event
+    models that ``[E:e]ψ`` formulas refer to.
 
     >>> import numpy as np
     >>> from del_core.models.kripke import KripkeModel
@@ -544,10 +545,12 @@ class Checker:
 
     @property
     def model(self) -> KripkeModel:
+        """The model this checker evaluates formulas on."""
         return self._model
 
     @property
     def event_models(self) -> Mapping[str, EventModel]:
+        """The event models ``[E:e]ψ`` can name, by name (read-only)."""
         return self._event_models
 
     @property
@@ -590,8 +593,11 @@ class Checker:
     # -- derived structure, each built once ---------------------------------------------------
 
     def relations(self, group: Sequence[str], kind: str = KNOWLEDGE) -> tuple[Relation, ...]:
-        """The knowledge (or belief) relations of the group's agents, in group order."""
+        """The knowledge (or belief) relations of the group's agents, in group order; an
+        agent the model does not have is an ``UnknownAgentError`` naming it."""
         model = self._model
+        if kind not in (KNOWLEDGE, BELIEF):
+            raise ValueError(f"relation kind must be {KNOWLEDGE!r} or {BELIEF!r}, not {kind!r}")
         relation_of = model.knowledge_relation if kind == KNOWLEDGE else model.belief_relation
         return tuple(relation_of(agent) for agent in group)
 
@@ -610,7 +616,20 @@ class Checker:
         return self._closures[key]
 
     def after_announcement(self, announced: Formula | str) -> Restriction:
-        """The model restricted to the worlds where ``announced`` holds, names kept."""
+        """The model restricted to the worlds where ``announced`` holds, names kept (built
+        once per announced formula; ``[!φ]ψ`` evaluates ψ with its checker).
+
+        >>> import numpy as np
+        >>> from del_core.models.kripke import KripkeModel
+        >>> from del_core.models.relations import Partition
+        >>> from del_core.syntax.formula import Atom
+        >>> model = KripkeModel(("a",), ("w0", "w1", "w2"), ("p",),
+        ...                     np.array([[True], [False], [True]]), {"a": Partition.total(3)},
+        ...                     designated=(0,))
+        >>> after = Checker(model).after_announcement(Atom("p"))
+        >>> after.checker.model.world_names, after.kept.tolist()
+        (('w0', 'w2'), [0, 2])
+        """
         announced = as_formula(announced)
         if announced not in self._restrictions:
             kept = np.flatnonzero(self.extension(announced))
@@ -629,7 +648,21 @@ class Checker:
                              ) from None
 
     def after_update(self, name: str) -> Product:
-        """The full product of the model with the event model called ``name``."""
+        """The full product of the model with the event model called ``name`` (built once per
+        event model; ``[E:e]ψ`` evaluates ψ with its checker).
+
+        >>> import numpy as np
+        >>> from del_core.models.event_builders import factual_change_event
+        >>> from del_core.models.kripke import KripkeModel
+        >>> from del_core.models.relations import Partition
+        >>> from del_core.syntax.formula import Atom, Not
+        >>> model = KripkeModel(("a",), ("w0", "w1"), ("p",), np.array([[True], [False]]),
+        ...                     {"a": Partition.total(2)}, designated=(0,))
+        >>> flip = {"F": factual_change_event({"p": Not(Atom("p"))}, ("a",))}
+        >>> product = Checker(model, flip).after_update("F")
+        >>> product.checker.model.world_names, product.world_of.tolist()
+        (('w0.e', 'w1.e'), [0, 1])
+        """
         if name not in self._products:
             from del_core.semantics.update import product_with_origins
 
