@@ -8,7 +8,7 @@
 2. Chains of 1,000 product updates on a 64-world model (six atoms, three agents each seeing
    two of them): size-preserving peeks and public flips, without and with the bisimulation
    contraction after each update; with private announcements added; with privately observed
-   flips added (false beliefs about facts: the contracted model plateaus near 10^4 worlds).
+   flips added (false beliefs about facts). The contracted models stay bounded.
 
 Run: ``python benchmarks/bench_update.py [--repeats N] [--sizes 10 14 16 18]``. Figures are
 medians over the repeats (per step: the median over steps of one run, then over repeats).
@@ -189,9 +189,7 @@ def report_chain(repeats: int, length: int = 1000) -> None:
     print(f"{'scenario':>22} {'contract':>8} {'update ms':>10} {'contract ms':>12} "
           f"{'total s':>8} {'largest':>8} {'final':>6}")
     for scenario, minimize in CHAINS:
-        # The private-flip chain plateaus at about 10^4 worlds: one run is enough.
-        runs = [run_chain(scenario, length, minimize, seed)
-                for seed in range(1 if scenario == "private flips" else repeats)]
+        runs = [run_chain(scenario, length, minimize, seed) for seed in range(repeats)]
         per_update = statistics.median(statistics.median(u) for u, _, _ in runs)
         per_contract = (statistics.median(statistics.median(c) for _, c, _ in runs)
                         if minimize else 0.0)
