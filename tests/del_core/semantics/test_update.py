@@ -19,6 +19,7 @@ from del_core.syntax.formula import (
     Atom,
     Believes,
     Bottom,
+    EventUpdateDual,
     Knows,
     KnowsWhether,
     Not,
@@ -296,3 +297,17 @@ def test_announce_keeps_the_designated_worlds_where_the_formula_holds():
     model = coin().with_designated([0, 1])
     after = announce(model, p)
     assert after.world_names == ("h",) and after.designated == (0,)
+
+
+def test_dynamic_preconditions_use_the_named_event_models():
+    model = coin()
+    learn = semi_private_announcement_event(p, "a", model.agents)
+    # Executable where a would come to know p by the peek: at h only.
+    event_model = announcement_event(EventUpdateDual("peek", None, Knows("a", p)), model.agents)
+    with pytest.raises(ModelError, match="unknown event model 'peek'"):
+        product_update(model, event_model)
+    after = product_update(model, event_model, event_models={"peek": learn})
+    assert after.world_names == ("h.e",)
+    announced = announce(model, EventUpdateDual("peek", None, Knows("a", p)),
+                         event_models={"peek": learn})
+    assert announced.world_names == ("h",)
