@@ -5,6 +5,7 @@ from __future__ import annotations
 import shutil
 import subprocess
 import sys
+import sysconfig
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,11 +43,17 @@ def test_fresh_non_editable_install_finds_its_grammar(tmp_path):
         else:
             shutil.copy(origin, source / name)
     venv = tmp_path / "venv"
-    created = _run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], tmp_path)
+    created = _run([sys.executable, "-m", "venv", str(venv)], tmp_path)
     assert created.returncode == 0, created.stderr
     python = venv / "bin" / "python"
+    # The new environment borrows the running interpreter's dependencies (numpy, lark, ...)
+    # through a .pth file, whether or not the suite itself runs inside a virtual environment.
+    purelib = _run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                   tmp_path).stdout.strip()
+    borrowed = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
+    (Path(purelib) / "borrowed_dependencies.pth").write_text("\n".join(sorted(borrowed)) + "\n")
     installed = _run([str(python), "-m", "pip", "install", "--quiet", "--no-deps",
-                      "--no-build-isolation", "--ignore-installed", str(source)], tmp_path)
+                      "--ignore-installed", str(source)], tmp_path)
     assert installed.returncode == 0, installed.stderr
     shutil.rmtree(source)  # nothing may be read from the source tree any more
     empty = tmp_path / "empty"
