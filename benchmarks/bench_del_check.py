@@ -1,7 +1,8 @@
 """Muddy children through the ``del-check`` command: JSON load + checking, and the full protocol.
 
-For each n the script writes the 2^n-world model file (worlds ``w`` + bits, child i cannot see
-its own forehead), then times, as whole processes (start-up included, medians of repeats):
+For each n the script writes the 2^n-world model file with ``del_core.examples.muddy_children``
+(worlds ``w`` + bits, every child muddy), then times, as whole processes (start-up included,
+medians of repeats):
 
 * static: one formula with n ``Kw`` operators (``!Kw_c0 m0 & ... & !Kw_c{n-1} m{n-1}``);
 * protocol: the father's announcement, then n-1 rounds of "nobody knows whether", then the
@@ -12,7 +13,6 @@ Run: ``python benchmarks/bench_del_check.py [n ...]`` (default 8 12 16).
 
 from __future__ import annotations
 
-import json
 import shutil
 import statistics
 import subprocess
@@ -21,19 +21,8 @@ import tempfile
 import time
 from pathlib import Path
 
-
-def muddy_model_json(n: int) -> dict:
-    """The muddy children model with n children, every child muddy, as the file format."""
-    names = [format(w, f"0{n}b") for w in range(2 ** n)]
-    worlds = {f"w{bits}": [f"m{i}" for i, bit in enumerate(bits) if bit == "1"] for bits in names}
-    relations = {}
-    for i in range(n):
-        blocks: dict[str, list[str]] = {}
-        for bits in names:
-            blocks.setdefault(bits[:i] + "?" + bits[i + 1:], []).append(f"w{bits}")
-        relations[f"c{i}"] = {"partition": list(blocks.values())}
-    return {"agents": [f"c{i}" for i in range(n)], "worlds": worlds, "relations": relations,
-            "designated": ["w" + "1" * n]}
+from del_core.examples import muddy_children
+from del_core.io import save_model
 
 
 def timed(command: list[str], repeats: int) -> tuple[float, str]:
@@ -56,7 +45,7 @@ def main(sizes: list[int]) -> None:
     with tempfile.TemporaryDirectory() as folder:
         for n in sizes:
             path = Path(folder) / f"muddy{n}.json"
-            path.write_text(json.dumps(muddy_model_json(n)))
+            save_model(muddy_children.initial_model(n), path)  # every child muddy
             nobody = " & ".join(f"!Kw_c{i} m{i}" for i in range(n))
             father = " | ".join(f"m{i}" for i in range(n))
             everyone = " & ".join(f"K_c{i} m{i}" for i in range(n))
