@@ -32,7 +32,6 @@ import json
 import os
 import re
 import sys
-import uuid
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -45,6 +44,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from del_core.errors import DelError, ModelError
+from del_core.files import write_atomically
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
@@ -918,20 +918,11 @@ def _write_atomically(text: str, target: str | os.PathLike | IO[str]) -> None:
     if isinstance(target, str) and target == "-":
         sys.stdout.write(text)
         return
-    path = Path(target)
-    temporary = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
     try:
-        descriptor = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-        with open(descriptor, "w", encoding="utf-8") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
+        write_atomically(target, text.encode("utf-8"))
     except OSError as error:
-        temporary.unlink(missing_ok=True)
         raise ModelError(f"{os.fspath(target)}: cannot write the file: "
                          f"{error.strerror or error}") from None
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
 
 
 def save_model(model: KripkeModel, target: str | os.PathLike | IO[str], *,

@@ -21,12 +21,12 @@ import json
 import os
 import shutil
 import subprocess
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from del_core.errors import DelError
+from del_core.files import write_atomically
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation
 
@@ -71,8 +71,10 @@ def _labelled_edges(model: KripkeModel) -> list[tuple[int, int, str, str, bool, 
 
 
 def _world_label(model: KripkeModel, world: int) -> str:
+    """The world's name over its true atoms, two atoms a line."""
     atoms = model.true_atoms(world)
-    return model.world_names[world] + ("\n" + ", ".join(atoms) if atoms else "")
+    lines = [", ".join(atoms[i:i + 2]) for i in range(0, len(atoms), 2)]
+    return "\n".join([model.world_names[world], *lines])
 
 
 def to_dot(model: KripkeModel) -> str:
@@ -94,18 +96,6 @@ def to_dot(model: KripkeModel) -> str:
         lines.append(f"  w{source} -> w{target} [{', '.join(attributes)}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
-
-
-def _write_atomically(path: Path, data: bytes) -> None:
-    directory = path.parent if str(path.parent) else Path(".")
-    handle, temporary = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
 
 
 def _draw_with_matplotlib(model: KripkeModel, fmt: str) -> bytes:
@@ -171,5 +161,8 @@ def render(model: KripkeModel, path: str | os.PathLike[str]) -> Path:
         data = completed.stdout
     else:
         data = _draw_with_matplotlib(model, suffix[1:])
-    _write_atomically(target, data)
+    try:
+        write_atomically(target, data)
+    except OSError as error:
+        raise RenderError(f"{target}: cannot write the file: {error.strerror or error}") from None
     return target
