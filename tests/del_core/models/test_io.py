@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from spec_models import SPEC_EVENT_MODEL, SPEC_MODEL
 
 from del_core.errors import ModelError
 from del_core.io import (
@@ -36,22 +37,6 @@ from del_core.syntax.formula import Atom, Bottom, Top
 from del_core.testing import event_models, kripke_models
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
-SPEC_MODEL = {
-    "agents": ["a", "b"],
-    "worlds": {"w0": ["p", "track(A1,p11_1)"], "w1": ["p"], "w2": []},
-    "relations": {
-        "a": {"partition": [["w0", "w1"], ["w2"]]},
-        "b": {"edges": [["w0", "w0"], ["w0", "w2"], ["w1", "w1"], ["w2", "w2"]]},
-    },
-    "beliefs": {"a": {"edges": [["w0", "w1"], ["w1", "w1"], ["w2", "w2"]]}},
-    "designated": ["w0"],
-}
-SPEC_EVENT_MODEL = {
-    "agents": ["a", "b"],
-    "events": {"e0": {"pre": "p", "post": {"q": "false"}}, "e1": {"pre": "true"}},
-    "relations": {"a": {"partition": [["e0", "e1"]]}, "b": {"partition": [["e0"], ["e1"]]}},
-    "designated": ["e0"],
-}
 
 
 def muddy(n: int) -> KripkeModel:

@@ -13,6 +13,7 @@ import json
 from pathlib import Path
 
 import pytest
+from spec_models import SPEC_EVENT_MODEL, SPEC_MODEL
 
 from del_core.errors import DelError, FormulaSyntaxError, ModelError
 from del_core.io import (
@@ -29,22 +30,6 @@ BAD_MODELS = HERE / "bad_models"
 BAD_EVENT_MODELS = HERE / "bad_event_models"
 
 # The valid files every corpus entry is a one-fault variation of.
-GOOD_MODEL = {
-    "agents": ["a", "b"],
-    "worlds": {"w0": ["p", "track(A1,p11_1)"], "w1": ["p"], "w2": []},
-    "relations": {
-        "a": {"partition": [["w0", "w1"], ["w2"]]},
-        "b": {"edges": [["w0", "w0"], ["w0", "w2"], ["w1", "w1"], ["w2", "w2"]]},
-    },
-    "beliefs": {"a": {"edges": [["w0", "w1"], ["w1", "w1"], ["w2", "w2"]]}},
-    "designated": ["w0"],
-}
-GOOD_EVENT_MODEL = {
-    "agents": ["a", "b"],
-    "events": {"e0": {"pre": "p", "post": {"q": "false"}}, "e1": {"pre": "true"}},
-    "relations": {"a": {"partition": [["e0", "e1"]]}, "b": {"partition": [["e0"], ["e1"]]}},
-    "designated": ["e0"],
-}
 
 
 def syntax_error_text(text: str) -> str:
@@ -69,11 +54,11 @@ EVENT_MODEL_CASES = expected_messages(BAD_EVENT_MODELS)
 
 
 def test_the_good_files_load():
-    model = model_from_dict(GOOD_MODEL)
+    model = model_from_dict(SPEC_MODEL)
     assert model.world_names == ("w0", "w1", "w2")
-    event_model = event_model_from_dict(GOOD_EVENT_MODEL)
+    event_model = event_model_from_dict(SPEC_EVENT_MODEL)
     assert event_model.event_names == ("e0", "e1")
-    with_events = model_from_dict({**GOOD_MODEL, "event_models": {"E": GOOD_EVENT_MODEL}})
+    with_events = model_from_dict({**SPEC_MODEL, "event_models": {"E": SPEC_EVENT_MODEL}})
     assert with_events == model
 
 
@@ -143,24 +128,24 @@ def test_a_file_that_cannot_be_read(tmp_path):
 
 def test_a_byte_order_mark_is_allowed(tmp_path):
     path = tmp_path / "bom.json"
-    path.write_bytes(b"\xef\xbb\xbf" + json.dumps(GOOD_MODEL).encode())
-    assert load_model(path) == model_from_dict(GOOD_MODEL)
+    path.write_bytes(b"\xef\xbb\xbf" + json.dumps(SPEC_MODEL).encode())
+    assert load_model(path) == model_from_dict(SPEC_MODEL)
 
 
 def test_dict_input_with_python_types():
-    data = {**GOOD_MODEL, "worlds": {**GOOD_MODEL["worlds"], 3: []}}
+    data = {**SPEC_MODEL, "worlds": {**SPEC_MODEL["worlds"], 3: []}}
     with pytest.raises(ModelError, match=r"^<dict>: worlds: key 3 is not a string$"):
         model_from_dict(data)
-    data = {**GOOD_MODEL, "designated": ("w0",), "agents": ("a", "b")}
-    assert model_from_dict(data) == model_from_dict(GOOD_MODEL)
+    data = {**SPEC_MODEL, "designated": ("w0",), "agents": ("a", "b")}
+    assert model_from_dict(data) == model_from_dict(SPEC_MODEL)
     with pytest.raises(ModelError, match=r"designated: expected an array of world names, got "
                                          r"a Python set"):
-        model_from_dict({**GOOD_MODEL, "designated": {"w0"}})
+        model_from_dict({**SPEC_MODEL, "designated": {"w0"}})
 
 
 def test_long_formulas_are_shortened_in_messages():
     long = "p & " * 40 + "("
-    data = {**GOOD_EVENT_MODEL, "events": {"e0": {"pre": long}, "e1": {}}}
+    data = {**SPEC_EVENT_MODEL, "events": {"e0": {"pre": long}, "e1": {}}}
     with pytest.raises(ModelError) as caught:
         event_model_from_dict(data)
     first_line = str(caught.value).splitlines()[0]
@@ -171,9 +156,9 @@ def test_long_formulas_are_shortened_in_messages():
 def test_the_first_fault_in_file_order_is_reported():
     worlds = {"w0": ["p", "p"], "w1": ["K_a p"]}
     with pytest.raises(ModelError, match=r"worlds\.w1\[0\]: 'K_a p' is not an atom"):
-        model_from_dict({**GOOD_MODEL, "worlds": worlds})
+        model_from_dict({**SPEC_MODEL, "worlds": worlds})
     partition = [["w0", "w9"], ["w1", "w1"]]
-    data = {**GOOD_MODEL, "relations": {**GOOD_MODEL["relations"], "a": {"partition": partition}}}
+    data = {**SPEC_MODEL, "relations": {**SPEC_MODEL["relations"], "a": {"partition": partition}}}
     with pytest.raises(ModelError, match=r"relations\.a\.partition\[0\]\[1\]: unknown world"):
         model_from_dict(data)
 
