@@ -13,9 +13,11 @@ later commands can only make in full.
 Known obstacles are occupied-cell centres ``(N, 2)``; each blocks the disc of radius
 ``obstacle_radius`` around it (by default half a 0.5 m cell's diagonal, so the disc covers the
 cell). The safety filter (:func:`first_step_clearance`) bounds the distance from the whole swept
-arc of the first step to every known obstacle: the arc lies within its sagitta of its chord, so
-(distance to the chord) - (sagitta) is a lower bound. A first command is admissible when that
-bound is at least min(obstacle_radius, current clearance). A zero-speed command (stop or turn in
+arc of the first step to every known obstacle: an arc that turns by at most pi lies within its
+sagitta of its chord, so (distance to the chord) - (sagitta) is a lower bound; an arc that turns
+further lies on its turning circle, so | distance to the circle's centre - its radius | is one.
+A first command is admissible when that bound is at least min(obstacle_radius, current
+clearance). A zero-speed command (stop or turn in
 place) sweeps no area and is always admissible, and the speed grid always contains 0, so a
 command is always found; hence a robot that starts clear of the known obstacles never enters
 one, and a robot that finds itself inside a newly discovered one never moves deeper.
@@ -99,11 +101,6 @@ class TrackingSettings:
             raise TrackingError(
                 f"TrackingSettings.discount: must lie in (0, 1], got {self.discount}"
             )
-        if self.max_turn_rate * self.time_step > np.pi:
-            raise TrackingError(
-                "TrackingSettings: max_turn_rate * time_step must be at most pi (the sagitta "
-                f"bound of the safety filter needs it), got {self.max_turn_rate * self.time_step}"
-            )
         for name in ("horizon_steps", "speed_samples", "turn_samples", "follow_speed_samples",
                      "follow_turn_samples"):
             value = getattr(self, name)
@@ -139,31 +136,45 @@ def first_step_clearance(
 ) -> np.ndarray:
     """Lower bound on the distance from the arc swept by each command to the known obstacles.
 
-    For each command ``(speeds[c], turn_rates[c])`` held ``dt`` seconds from ``pose``: the
-    distance from the chord of the arc to the nearest obstacle centre, minus the arc's sagitta
-    (chord / 2) tan(|omega| dt / 4), which bounds how far the arc strays from its chord when
-    |omega| dt <= pi. Obstacles farther than ``search_radius`` from every swept point are
-    ignored, so the bound is ``inf`` when none is near; it is exact for a zero-speed command.
+    For each command ``(speeds[c], turn_rates[c])`` held ``dt`` seconds from ``pose``, with turn
+    angle a = |omega| dt: if a <= pi, the distance from the chord of the arc to the nearest
+    obstacle centre minus the arc's sagitta (chord / 2) tan(a / 4), which bounds how far such an
+    arc strays from its chord; if a > pi (a loop of more than half a circle), the distance from
+    the nearest obstacle centre to the turning circle, | ||o - centre|| - |v| / |omega| |, since
+    the arc lies on that circle. Obstacles farther than ``search_radius`` from every swept point
+    are ignored, so the bound is ``inf`` when none is near; it is exact for a zero-speed command.
 
     >>> first_step_clearance(np.zeros(3), [0.0, 1.0], [0.0, 0.0], 1.0, np.array([[2.0, 0.0]]), 5.0)
     array([2., 1.])
+    >>> # a full loop of radius 1 / (2 pi) round (0, 0.159): it comes within 0.68 m of (0, 1)
+    >>> first_step_clearance(np.zeros(3), [1.0], [2 * np.pi], 1.0, np.array([[0.0, 1.0]]), 5.0)
+    array([0.68169011])
     """
     start = _as_pose(pose)
-    speed_array, rate_array = np.broadcast_arrays(
-        np.atleast_1d(np.asarray(speeds, dtype=float)),
-        np.atleast_1d(np.asarray(turn_rates, dtype=float)),
-    )
+    speed_array, rate_array = _as_commands(speeds, turn_rates)
+    if not (np.isfinite(dt) and dt >= 0):
+        raise TrackingError(f"first_step_clearance: dt must be finite and >= 0, got {dt}")
     tree = _as_tree(obstacles)
     ends = unicycle_step(start, speed_array, rate_array, dt)[:, :2]
     chord = ends - start[:2]
     chord_length = np.hypot(chord[:, 0], chord[:, 1])
-    sagitta = 0.5 * chord_length * np.tan(0.25 * np.abs(rate_array) * dt)
-    reach = float(np.max(chord_length + sagitta, initial=0.0)) + search_radius
+    turn = np.abs(rate_array) * dt
+    looping = turn > np.pi
+    sagitta = np.where(looping, 0.0, 0.5 * chord_length * np.tan(0.25 * np.minimum(turn, np.pi)))
+    # a loop stays on its turning circle: centre p + (v / omega) (-sin theta, cos theta)
+    signed_radius = np.divide(speed_array, rate_array, out=np.zeros_like(speed_array),
+                              where=looping)
+    centres = start[:2] + signed_radius[:, None] * np.array([-np.sin(start[2]), np.cos(start[2])])
+    excursion = np.where(looping, 2.0 * np.abs(signed_radius), chord_length + sagitta)
+    reach = float(np.max(excursion, initial=0.0)) + search_radius
     nearby = tree.data[tree.query_ball_point(start[:2], reach)] if tree.n else np.zeros((0, 2))
     if nearby.shape[0] == 0:
         return np.full(speed_array.shape, np.inf)
-    distances = _segment_distances(start[:2], chord, chord_length, nearby)
-    return distances.min(axis=1) - sagitta
+    distances = _segment_distances(start[:2], chord, chord_length, nearby).min(axis=1) - sagitta
+    if looping.any():
+        to_centres = np.linalg.norm(nearby[None, :, :] - centres[looping, None, :], axis=2)
+        distances[looping] = np.abs(to_centres - np.abs(signed_radius[looping, None])).min(axis=1)
+    return distances
 
 
 def filter_command(
@@ -175,9 +186,12 @@ def filter_command(
 ) -> tuple[float, float]:
     """The command if its first step is admissible, else a turn in place at the same rate.
 
-    Admissible: the swept arc keeps at least min(obstacle_radius, current clearance) from every
-    known obstacle centre (:func:`first_step_clearance`). Turning in place is always
-    admissible. Use this on commands from any other source (a path follower, a user).
+    Admissible: the arc swept in ``settings.time_step`` keeps at least min(obstacle_radius,
+    current clearance) from every known obstacle centre (:func:`first_step_clearance`), for any
+    speed (reversing included) and any turn rate. Turning in place is always admissible. Use
+    this on commands from any other source (a path follower, a user); the guarantee holds when
+    the robot then holds the command for ``time_step`` seconds, not longer. The command is not
+    clipped to the settings' limits.
 
     >>> filter_command(np.zeros(3), 1.0, 0.5, np.array([[0.5, 0.0]]))
     (0.0, 0.5)
@@ -185,6 +199,7 @@ def filter_command(
     config = settings or TrackingSettings()
     tree = _as_tree(obstacles)
     start = _as_pose(pose)
+    _as_commands(linear_speed, turn_rate)
     clearances = first_step_clearance(
         start, [0.0, linear_speed], [0.0, turn_rate], config.time_step, tree,
         config.obstacle_radius,
@@ -302,6 +317,23 @@ def _as_pose(pose: np.ndarray) -> np.ndarray:
     if array.shape != (3,) or not np.all(np.isfinite(array)):
         raise TrackingError(f"pose: expected a finite [x, y, theta], got {pose!r}")
     return array
+
+
+def _as_commands(
+    speeds: np.ndarray | float, turn_rates: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray]:
+    try:
+        speed_array, rate_array = np.broadcast_arrays(
+            np.atleast_1d(np.asarray(speeds, dtype=float)),
+            np.atleast_1d(np.asarray(turn_rates, dtype=float)),
+        )
+    except ValueError as error:
+        raise TrackingError(f"command: speeds and turn rates do not broadcast ({error})") from None
+    if not (np.all(np.isfinite(speed_array)) and np.all(np.isfinite(rate_array))):
+        raise TrackingError(
+            f"command: speeds and turn rates must be finite, got {speeds!r}, {turn_rates!r}"
+        )
+    return speed_array, rate_array
 
 
 def _as_targets(target: np.ndarray, horizon: int) -> np.ndarray:

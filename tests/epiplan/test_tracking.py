@@ -96,8 +96,8 @@ def test_far_obstacles_are_ignored():
 
 
 @given(
-    st.floats(0.0, 2.0),
-    st.floats(-1.0, 1.0),
+    st.floats(-2.0, 2.0),
+    st.floats(-8.0, 8.0),
     st.floats(0.05, 1.0),
     st.floats(-3.0, 3.0),
     st.floats(-3.0, 3.0),
@@ -105,7 +105,7 @@ def test_far_obstacles_are_ignored():
 )
 def test_clearance_bound_never_exceeds_the_true_arc_distance(speed, rate_fraction, dt, x, y,
                                                              theta):
-    rate = rate_fraction * np.pi / dt  # |omega| dt <= pi
+    rate = rate_fraction * np.pi / dt  # up to four full turns in one step, either way, reversing
     obstacle = np.array([[x, y]])
     pose = np.array([0.0, 0.0, theta])
     bound = first_step_clearance(pose, [speed], [rate], dt, obstacle, 10.0)[0]
@@ -114,6 +114,26 @@ def test_clearance_bound_never_exceeds_the_true_arc_distance(speed, rate_fractio
 
 
 # --- the safety filter ---------------------------------------------------------------------------
+
+
+def test_filter_refuses_a_fast_loop_into_an_obstacle():
+    # 4 m/s at -25.15 rad/s for 0.25 s: more than a full turn on a 16 cm circle, which dips
+    # 0.31 m toward an obstacle that is 0.01 m beyond the blocking radius at the start
+    pose = np.zeros(3)
+    obstacle = np.array([[0.0, -(RADIUS + 0.01)]])
+    arc = _arc_points(pose, 4.0, -25.15, SETTINGS.time_step, 2000)
+    assert np.linalg.norm(arc - obstacle, axis=1).min() < RADIUS  # the loop would enter
+    assert first_step_clearance(pose, [4.0], [-25.15], SETTINGS.time_step, obstacle,
+                                RADIUS)[0] < RADIUS
+    assert filter_command(pose, 4.0, -25.15, obstacle) == (0.0, -25.15)
+
+
+def test_filter_refuses_commands_that_are_not_numbers():
+    for speed, rate in ((np.nan, 0.0), (1.0, np.inf)):
+        with pytest.raises(TrackingError, match="command"):
+            filter_command(np.zeros(3), speed, rate, np.zeros((0, 2)))
+    with pytest.raises(TrackingError, match="dt"):
+        first_step_clearance(np.zeros(3), [1.0], [0.0], np.nan, np.zeros((0, 2)), 1.0)
 
 
 def test_filter_turns_in_place_instead_of_hitting():
@@ -142,13 +162,16 @@ def _cell_centres(cells):
 
 # without the soft clearance the tracker skims obstacles and the filter does the work
 BOLD = TrackingSettings(clearance=0.0, clearance_weight=0.0)
+# turn rates that loop more than half a circle in one step, at a long and at a short step
+LOOPING = TrackingSettings(max_turn_rate=20.0, max_speed=3.0, clearance=0.0, clearance_weight=0.0)
+TWITCHY = TrackingSettings(time_step=0.02, max_turn_rate=300.0, max_speed=2.0)
 
 
 @given(
     st.sets(st.tuples(st.integers(0, 15), st.integers(0, 15)), min_size=1, max_size=60),
     st.tuples(st.floats(0.0, 8.0), st.floats(0.0, 8.0), st.floats(-np.pi, np.pi)),
     st.tuples(st.floats(0.0, 8.0), st.floats(0.0, 8.0)),
-    st.sampled_from([SETTINGS, BOLD]),
+    st.sampled_from([SETTINGS, BOLD, LOOPING, TWITCHY]),
 )
 def test_controller_never_enters_a_known_obstacle(cells, start, target, settings):
     obstacles = _cell_centres(cells)
@@ -160,6 +183,25 @@ def test_controller_never_enters_a_known_obstacle(cells, start, target, settings
         arc = _arc_points(pose, command.linear_speed, command.turn_rate, settings.time_step, 32)
         assert tree.query(arc)[0].min() >= RADIUS - 1e-9
         pose = unicycle_step(pose, command.linear_speed, command.turn_rate, settings.time_step)
+
+
+@pytest.mark.parametrize("settings", [SETTINGS, BOLD, LOOPING, TWITCHY])
+def test_robot_starting_exactly_at_the_blocking_radius_stays_out(settings):
+    # a thin diagonal wall of cells (discs touching corner to corner) and a start on the edge
+    # of a disc, facing into it, in eight directions round it
+    wall = _cell_centres({(k, k) for k in range(12)})
+    tree = cKDTree(wall)
+    for angle in np.linspace(-np.pi, np.pi, 8, endpoint=False):
+        offset = settings.obstacle_radius * np.array([np.cos(angle), np.sin(angle)])
+        pose = np.array([*(wall[5] + offset), angle + np.pi])
+        if tree.query(pose[:2])[0] < settings.obstacle_radius:
+            continue  # inside the neighbouring disc: not a clear start
+        for _ in range(20):
+            command = track_particle(pose, np.array([0.5, 5.5]), tree, settings)
+            arc = _arc_points(pose, command.linear_speed, command.turn_rate, settings.time_step)
+            assert tree.query(arc)[0].min() >= settings.obstacle_radius - 1e-9
+            pose = unicycle_step(pose, command.linear_speed, command.turn_rate,
+                                 settings.time_step)
 
 
 def test_robot_facing_a_wall_at_full_speed_stays_out():
@@ -216,8 +258,6 @@ def test_filtered_flag_marks_a_blocked_best_command():
     assert not free.filtered
 
 
-def test_settings_reject_turns_beyond_the_sagitta_bound():
-    with pytest.raises(TrackingError, match="pi"):
-        TrackingSettings(max_turn_rate=20.0, time_step=0.25)
+def test_settings_reject_a_speed_grid_without_zero_and_maximum():
     with pytest.raises(TrackingError, match="speed_samples"):
         TrackingSettings(speed_samples=1)
