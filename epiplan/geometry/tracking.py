@@ -5,17 +5,20 @@ A robot tracks its empathy particle (or, while a task is queued, the task) with 
 dynamics. Each control step, :func:`track_particle` rolls out a fixed set of candidate command
 sequences over a short horizon (a first command from a fine grid, then a second command from a
 coarse grid held to the end of the horizon), scores each by its discounted mean distance to the
-target plus a penalty for coming within the clearance of a known obstacle, and applies the first
-command of the best sequence whose first step is admissible. The discount favours progress now
+target, plus a soft penalty for coming within the clearance of a known obstacle and a hard one
+when the whole swept path of the sequence (checked continuously, not only at its sampled poses)
+enters a known obstacle, and applies the first command of the best sequence whose first step is
+admissible. The discount favours progress now
 over the same progress later, so the controller does not keep postponing a move that its coarse
 later commands can only make in full.
 
 Known obstacles are occupied-cell centres ``(N, 2)``; each blocks the disc of radius
 ``obstacle_radius`` around it (by default half a 0.5 m cell's diagonal, so the disc covers the
 cell). The safety filter (:func:`first_step_clearance`) bounds the distance from the whole swept
-arc of the first step to every known obstacle: an arc that turns by at most pi lies within its
-sagitta of its chord, so (distance to the chord) - (sagitta) is a lower bound; an arc that turns
-further lies on its turning circle, so | distance to the circle's centre - its radius | is one.
+arc of the first step to every known obstacle: for a turning arc, the distance from a point to
+its turning circle where the point's bearing from the circle's centre falls within the arc's
+angular span, else to the nearer end of the arc (exact, less 1 nm for rounding); for a straight
+or nearly straight one (a turn below 1 microradian), the distance to its chord less its sagitta.
 A first command is admissible when that bound is at least min(obstacle_radius, current
 clearance). A zero-speed command (stop or turn in
 place) sweeps no area and is always admissible, and the speed grid always contains 0, so a
@@ -46,7 +49,9 @@ __all__ = [
     "track_particle",
 ]
 
-_HARD_PENALTY = 1e3  # added per horizon pose inside an obstacle disc (beyond the first step)
+_HARD_PENALTY = 1e3  # added to a sequence whose swept path enters an obstacle disc
+_STRAIGHT_TURN = 1e-6  # rad: below this turn an arc is bounded by its chord (sagitta < 1e-7 L)
+_ROUNDING = 1e-9  # m taken off the exact arc distances, so rounding never makes them too large
 
 
 class TrackingError(EpiplanError):
@@ -136,13 +141,11 @@ def first_step_clearance(
 ) -> np.ndarray:
     """Lower bound on the distance from the arc swept by each command to the known obstacles.
 
-    For each command ``(speeds[c], turn_rates[c])`` held ``dt`` seconds from ``pose``, with turn
-    angle a = |omega| dt: if a <= pi, the distance from the chord of the arc to the nearest
-    obstacle centre minus the arc's sagitta (chord / 2) tan(a / 4), which bounds how far such an
-    arc strays from its chord; if a > pi (a loop of more than half a circle), the distance from
-    the nearest obstacle centre to the turning circle, | ||o - centre|| - |v| / |omega| |, since
-    the arc lies on that circle. Obstacles farther than ``search_radius`` from every swept point
-    are ignored, so the bound is ``inf`` when none is near; it is exact for a zero-speed command.
+    Each command ``(speeds[c], turn_rates[c])`` is held ``dt`` seconds from ``pose``, any speed
+    (reversing included) and any turn rate (loops of more than a full circle included); see the
+    module docstring for the bound, exact for turning arcs and for a zero-speed command.
+    Obstacles farther than ``search_radius`` from every swept point are ignored, so the bound is
+    ``inf`` when none is near.
 
     >>> first_step_clearance(np.zeros(3), [0.0, 1.0], [0.0, 0.0], 1.0, np.array([[2.0, 0.0]]), 5.0)
     array([2., 1.])
@@ -155,26 +158,13 @@ def first_step_clearance(
     if not (np.isfinite(dt) and dt >= 0):
         raise TrackingError(f"first_step_clearance: dt must be finite and >= 0, got {dt}")
     tree = _as_tree(obstacles)
-    ends = unicycle_step(start, speed_array, rate_array, dt)[:, :2]
-    chord = ends - start[:2]
-    chord_length = np.hypot(chord[:, 0], chord[:, 1])
-    turn = np.abs(rate_array) * dt
-    looping = turn > np.pi
-    sagitta = np.where(looping, 0.0, 0.5 * chord_length * np.tan(0.25 * np.minimum(turn, np.pi)))
-    # a loop stays on its turning circle: centre p + (v / omega) (-sin theta, cos theta)
-    signed_radius = np.divide(speed_array, rate_array, out=np.zeros_like(speed_array),
-                              where=looping)
-    centres = start[:2] + signed_radius[:, None] * np.array([-np.sin(start[2]), np.cos(start[2])])
-    excursion = np.where(looping, 2.0 * np.abs(signed_radius), chord_length + sagitta)
-    reach = float(np.max(excursion, initial=0.0)) + search_radius
-    nearby = tree.data[tree.query_ball_point(start[:2], reach)] if tree.n else np.zeros((0, 2))
+    # every point of an arc lies within its length |v| dt of its start
+    reach = float(np.max(np.abs(speed_array), initial=0.0)) * dt + search_radius
+    nearby = _points_near(tree, start[:2], reach)
     if nearby.shape[0] == 0:
         return np.full(speed_array.shape, np.inf)
-    distances = _segment_distances(start[:2], chord, chord_length, nearby).min(axis=1) - sagitta
-    if looping.any():
-        to_centres = np.linalg.norm(nearby[None, :, :] - centres[looping, None, :], axis=2)
-        distances[looping] = np.abs(to_centres - np.abs(signed_radius[looping, None])).min(axis=1)
-    return distances
+    starts = np.broadcast_to(start, (speed_array.size, 3))
+    return _swept_distances(starts, speed_array, rate_array, dt, nearby).min(axis=1)
 
 
 def filter_command(
@@ -250,13 +240,22 @@ def track_particle(
          later_poses),
         axis=2,
     )
-    costs = _sequence_costs(poses[..., :2], goals, tree, config)
+    # the known obstacles any sequence can reach: every swept point is within the path length
+    nearby = _points_near(
+        tree, start[:2], config.max_speed * dt * config.horizon_steps + config.obstacle_radius
+    )
+    current = float(np.min(np.linalg.norm(nearby - start[:2], axis=1), initial=np.inf))
+    threshold = min(config.obstacle_radius, current)  # no entering, or no going deeper
+    if nearby.shape[0]:
+        starts = np.broadcast_to(start, (first_count, 3))
+        clearances = _swept_distances(starts, first_speeds, first_rates, dt, nearby).min(axis=1)
+    else:
+        clearances = np.full(first_count, np.inf)
+    costs = _sequence_costs(poses, follow_speeds, follow_rates, goals, tree, nearby, threshold,
+                            config)
     best_follow = np.argmin(costs, axis=1)
     best_costs = costs[np.arange(first_count), best_follow]
-    clearances = first_step_clearance(start, first_speeds, first_rates, dt, tree,
-                                      config.obstacle_radius)
-    current = clearances[0]  # the grid's first command is (0, -max_turn_rate): no motion
-    admissible = clearances >= min(config.obstacle_radius, current)
+    admissible = clearances >= threshold  # zero-speed commands always are
     chosen = int(np.argmin(np.where(admissible, best_costs, np.inf)))
     return TrackingCommand(
         linear_speed=float(first_speeds[chosen]),
@@ -278,33 +277,113 @@ def _command_grid(
 
 
 def _sequence_costs(
-    positions: np.ndarray, goals: np.ndarray, tree: cKDTree, settings: TrackingSettings
+    poses: np.ndarray,
+    follow_speeds: np.ndarray,
+    follow_rates: np.ndarray,
+    goals: np.ndarray,
+    tree: cKDTree,
+    nearby: np.ndarray,
+    threshold: float,
+    settings: TrackingSettings,
 ) -> np.ndarray:
-    """Discounted mean distance to the goals plus clearance penalties, positions ``(C1, C2, H, 2)``.
+    """Cost ``(C1, C2)`` of each sequence, poses ``(C1, C2, H, 3)`` (first command, then follow).
+
+    Discounted mean distance to the goals; a soft penalty per pose within the clearance margin;
+    the hard penalty when the follow arc, swept continuously from the first pose, comes closer
+    than ``threshold`` to a known obstacle. Sampled poses settle most arcs cheaply (a sampled
+    pose too close condemns an arc; any point of an arc lies within half a step's length of a
+    sampled pose, so poses that far clear certify it); the rest are checked exactly.
     """
+    positions = poses[..., :2]
     offsets = positions - goals
     weights = settings.discount ** np.arange(positions.shape[-2])
     distances = np.hypot(offsets[..., 0], offsets[..., 1])
-    tracking = distances @ (weights / weights.sum())
+    costs = distances @ (weights / weights.sum())
     if tree.n == 0:
-        return tracking
+        return costs
     margin = settings.obstacle_radius + settings.clearance
-    nearest, _ = tree.query(positions.reshape(-1, 2), distance_upper_bound=margin)
-    nearest = np.minimum(nearest, margin).reshape(positions.shape[:-1])
-    intrusion = (margin - nearest) ** 2
-    inside = nearest < settings.obstacle_radius
-    penalty = settings.clearance_weight * intrusion + _HARD_PENALTY * inside
-    return tracking + penalty.sum(axis=-1)
+    half_steps = 0.5 * np.abs(follow_speeds) * settings.time_step
+    bound = max(margin, settings.obstacle_radius + float(half_steps.max()))
+    nearest, _ = tree.query(positions.reshape(-1, 2), distance_upper_bound=bound)
+    nearest = nearest.reshape(positions.shape[:-1])
+    costs = costs + settings.clearance_weight * ((margin - np.minimum(nearest, margin)) ** 2).sum(
+        axis=-1
+    )
+    if positions.shape[-2] < 2 or nearby.shape[0] == 0:
+        return costs
+    closest = nearest.min(axis=-1)
+    entering = closest < threshold  # a sampled pose itself is too close
+    uncertain = ~entering & (closest - half_steps[None, :] < threshold)
+    if uncertain.any():
+        first, follow = np.nonzero(uncertain)
+        duration = settings.time_step * (positions.shape[-2] - 1)
+        swept = _swept_distances(poses[first, follow, 0], follow_speeds[follow],
+                                 follow_rates[follow], duration, nearby).min(axis=1)
+        entering[first, follow] = swept < threshold
+    return costs + _HARD_PENALTY * entering
+
+
+def _swept_distances(
+    starts: np.ndarray, speeds: np.ndarray, rates: np.ndarray, duration: float, points: np.ndarray
+) -> np.ndarray:
+    """Lower bounds ``(K, M)`` on the distance from each arc to each point (module docstring).
+
+    Arc k starts at pose ``starts[k]`` and holds ``(speeds[k], rates[k])`` for ``duration``.
+    """
+    origins = starts[:, :2]
+    ends = unicycle_step(starts, speeds, rates, duration)[:, :2]
+    chords = ends - origins
+    lengths = np.hypot(chords[:, 0], chords[:, 1])
+    turns = rates * duration
+    curved = (np.abs(turns) > _STRAIGHT_TURN) & (speeds != 0)
+    distances = np.empty((speeds.size, points.shape[0]))
+    straight = ~curved
+    if straight.any():
+        sagitta = 0.5 * lengths[straight] * np.tan(0.25 * np.abs(turns[straight]))
+        distances[straight] = (
+            _segment_distances(origins[straight], chords[straight], lengths[straight], points)
+            - sagitta[:, None]
+        )
+    if curved.any():
+        headings = starts[curved, 2]
+        radii = speeds[curved] / rates[curved]  # signed: the centre lies to the left when > 0
+        centres = origins[curved] + radii[:, None] * np.stack(
+            [-np.sin(headings), np.cos(headings)], axis=1
+        )
+        from_centre = origins[curved] - centres
+        to_points = points[None, :, :] - centres[:, None, :]
+        cross = from_centre[:, None, 0] * to_points[..., 1] - from_centre[:, None, 1] * to_points[
+            ..., 0
+        ]
+        dot = from_centre[:, None, 0] * to_points[..., 0] + from_centre[:, None, 1] * to_points[
+            ..., 1
+        ]
+        # bearing of each point from the centre, measured from the start in the turning direction
+        bearing = np.arctan2(np.sign(rates[curved])[:, None] * cross, dot) % (2 * np.pi)
+        within = bearing <= np.abs(turns[curved])[:, None]
+        to_circle = np.abs(np.hypot(to_points[..., 0], to_points[..., 1]) - np.abs(radii)[:, None])
+        to_ends = np.minimum(
+            np.linalg.norm(points[None, :, :] - origins[curved, None, :], axis=2),
+            np.linalg.norm(points[None, :, :] - ends[curved, None, :], axis=2),
+        )
+        distances[curved] = np.where(within, to_circle, to_ends) - _ROUNDING
+    return distances
+
+
+def _points_near(tree: cKDTree, centre: np.ndarray, radius: float) -> np.ndarray:
+    """The tree's points within ``radius`` of ``centre``, ``(M, 2)``."""
+    if tree.n == 0:
+        return np.zeros((0, 2))
+    return tree.data[tree.query_ball_point(centre, radius)].reshape(-1, 2)
 
 
 def _segment_distances(
-    start: np.ndarray, chords: np.ndarray, lengths: np.ndarray, points: np.ndarray
+    starts: np.ndarray, chords: np.ndarray, lengths: np.ndarray, points: np.ndarray
 ) -> np.ndarray:
-    """Distances ``(C, M)`` from the segments start -> start + chords[c] to the points."""
-    offsets = points[None, :, :] - start
+    """Distances ``(C, M)`` from the segments starts[c] -> starts[c] + chords[c] to the points."""
+    offsets = points[None, :, :] - starts[:, None, :]
     squared = lengths**2
-    along = np.einsum("cmk,ck->cm", np.broadcast_to(offsets, (chords.shape[0], *points.shape)),
-                      chords)
+    along = np.einsum("cmk,ck->cm", offsets, chords)
     fraction = np.divide(along, squared[:, None], out=np.zeros_like(along),
                          where=squared[:, None] > 0)
     fraction = np.clip(fraction, 0.0, 1.0)

@@ -156,6 +156,21 @@ def test_robot_inside_a_new_obstacle_never_moves_deeper():
     assert distance > RADIUS  # it has backed out of the disc by turning and driving away
 
 
+@pytest.mark.parametrize("max_speed", [1.0, 2.0])
+def test_robot_inside_a_new_obstacle_backs_out_at_any_top_speed(max_speed):
+    # the fast plan "stay, then drive straight through the disc" samples few poses inside it;
+    # checked continuously it enters the obstacle, so the robot turns round and backs out
+    settings = TrackingSettings(max_speed=max_speed)
+    for angle in np.linspace(-np.pi, np.pi, 8, endpoint=False):
+        obstacle = 0.2 * np.array([[np.cos(angle), np.sin(angle)]])
+        pose = np.zeros(3)
+        for _ in range(40):
+            command = track_particle(pose, np.array([3.0, 0.0]), obstacle, settings)
+            pose = unicycle_step(pose, command.linear_speed, command.turn_rate,
+                                 settings.time_step)
+        assert np.linalg.norm(pose[:2] - [3.0, 0.0]) < 0.5
+
+
 def _cell_centres(cells):
     return (np.asarray(sorted(cells), dtype=float) + 0.5) * 0.5
 
@@ -183,6 +198,42 @@ def test_controller_never_enters_a_known_obstacle(cells, start, target, settings
         arc = _arc_points(pose, command.linear_speed, command.turn_rate, settings.time_step, 32)
         assert tree.query(arc)[0].min() >= RADIUS - 1e-9
         pose = unicycle_step(pose, command.linear_speed, command.turn_rate, settings.time_step)
+
+
+def _predicted_path(pose, command, dt, samples=32):
+    """Points densely along the whole predicted path: the first arc, then the follow arc.
+
+    The follow command is recovered from consecutive predicted poses (turns of at most pi a
+    step, so the heading change gives the turn rate and the chord the speed).
+    """
+    path = [_arc_points(pose, command.linear_speed, command.turn_rate, dt, samples)]
+    poses = command.predicted_poses
+    if len(poses) > 1:
+        turn = float(kinematics.wrap_angle(poses[1, 2] - poses[0, 2]))
+        chord = np.linalg.norm(poses[1, :2] - poses[0, :2])
+        speed = chord / (dt * np.sinc(turn / (2 * np.pi)))
+        fractions = np.linspace(0.0, 1.0, samples * (len(poses) - 1))
+        path.append(unicycle_step(poses[0], speed, turn / dt,
+                                  dt * (len(poses) - 1) * fractions)[:, :2])
+    return np.vstack(path)
+
+
+@given(
+    st.sets(st.tuples(st.integers(0, 11), st.integers(0, 11)), min_size=1, max_size=40),
+    st.tuples(st.floats(0.0, 6.0), st.floats(0.0, 6.0), st.floats(-np.pi, np.pi)),
+    st.tuples(st.floats(0.0, 6.0), st.floats(0.0, 6.0)),
+    st.sampled_from([TrackingSettings(max_speed=2.0), TrackingSettings(max_speed=3.0), BOLD]),
+)
+def test_a_plan_scored_clear_is_clear_along_its_whole_path(cells, start, target, settings):
+    # the hard penalty is for a sequence whose swept path enters an obstacle, not only for one
+    # with a sampled pose inside: a fast plan must not tunnel between its samples
+    tree = cKDTree(_cell_centres(cells))
+    pose = np.array(start)
+    assume(tree.query(pose[:2])[0] >= settings.obstacle_radius)
+    command = track_particle(pose, np.array(target), tree, settings)
+    assume(command.cost < tracking._HARD_PENALTY)
+    path = _predicted_path(pose, command, settings.time_step)
+    assert tree.query(path)[0].min() >= settings.obstacle_radius - 1e-6
 
 
 @pytest.mark.parametrize("settings", [SETTINGS, BOLD, LOOPING, TWITCHY])
