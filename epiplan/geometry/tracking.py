@@ -27,7 +27,7 @@ one, and a robot that finds itself inside a newly discovered one never moves dee
 
 >>> command = track_particle(np.array([0.0, 0.0, 0.0]), np.array([5.0, 0.0]), np.zeros((0, 2)))
 >>> command.linear_speed, command.turn_rate
-(1.0, 0.0)
+(2.0, 0.0)
 """
 
 from __future__ import annotations
@@ -64,8 +64,9 @@ class TrackingSettings:
 
     - ``time_step`` 0.25 s: control period, the time each command is held.
     - ``horizon_steps`` 8: steps per rolled-out sequence (2 s ahead).
-    - ``max_speed`` 1.0 m/s and ``max_turn_rate`` 1.5 rad/s: the unicycle's limits; speeds
-      range over [0, max_speed] (no reversing), turn rates over [-max, max].
+    - ``max_speed`` 2.0 m/s (the paper's robots; its fastest particle moves at 2 m/s) and
+      ``max_turn_rate`` 1.5 rad/s: the unicycle's limits; speeds range over [0, max_speed] (no
+      reversing), turn rates over [-max, max].
     - ``speed_samples`` 5, ``turn_samples`` 11: grid of first commands (55 candidates).
     - ``follow_speed_samples`` 3, ``follow_turn_samples`` 5: grid of the command held for the
       rest of the horizon (15 per first command, 825 sequences in all).
@@ -75,13 +76,13 @@ class TrackingSettings:
       with weight ``clearance_weight`` 10.0 (per m^2 of intrusion, per pose).
     - ``discount`` 0.8: weight gamma^h of the distance after step h + 1 in the tracking cost.
 
-    >>> TrackingSettings(max_speed=2.0).max_speed
-    2.0
+    >>> TrackingSettings(max_speed=1.0).max_speed
+    1.0
     """
 
     time_step: float = 0.25
     horizon_steps: int = 8
-    max_speed: float = 1.0
+    max_speed: float = 2.0
     max_turn_rate: float = 1.5
     speed_samples: int = 5
     turn_samples: int = 11

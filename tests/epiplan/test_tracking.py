@@ -290,6 +290,17 @@ def test_tracker_goes_round_a_wall_within_its_horizon():
     assert np.linalg.norm(pose[:2] - target) < 0.5
 
 
+def test_default_robot_keeps_up_with_the_fastest_particle():
+    # the paper's particles travel at 2, 1 and 0.5 m/s, and its robots at up to 2 m/s
+    dt = SETTINGS.time_step
+    pose = np.array([0.0, 0.0, 0.0])
+    for step in range(1, 41):
+        particle = np.array([0.5 + 2.0 * dt * step, 0.0])
+        command = track_particle(pose, particle, np.zeros((0, 2)))
+        pose = unicycle_step(pose, command.linear_speed, command.turn_rate, dt)
+    assert np.linalg.norm(pose[:2] - particle) < 1.0
+
+
 def test_tracker_follows_a_predicted_trajectory():
     horizon = SETTINGS.horizon_steps
     moving = np.column_stack([np.linspace(0.25, 2.0, horizon), np.zeros(horizon)])
