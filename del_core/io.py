@@ -582,10 +582,20 @@ def _collection_paused() -> Iterator[None]:
             gc.enable()
 
 
+def _integer(text: str) -> int | float:
+    """``parse_int`` of the decoder: the integer, or a float for one too long for Python's
+    integer conversion limit (4300 digits), which would otherwise escape as a ``ValueError``.
+    The format has no numbers, so either is reported as "a number" at its place."""
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
 def _decode(text: str, display: str) -> object:
     try:
         with _collection_paused():
-            return json.loads(text, object_pairs_hook=_object_from_pairs)
+            return json.loads(text, object_pairs_hook=_object_from_pairs, parse_int=_integer)
     except json.JSONDecodeError as error:
         raise ModelError(f"{display}: line {error.lineno}, column {error.colno}: "
                          f"malformed JSON: {error.msg}") from None
