@@ -78,6 +78,9 @@ _EVENT_MODEL_REQUIRED = ("agents", "events", "relations", "designated")
 _EVENT_KEYS = ("pre", "post")
 _RELATION_KINDS = ("partition", "edges")
 _WORLD_NAME = re.compile(r"\S+")
+#: A lone surrogate: a JSON escape such as "\udcff" decodes to one, but it is no Unicode
+#: character and has no UTF-8 encoding, so a name holding one could never be written back.
+_SURROGATE = re.compile(r"[\ud800-\udfff]")
 _PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
 _SHOWN_TEXT = 60
 _ATOM_FORMS = "an atom is a name p, a predicate track(A1,p11_2) or an observation A1@A2"
@@ -321,6 +324,10 @@ def _read_worlds(reader: _Reader, value: object, path: str
         reason = "is empty" if not bad else "contains white space"
         raise reader.error(path, f"world name {bad!r} {reason} (a world name is any non-empty "
                            "string without white space)")
+    if _SURROGATE.search("".join(names)):
+        bad = next(name for name in names if _SURROGATE.search(name))
+        raise reader.error(path, f"world name {bad!r} is not valid Unicode text (it holds a lone "
+                           "surrogate, which has no UTF-8 encoding)")
     flat = _flatten(reader, list(worlds.values()), lambda world: _child(path, names[world]),
                     "an array (the atoms true there)")
     _check_strings(reader, flat, "a string (an atom)")
@@ -684,7 +691,8 @@ def _check_model(model: KripkeModel, event_models: Mapping[str, EventModel] | No
     if not model.designated:
         raise ModelError("cannot save a model with no designated world (the file format needs "
                          "one or more)")
-    _check_names(model.agents, model.world_names, "world", _WORLD_NAME.fullmatch)
+    _check_names(model.agents, model.world_names, "world",
+                 lambda name: _WORLD_NAME.fullmatch(name) and not _SURROGATE.search(name))
     used = model.valuation.any(axis=0)
     _check_atom_keys(atom for atom, true in zip(model.atoms, used, strict=True) if true)
     for label, event_model in (event_models or {}).items():
