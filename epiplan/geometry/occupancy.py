@@ -559,15 +559,21 @@ class OccupancyGrid:
     def merged_with(self, other: OccupancyGrid) -> OccupancyGrid:
         """The map two robots share when they meet: per cell, the more confident of the two.
 
-        The cell whose log-odds lies further from the prior wins. Unlike adding log-odds, this
-        is idempotent and commutative, so maps exchanged again and again never count the same
-        observation twice.
+        The cell whose log-odds lies further from the prior wins; at equal distance the more
+        occupied one (caution). That is the maximum of a total order on the values, so merging
+        is commutative, associative and idempotent: robots that exchange maps in any order end
+        with the same map (the same commonly known obstacles), and maps exchanged again and
+        again never count an observation twice, unlike adding log-odds.
         """
         if other.shape != self.shape or other.settings != self.settings:
             raise GridError(
                 f"OccupancyGrid.merged_with: grids differ (shapes {self.shape} and {other.shape})"
             )
         prior = self.settings.prior_log_odds
-        mine = np.abs(self.log_odds - prior) >= np.abs(other.log_odds - prior)
+        mine_weight = np.abs(self.log_odds - prior)
+        other_weight = np.abs(other.log_odds - prior)
+        mine = (mine_weight > other_weight) | (
+            (mine_weight == other_weight) & (self.log_odds >= other.log_odds)
+        )
         merged = np.where(mine, self.log_odds, other.log_odds)
         return OccupancyGrid(self.width, self.height, self.settings, merged)

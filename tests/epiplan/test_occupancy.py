@@ -351,6 +351,28 @@ def test_merged_map_keeps_the_more_confident_cell_and_is_idempotent():
         first.merged_with(OccupancyGrid(2.0, 0.5))
 
 
+def test_merging_opposite_observations_of_equal_weight_agrees_both_ways():
+    # one robot saw a hit, the other a miss: both merged maps must hold the same cell, or the
+    # "commonly known" obstacles of the two robots differ; the occupied reading wins (caution)
+    first = OccupancyGrid(0.5, 0.5)
+    second = OccupancyGrid(0.5, 0.5)
+    first.integrate_cells(np.array([[0, 0]]), np.zeros((0, 2), dtype=int))
+    second.integrate_cells(np.zeros((0, 2), dtype=int), np.array([[0, 0]]))
+    np.testing.assert_array_equal(first.merged_with(second).log_odds,
+                                  second.merged_with(first).log_odds)
+    assert first.merged_with(second).occupied_mask()[0, 0]
+
+
+@given(st.lists(st.sampled_from([-2.0, -1.0, 0.0, 1.0, 2.0]), min_size=12, max_size=12))
+def test_merging_is_commutative_associative_and_idempotent(values):
+    a, b, c = (OccupancyGrid(1.0, 1.0, log_odds_grid=np.reshape(values[k::3], (2, 2)))
+               for k in range(3))
+    np.testing.assert_array_equal(a.merged_with(b).log_odds, b.merged_with(a).log_odds)
+    np.testing.assert_array_equal(a.merged_with(b).merged_with(c).log_odds,
+                                  a.merged_with(b.merged_with(c)).log_odds)
+    np.testing.assert_array_equal(a.merged_with(a).log_odds, a.log_odds)
+
+
 def test_copy_is_independent():
     grid = OccupancyGrid(1.0, 0.5)
     copy = grid.copy()
