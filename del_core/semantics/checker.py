@@ -667,6 +667,12 @@ class Checker:
             from del_core.semantics.update import product_with_origins
 
             event_model = self.event_model(name)
+            cycle = _cycle_through(name, self._event_models)
+            if cycle is not None:
+                raise ModelError(
+                    f"event model {name!r} is defined in terms of itself "
+                    f"({' -> '.join(cycle)}): the pre- and postconditions of an event model "
+                    "cannot use [E:e] of that event model, directly or through others")
             product, world_of, event_of = product_with_origins(
                 self._model, event_model, event_models=self._event_models)
             self._products[name] = Product(
@@ -803,6 +809,37 @@ def _evaluate(checker: Checker, formula: Formula) -> np.ndarray:
         memo[node] = _readonly(context._compute(node, inner))
         context._computed += 1
     return checker._extensions[formula]
+
+
+def _event_models_used(event_model: EventModel) -> frozenset[str]:
+    """The names of the event models that the pre- and postconditions of ``event_model`` use
+    in ``[E:e]`` and ``<E:e>``."""
+    formulas = [*event_model.preconditions,
+                *(formula for post in event_model.postconditions for formula in post.values())]
+    return frozenset(node.model for formula in formulas for node in formula.walk()
+                     if isinstance(node, (EventUpdate, EventUpdateDual)))
+
+
+def _cycle_through(name: str, event_models: Mapping[str, EventModel]) -> tuple[str, ...] | None:
+    """A chain ``name -> ... -> name`` of event models each using the next in a pre- or
+    postcondition, or None: the product with such an event model would need itself first."""
+    parent: dict[str, str] = {}
+    stack = [name]
+    while stack:
+        current = stack.pop()
+        event_model = event_models.get(current)
+        if event_model is None:
+            continue
+        for used in sorted(_event_models_used(event_model)):
+            if used == name:
+                chain = [current]
+                while chain[-1] != name:
+                    chain.append(parent[chain[-1]])
+                return (*reversed(chain), name)
+            if used not in parent:
+                parent[used] = current
+                stack.append(used)
+    return None
 
 
 def world_index(model: KripkeModel, world: int | str) -> int:
