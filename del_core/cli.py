@@ -211,14 +211,32 @@ def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace) -> list[
 
 
 def _write_outputs(model: KripkeModel, args: argparse.Namespace) -> None:
+    """Write the saved model and the picture together or not at all: both are made in memory
+    first, then written through temporary files that replace the targets only once both are
+    complete (``--save-model -`` writes the model to standard output instead)."""
+    files: list[tuple[str, bytes]] = []
+    model_text = None
     if args.save_model:
-        from del_core.io import save_model
+        from del_core.io import dumps_model
 
-        save_model(model, args.save_model)
+        model_text = dumps_model(model)
+        if args.save_model != "-":
+            files.append((args.save_model, model_text.encode("utf-8")))
     if args.render:
-        from del_core.render import render
+        from del_core.render import picture
 
-        render(model, args.render)
+        files.append((args.render, picture(model, args.render)))
+    if files:
+        from del_core.files import write_files_atomically
+
+        try:
+            write_files_atomically(files)
+        except OSError as error:
+            target = error.filename if error.filename is not None else files[0][0]
+            raise UsageError(f"{target}: cannot write the file: {error.strerror or error}"
+                             ) from None
+    if args.save_model == "-" and model_text is not None:
+        sys.stdout.write(model_text)
 
 
 def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: TextIO) -> None:

@@ -30,7 +30,7 @@ from del_core.files import write_atomically
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation
 
-__all__ = ["to_dot", "render", "RenderError"]
+__all__ = ["to_dot", "picture", "render", "RenderError"]
 
 PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
            "#17becf", "#7f7f7f", "#bcbd22")
@@ -138,10 +138,18 @@ def _draw_with_matplotlib(model: KripkeModel, fmt: str) -> bytes:
     return buffer.getvalue()
 
 
-def render(model: KripkeModel, path: str | os.PathLike[str]) -> Path:
-    """Draw the model to ``path``: ``.dot`` (always), ``.svg`` or ``.png``; returns the path.
+def picture(model: KripkeModel, path: str | os.PathLike[str]) -> bytes:
+    """The bytes ``render`` writes to ``path``: DOT text for ``.dot``, an SVG or PNG image for
+    ``.svg`` and ``.png``. Raises ``RenderError`` for any other suffix, or a model too large to
+    draw as an image, before anything is drawn.
 
-    The file is written whole or not at all."""
+    >>> import numpy as np
+    >>> from del_core.models.relations import Partition
+    >>> model = KripkeModel(("a",), ("w0",), (), np.zeros((1, 0)), {"a": Partition.total(1)},
+    ...                     (0,))
+    >>> picture(model, "model.dot").startswith(b"digraph")
+    True
+    """
     target = Path(path)
     suffix = target.suffix.lower()
     if suffix not in (".dot", ".svg", ".png"):
@@ -152,15 +160,22 @@ def render(model: KripkeModel, path: str | os.PathLike[str]) -> Path:
                           f"(at most {MAX_RENDERED_WORLDS}); render to .dot instead")
     dot_text = to_dot(model)
     if suffix == ".dot":
-        data = dot_text.encode()
-    elif shutil.which("dot"):
+        return dot_text.encode()
+    if shutil.which("dot"):
         completed = subprocess.run(["dot", f"-T{suffix[1:]}"], input=dot_text.encode(),
                                    capture_output=True, check=False)
         if completed.returncode != 0:
             raise RenderError(f"{target}: Graphviz failed: {completed.stderr.decode().strip()}")
-        data = completed.stdout
-    else:
-        data = _draw_with_matplotlib(model, suffix[1:])
+        return completed.stdout
+    return _draw_with_matplotlib(model, suffix[1:])
+
+
+def render(model: KripkeModel, path: str | os.PathLike[str]) -> Path:
+    """Draw the model to ``path``: ``.dot`` (always), ``.svg`` or ``.png``; returns the path.
+
+    The file is written whole or not at all."""
+    target = Path(path)
+    data = picture(model, target)
     try:
         write_atomically(target, data)
     except OSError as error:
