@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.conventions import as_points, as_speeds
 
 __all__ = [
     "DEFAULT_COMPLETION_RADIUS",
@@ -144,10 +145,8 @@ def traversal_times(
     >>> traversal_times((Task(0, (3.0, 4.0)),), np.zeros((2, 2)), np.array([1.0, 5.0])).tolist()
     [[5.0], [1.0]]
     """
-    robots = _as_points(robot_positions, "robot_positions")
-    speeds = np.broadcast_to(np.asarray(robot_speeds, dtype=float), (robots.shape[0],))
-    if np.any(~np.isfinite(speeds)) or np.any(speeds < 0):
-        raise TaskError(f"traversal_times: speeds must be finite and >= 0, got {robot_speeds}")
+    robots = _as_points(robot_positions, "traversal_times: robot_positions")
+    speeds = as_speeds(robot_speeds, robots.shape[0], "traversal_times", TaskError)
     offsets = task_positions(tasks)[None, :, :] - robots[:, None, :]
     return np.hypot(offsets[..., 0], offsets[..., 1]) / np.maximum(speeds, _SPEED_FLOOR)[:, None]
 
@@ -272,9 +271,4 @@ def _as_point(point: np.ndarray, name: str) -> np.ndarray:
 
 
 def _as_points(points: np.ndarray, name: str) -> np.ndarray:
-    array = np.asarray(points, dtype=float)
-    if array.size == 0:
-        return array.reshape(0, 2)
-    if array.ndim != 2 or array.shape[1] != 2 or not np.all(np.isfinite(array)):
-        raise TaskError(f"{name}: expected finite (N, 2) points, got shape {array.shape}")
-    return array
+    return as_points(points, name, TaskError)

@@ -55,6 +55,7 @@ import numpy as np
 from ortools.graph.python.min_cost_flow import SimpleMinCostFlow
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.conventions import as_points, as_speeds
 
 __all__ = [
     "AssignmentError",
@@ -149,11 +150,9 @@ def traversal_time_costs(
     >>> traversal_time_costs(np.array([[3.0, 4.0]]), np.array([[0.0, 0.0], [3.0, 0.0]]), [1.0, 2.0])
     array([[5., 2.]])
     """
-    frontier = _as_points(points, "points")
-    particles = _as_points(positions, "positions")
-    speed_array = np.broadcast_to(np.asarray(speeds, dtype=float), (particles.shape[0],))
-    if np.any(~np.isfinite(speed_array)) or np.any(speed_array < 0):
-        raise AssignmentError(f"traversal_time_costs: speeds must be finite and >= 0, got {speeds}")
+    frontier = as_points(points, "traversal_time_costs: points", AssignmentError)
+    particles = as_points(positions, "traversal_time_costs: positions", AssignmentError)
+    speed_array = as_speeds(speeds, particles.shape[0], "traversal_time_costs", AssignmentError)
     if not speed_floor > 0:
         raise AssignmentError(f"traversal_time_costs: speed_floor must be > 0, got {speed_floor}")
     offsets = frontier[:, None, :] - particles[None, :, :]
@@ -299,12 +298,14 @@ def assign_frontiers(
     >>> assign_frontiers(np.zeros((0, 2)), np.zeros((2, 2)), 1.0).counts().tolist()
     [0, 0]
     """
-    particles = _as_points(particle_positions, "particle_positions")
+    particles = as_points(particle_positions, "assign_frontiers: particle_positions",
+                          AssignmentError)
     if costs is None:
         cost_matrix = traversal_time_costs(frontier_points, particles, particle_speeds)
     else:
         cost_matrix = _as_costs(costs)
-        expected = (_as_points(frontier_points, "frontier_points").shape[0], particles.shape[0])
+        points = as_points(frontier_points, "assign_frontiers: frontier_points", AssignmentError)
+        expected = (points.shape[0], particles.shape[0])
         if cost_matrix.shape != expected:
             raise AssignmentError(
                 f"assign_frontiers: costs shape {cost_matrix.shape}, expected {expected}"
@@ -337,17 +338,6 @@ def _owners_from_indicator(values: np.ndarray, where: str) -> np.ndarray:
     return np.argmax(rounded, axis=1).astype(np.intp)
 
 
-def _as_points(points: np.ndarray, name: str) -> np.ndarray:
-    array = np.asarray(points, dtype=float)
-    if array.size == 0:
-        return array.reshape(0, 2)
-    if array.ndim != 2 or array.shape[1] != 2:
-        raise AssignmentError(f"{name}: expected an (N, 2) array, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise AssignmentError(f"{name}: coordinates must be finite")
-    return array
-
-
 def _as_costs(costs: np.ndarray) -> np.ndarray:
     array = np.asarray(costs, dtype=float)
     if array.ndim != 2 or array.shape[1] < 1:
@@ -360,8 +350,15 @@ def _as_costs(costs: np.ndarray) -> np.ndarray:
 def _as_bounds(
     lower: np.ndarray | int, upper: np.ndarray | int, robot_count: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    lower_bounds = np.broadcast_to(np.asarray(lower), (robot_count,))
-    upper_bounds = np.broadcast_to(np.asarray(upper), (robot_count,))
+    try:
+        lower_bounds = np.broadcast_to(np.asarray(lower, dtype=float), (robot_count,))
+        upper_bounds = np.broadcast_to(np.asarray(upper, dtype=float), (robot_count,))
+    except ValueError:
+        raise AssignmentError(
+            f"bounds: expected one value or {robot_count} for l and for u, got l={lower}, u={upper}"
+        ) from None
+    if not np.isfinite(lower_bounds).all() or np.isnan(upper_bounds).any():
+        raise AssignmentError(f"bounds: l must be finite and u a number, got l={lower}, u={upper}")
     if np.any(lower_bounds < 0) or np.any(lower_bounds > upper_bounds):
         raise AssignmentError(f"bounds: need 0 <= l <= u, got l={lower}, u={upper}")
     return lower_bounds, upper_bounds

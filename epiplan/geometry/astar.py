@@ -31,6 +31,7 @@ import numpy as np
 from scipy import ndimage, sparse
 from scipy.sparse import csgraph
 
+from epiplan.geometry.conventions import as_points
 from epiplan.geometry.occupancy import GridError, cell_centers, points_to_cells
 
 __all__ = [
@@ -118,9 +119,11 @@ class GridPath:
     length: float
 
 
-def _grid_cell(traversable: np.ndarray, point: np.ndarray, resolution: float, snap: bool):
+def _grid_cell(
+    traversable: np.ndarray, point: np.ndarray, resolution: float, snap: bool, where: str
+) -> tuple[int, int]:
     """The cell holding ``point``, moved to the nearest traversable one when ``snap``."""
-    cell = points_to_cells(np.asarray(point, dtype=float), resolution, traversable.shape)[0]
+    cell = points_to_cells(_one_point(point, where), resolution, traversable.shape)[0]
     if snap:
         return nearest_traversable_cell(traversable, cell)
     return int(cell[0]), int(cell[1])
@@ -147,10 +150,12 @@ def astar_path(
     mask = np.asarray(traversable, dtype=bool)
     if mask.ndim != 2:
         raise GridError(f"astar_path: traversable must be 2-D, got shape {mask.shape}")
+    _one_point(start, "astar_path: start")
+    _one_point(goal, "astar_path: goal")
     if not mask.any():
         return None
-    start_cell = _grid_cell(mask, start, resolution, snap)
-    goal_cell = _grid_cell(mask, goal, resolution, snap)
+    start_cell = _grid_cell(mask, start, resolution, snap, "astar_path: start")
+    goal_cell = _grid_cell(mask, goal, resolution, snap, "astar_path: goal")
     if not (mask[start_cell] and mask[goal_cell]):
         return None
     labels, _ = ndimage.label(mask)
@@ -260,11 +265,15 @@ def distance_field(
     [[[0.0, 1.0, 2.0]]]
     """
     mask = np.asarray(traversable, dtype=bool)
-    points = np.asarray(sources, dtype=float).reshape(-1, 2)
+    if mask.ndim != 2:
+        raise GridError(f"distance_field: traversable must be 2-D, got shape {mask.shape}")
+    points = as_points(sources, "distance_field: sources", GridError)
     field = np.full((len(points), *mask.shape), np.inf)
     if not mask.any() or not len(points):
         return field
-    cells = [_grid_cell(mask, point, resolution, snap) for point in points]
+    cells = [
+        _grid_cell(mask, point, resolution, snap, "distance_field: a source") for point in points
+    ]
     usable = np.array([k for k, cell in enumerate(cells) if mask[cell]], dtype=np.intp)
     if len(usable):
         flat = np.array([cells[k][0] * mask.shape[1] + cells[k][1] for k in usable])
@@ -284,6 +293,8 @@ def sample_field(field: np.ndarray, points: np.ndarray, resolution: float = 0.5)
     [5.0]
     """
     values = np.asarray(field)
+    if values.ndim not in (2, 3):
+        raise GridError(f"sample_field: a field is (ny, nx) or (K, ny, nx), got {values.shape}")
     cells = points_to_cells(points, resolution, values.shape[-2:])
     return values[..., cells[:, 0], cells[:, 1]]
 
@@ -298,10 +309,11 @@ def next_waypoint(
     >>> next_waypoint(path, np.array([0.9, 0.2]), lookahead=1.5).tolist()
     [3.0, 0.0]
     """
-    points = np.asarray(path_points, dtype=float).reshape(-1, 2)
+    points = as_points(path_points, "next_waypoint: path_points", GridError)
     if not len(points):
         raise GridError("next_waypoint: the path is empty")
-    nearest = int(np.argmin(np.linalg.norm(points - np.asarray(position, dtype=float), axis=1)))
+    here = _one_point(position, "next_waypoint: position")
+    nearest = int(np.argmin(np.linalg.norm(points - here, axis=1)))
     travelled = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
     ahead = np.flatnonzero(travelled[nearest:] - travelled[nearest] >= lookahead)
     return points[nearest + ahead[0]] if len(ahead) else points[-1]
@@ -313,8 +325,19 @@ def path_completed(path_points: np.ndarray, position: np.ndarray, tolerance: flo
     >>> path_completed(np.array([[0.0, 0.0], [2.0, 0.0]]), np.array([1.8, 0.1]))
     True
     """
-    points = np.asarray(path_points, dtype=float).reshape(-1, 2)
-    return bool(np.linalg.norm(points[-1] - np.asarray(position, dtype=float)) <= tolerance)
+    points = as_points(path_points, "path_completed: path_points", GridError)
+    if not len(points):
+        raise GridError("path_completed: the path is empty")
+    here = _one_point(position, "path_completed: position")
+    return bool(np.linalg.norm(points[-1] - here) <= tolerance)
+
+
+def _one_point(point: np.ndarray, where: str) -> np.ndarray:
+    """One finite point ``(2,)``."""
+    points = as_points(point, where, GridError)
+    if points.shape != (1, 2):
+        raise GridError(f"{where}: expected one point [x, y], got shape {np.shape(point)}")
+    return points[0]
 
 
 class StagnationDetector:
@@ -343,7 +366,7 @@ class StagnationDetector:
 
     def update(self, position: np.ndarray) -> bool:
         """Record a position; True when the last ``window`` positions show no progress."""
-        self._positions.append(np.asarray(position, dtype=float).reshape(2))
+        self._positions.append(_one_point(position, "StagnationDetector.update: position"))
         return self.stagnating
 
     @property

@@ -20,9 +20,12 @@ from collections.abc import Callable, Hashable, Iterable, Sequence
 import networkx as nx
 import numpy as np
 
-from epiplan.geometry.occupancy import GridError, line_of_sight_on_grid
+from epiplan.errors import EpiplanError
+from epiplan.geometry.conventions import as_points
+from epiplan.geometry.occupancy import line_of_sight_on_grid
 
 __all__ = [
+    "CommunicationError",
     "LineOfSight",
     "communication_graph",
     "connected_components",
@@ -30,6 +33,10 @@ __all__ = [
     "is_connected",
     "neighbours",
 ]
+
+class CommunicationError(EpiplanError):
+    """Bad input to the communication graph: positions, ranges, node names or robots."""
+
 
 LineOfSight = Callable[[np.ndarray, np.ndarray], np.ndarray]
 """A vectorised sight test: ``(starts (P, 2), ends (P, 2)) -> (P,)`` bool, True when clear."""
@@ -69,14 +76,21 @@ def communication_graph(
     >>> sorted(communication_graph(np.array([[0.5, 0.5], [2.5, 0.5]]), 10.0, sight).edges)
     []
     """
-    points = np.asarray(positions, dtype=float).reshape(-1, 2)
+    points = as_points(positions, "communication_graph: positions", CommunicationError)
     count = len(points)
     labels = list(range(count)) if nodes is None else list(nodes)
     if len(labels) != count:
-        raise GridError(f"communication_graph: {count} positions but {len(labels)} node names")
-    ranges = np.broadcast_to(np.asarray(communication_range, dtype=float), (count,))
+        raise CommunicationError(
+            f"communication_graph: {count} positions but {len(labels)} node names"
+        )
+    ranges = np.asarray(communication_range, dtype=float)
+    if ranges.ndim > 1 or ranges.size not in (1, count) or np.isnan(ranges).any():
+        raise CommunicationError(
+            f"communication_graph: expected one range or {count}, got {communication_range!r}"
+        )
+    ranges = np.broadcast_to(ranges.reshape(-1), (count,))
     if (ranges < 0).any():
-        raise GridError("communication_graph: communication ranges must be non-negative")
+        raise CommunicationError("communication_graph: communication ranges must be non-negative")
     distance = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2)
     first, second = np.triu_indices(count, k=1)
     linked = distance[first, second] <= np.minimum(ranges[first], ranges[second])
@@ -111,7 +125,9 @@ def is_connected(graph: nx.Graph, team: Iterable[Hashable] | None = None) -> boo
     members = list(graph.nodes if team is None else team)
     missing = [member for member in members if member not in graph]
     if missing:
-        raise GridError(f"is_connected: robots {missing} are not in the communication graph")
+        raise CommunicationError(
+            f"is_connected: robots {missing} are not in the communication graph"
+        )
     if len(members) <= 1:
         return True
     reachable = nx.node_connected_component(graph, members[0])
@@ -121,5 +137,5 @@ def is_connected(graph: nx.Graph, team: Iterable[Hashable] | None = None) -> boo
 def neighbours(graph: nx.Graph, robot: Hashable) -> tuple:
     """The robots directly linked to ``robot`` in G, sorted."""
     if robot not in graph:
-        raise GridError(f"neighbours: robot {robot!r} is not in the communication graph")
+        raise CommunicationError(f"neighbours: robot {robot!r} is not in the communication graph")
     return tuple(sorted(graph.neighbors(robot)))

@@ -34,6 +34,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.conventions import as_points, as_speeds
 
 __all__ = [
     "FieldError",
@@ -136,7 +137,10 @@ def frontier_attraction(
     """
     positions = _as_points(particles, "particles")
     points = _as_points(frontier_points, "frontier_points")
-    owners = np.asarray(frontier_owners, dtype=np.intp).reshape(-1)
+    given = np.asarray(frontier_owners).reshape(-1)
+    owners = given.astype(np.intp)
+    if given.size and not np.array_equal(owners, given):
+        raise FieldError("frontier_attraction: owners must be whole particle indices (or -1)")
     if owners.shape[0] != points.shape[0]:
         raise FieldError(
             f"frontier_attraction: {points.shape[0]} points but {owners.shape[0]} owners"
@@ -317,6 +321,8 @@ def total_force(
         obstacle = obstacle_repulsion(
             positions, obstacle_points, settings.obstacle_influence_radius, settings.softening
         )
+    if task_targets is not None and has_task is None:
+        raise FieldError("total_force: task_targets needs has_task (which particles have a task)")
     mask = np.zeros(count, dtype=bool)
     if has_task is not None:
         mask = _as_mask(has_task, count, "has_task")
@@ -350,10 +356,9 @@ def propagate_particles(
     if force_array.shape != positions.shape:
         raise FieldError(f"propagate_particles: forces {force_array.shape}, "
                          f"particles {positions.shape}")
-    speed_array = np.broadcast_to(np.asarray(speeds, dtype=float), (positions.shape[0],))
-    if np.any(~np.isfinite(speed_array)) or np.any(speed_array < 0) or not dt >= 0:
-        raise FieldError(f"propagate_particles: speeds and dt must be finite and >= 0, "
-                         f"got {speeds}, {dt}")
+    speed_array = as_speeds(speeds, positions.shape[0], "propagate_particles", FieldError)
+    if not (np.isfinite(dt) and dt >= 0):
+        raise FieldError(f"propagate_particles: dt must be finite and >= 0, got {dt}")
     magnitude = np.hypot(force_array[:, 0], force_array[:, 1])
     moving = magnitude > _FORCE_FLOOR
     direction = np.zeros_like(force_array)
@@ -371,14 +376,7 @@ def _inverse_cube_terms(offsets: np.ndarray, softening: float) -> np.ndarray:
 
 
 def _as_points(points: np.ndarray, name: str) -> np.ndarray:
-    array = np.asarray(points, dtype=float)
-    if array.size == 0:
-        return array.reshape(0, 2)
-    if array.ndim != 2 or array.shape[1] != 2:
-        raise FieldError(f"{name}: expected an (N, 2) array, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise FieldError(f"{name}: coordinates must be finite")
-    return array
+    return as_points(points, name, FieldError)
 
 
 def _as_mask(mask: np.ndarray, count: int, name: str) -> np.ndarray:

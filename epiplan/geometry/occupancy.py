@@ -5,13 +5,12 @@ updates the occupancy map M by recursive Bayesian estimation as the robots obser
 cells, and defines the frontier set F as the explored cells adjacent to unknown cells. This module
 is that map, kept as log-odds so that one observation is one addition.
 
-Conventions, shared by every module that reads these arrays:
-
-- metres, x to the right, y up, origin at the map's lower-left corner;
-- grid arrays are indexed ``[iy, ix]``; the cell ``(iy, ix)`` has centre
-  ``((ix + 0.5) * resolution, (iy + 0.5) * resolution)``;
-- cells travel as ``(N, 2)`` integer arrays of ``[iy, ix]`` rows, points as ``(N, 2)`` float
-  arrays of ``[x, y]`` rows (frontier points and occupied points are cell centres).
+The conventions are those of ``epiplan.geometry.conventions``: metres, x to the right, y up,
+origin at the map's lower-left corner; grid arrays indexed ``[iy, ix]``, the cell ``(iy, ix)``
+centred at ``((ix + 0.5) * resolution, (iy + 0.5) * resolution)``; cells as ``(N, 2)`` integer
+``[iy, ix]`` rows, points as ``(N, 2)`` float ``[x, y]`` rows (frontier points and occupied
+points are cell centres). This module holds the one pair of conversions between them,
+:func:`cell_centers` and :func:`points_to_cells`.
 
 >>> grid = OccupancyGrid(width=2.0, height=1.0)
 >>> grid.shape
@@ -32,6 +31,7 @@ import numpy as np
 from scipy import ndimage
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.conventions import as_points
 
 __all__ = [
     "CellState",
@@ -197,10 +197,10 @@ def cell_centers(cells_or_mask: np.ndarray, resolution: float = 0.5) -> np.ndarr
     if array.dtype == bool:
         if array.ndim != 2:
             raise GridError(f"cell_centers: a mask must be 2-D, got shape {array.shape}")
-        cells = np.argwhere(array)
+        cells = np.argwhere(array).astype(float)
     else:
-        cells = array.reshape(-1, 2)
-    return (cells[:, ::-1].astype(float) + 0.5) * resolution
+        cells = _as_cells(array, "cell_centers: cells")
+    return (cells[:, ::-1] + 0.5) * resolution
 
 
 def points_to_cells(
@@ -214,11 +214,31 @@ def points_to_cells(
     >>> points_to_cells(np.array([[0.3, 1.2], [50.0, 0.0]]), 0.5, shape=(100, 100)).tolist()
     [[2, 0], [0, 99]]
     """
-    xy = np.asarray(points, dtype=float).reshape(-1, 2)
+    xy = as_points(points, "points_to_cells: points", GridError)
     cells = np.floor(xy[:, ::-1] / resolution).astype(np.intp)
     if shape is not None:
         np.clip(cells, 0, np.asarray(shape, dtype=np.intp) - 1, out=cells)
     return cells
+
+
+def _as_cells(cells: np.ndarray, where: str) -> np.ndarray:
+    """Cells ``(N, 2)`` of whole ``[iy, ix]`` indices (a single ``(2,)`` cell allowed)."""
+    values = as_points(cells, f"{where} [iy, ix]", GridError)
+    rows = values.astype(np.intp)
+    if not np.array_equal(rows, values):
+        raise GridError(f"{where}: cell indices [iy, ix] must be whole numbers")
+    return rows
+
+
+def _segment_points(
+    starts: np.ndarray, ends: np.ndarray, where: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """End points ``(N, 2)`` and start points broadcast to them (one start may serve all)."""
+    ends_array = as_points(ends, f"{where}: ends", GridError)
+    starts_array = as_points(starts, f"{where}: starts", GridError)
+    if len(starts_array) not in (1, len(ends_array)):
+        raise GridError(f"{where}: {len(starts_array)} starts for {len(ends_array)} ends")
+    return ends_array, np.broadcast_to(starts_array, ends_array.shape)
 
 
 def _inside(cells: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
@@ -248,8 +268,7 @@ def traverse_segments(
     >>> ids.tolist(), cells.tolist()
     ([0, 0, 0], [[0, 0], [0, 1], [0, 2]])
     """
-    ends_array = np.asarray(ends, dtype=float).reshape(-1, 2)
-    starts_array = np.broadcast_to(np.asarray(starts, dtype=float), ends_array.shape)
+    ends_array, starts_array = _segment_points(starts, ends, "traverse_segments")
     count = len(ends_array)
     if count == 0:
         return np.zeros(0, dtype=np.intp), np.zeros((0, 2), dtype=np.intp)
@@ -294,8 +313,7 @@ def scan_cells(
     >>> misses.tolist(), hits.tolist()
     ([[0, 0], [0, 1], [0, 2]], [[0, 3]])
     """
-    ends = np.asarray(endpoints, dtype=float).reshape(-1, 2)
-    starts = np.broadcast_to(np.asarray(origins, dtype=float), ends.shape)
+    ends, starts = _segment_points(origins, endpoints, "scan_cells")
     hit_mask = np.asarray(hits, dtype=bool).reshape(-1)
     if hit_mask.shape != (len(ends),):
         raise GridError(f"scan_cells: {len(ends)} endpoints but {hit_mask.size} hit flags")
@@ -337,7 +355,7 @@ def apply_observations(
         (hit_cells, settings.hit_increment),
         (miss_cells, settings.miss_increment),
     ):
-        rows = np.asarray(cells, dtype=np.intp).reshape(-1, 2)
+        rows = _as_cells(cells, "apply_observations: cells")
         if not _inside(rows, result.shape).all():
             raise GridError(f"apply_observations: a cell lies outside the grid {result.shape}")
         result[rows[:, 0], rows[:, 1]] += increment
@@ -457,8 +475,7 @@ def line_of_sight_on_grid(
     >>> line_of_sight_on_grid([[0.5, 0.5], [0.5, 0.5]], [[2.5, 0.5], [0.9, 0.5]], wall, 1.0)
     array([False,  True])
     """
-    ends_array = np.asarray(ends, dtype=float).reshape(-1, 2)
-    starts_array = np.broadcast_to(np.asarray(starts, dtype=float), ends_array.shape)
+    ends_array, starts_array = _segment_points(starts, ends, "line_of_sight_on_grid")
     grid = np.asarray(blocked, dtype=bool)
     segment_ids, cells = traverse_segments(starts_array, ends_array, resolution)
     first = points_to_cells(starts_array, resolution)[segment_ids]

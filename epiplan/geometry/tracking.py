@@ -38,6 +38,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.conventions import as_points, as_pose
 from epiplan.geometry.kinematics import unicycle_step
 
 __all__ = [
@@ -393,10 +394,7 @@ def _segment_distances(
 
 
 def _as_pose(pose: np.ndarray) -> np.ndarray:
-    array = np.asarray(pose, dtype=float)
-    if array.shape != (3,) or not np.all(np.isfinite(array)):
-        raise TrackingError(f"pose: expected a finite [x, y, theta], got {pose!r}")
-    return array
+    return as_pose(pose, "pose", TrackingError)
 
 
 def _as_commands(
@@ -429,10 +427,7 @@ def _as_targets(target: np.ndarray, horizon: int) -> np.ndarray:
 
 def _as_tree(obstacles: np.ndarray | cKDTree) -> cKDTree:
     if isinstance(obstacles, cKDTree):
+        if obstacles.m != 2:
+            raise TrackingError(f"obstacles: a tree of {obstacles.m}-D points, expected 2-D")
         return obstacles
-    points = np.asarray(obstacles, dtype=float)
-    if points.size == 0:
-        points = points.reshape(0, 2)
-    if points.ndim != 2 or points.shape[1] != 2 or not np.all(np.isfinite(points)):
-        raise TrackingError(f"obstacles: expected finite (N, 2) centres, got {points.shape}")
-    return cKDTree(points)
+    return cKDTree(as_points(obstacles, "obstacles", TrackingError))

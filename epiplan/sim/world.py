@@ -23,6 +23,7 @@ import numpy as np
 import shapely
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.conventions import as_points, as_pose
 from epiplan.geometry.kinematics import unicycle_step, wrap_angle
 from epiplan.geometry.occupancy import grid_shape, scan_cells
 
@@ -79,12 +80,25 @@ class World:
                 f"World: width and height must be positive, got {self.width}, {self.height}"
             )
         polygons = tuple(
-            _readonly(np.asarray(p, dtype=float).reshape(-1, 2)) for p in self.polygons
+            _readonly(as_points(p, f"World.polygons[{index}]", WorldError))
+            for index, p in enumerate(self.polygons)
         )
         for index, vertices in enumerate(polygons):
             if len(vertices) < 3:
                 raise WorldError(f"World.polygons[{index}]: needs at least 3 vertices")
-        circles = _readonly(np.asarray(self.circles, dtype=float).reshape(-1, 3))
+            if not shapely.Polygon(vertices).is_valid:
+                raise WorldError(
+                    f"World.polygons[{index}]: not a simple polygon "
+                    f"({shapely.is_valid_reason(shapely.Polygon(vertices))})"
+                )
+        circles = np.asarray(self.circles, dtype=float)
+        if circles.size == 0:
+            circles = circles.reshape(0, 3)
+        if circles.ndim != 2 or circles.shape[1] != 3 or not np.isfinite(circles).all():
+            raise WorldError(
+                f"World.circles: expected finite (C, 3) rows [x, y, radius], got {circles.shape}"
+            )
+        circles = _readonly(circles)
         if (circles[:, 2] <= 0).any():
             raise WorldError("World.circles: every radius must be positive")
         corners = np.array(
@@ -102,7 +116,7 @@ class World:
 
     def in_obstacle(self, points: np.ndarray) -> np.ndarray:
         """Whether each point ``(N, 2)`` lies inside (or on) an obstacle."""
-        xy = np.asarray(points, dtype=float).reshape(-1, 2)
+        xy = as_points(points, "World.in_obstacle: points", WorldError)
         inside = np.zeros(len(xy), dtype=bool)
         if self.polygons:
             inside |= shapely.intersects_xy(self._polygon_union, xy[:, 0], xy[:, 1])
@@ -113,14 +127,14 @@ class World:
 
     def in_bounds(self, points: np.ndarray) -> np.ndarray:
         """Whether each point ``(N, 2)`` lies inside the rectangle (edges included)."""
-        xy = np.asarray(points, dtype=float).reshape(-1, 2)
+        xy = as_points(points, "World.in_bounds: points", WorldError)
         return (
             (xy[:, 0] >= 0) & (xy[:, 0] <= self.width) & (xy[:, 1] >= 0) & (xy[:, 1] <= self.height)
         )
 
     def clearance(self, points: np.ndarray) -> np.ndarray:
         """Distance from each point ``(N, 2)`` to the nearest obstacle or wall; 0 inside one."""
-        xy = np.asarray(points, dtype=float).reshape(-1, 2)
+        xy = as_points(points, "World.clearance: points", WorldError)
         walls = np.minimum.reduce(
             [xy[:, 0], self.width - xy[:, 0], xy[:, 1], self.height - xy[:, 1]]
         )
@@ -147,7 +161,7 @@ class World:
         A disc that exactly touches an obstacle does not collide; a point (radius 0) collides
         when it lies inside or on an obstacle or outside the rectangle.
         """
-        xy = np.asarray(points, dtype=float).reshape(-1, 2)
+        xy = as_points(points, "World.collides: points", WorldError)
         return self.in_obstacle(xy) | ~self.in_bounds(xy) | (self.clearance(xy) < radius)
 
     def cast_rays(
@@ -159,8 +173,16 @@ class World:
         at ``max_range``, and whether a surface lay within range. ``origins`` is one point or one
         per ray; angles are in radians from the x axis.
         """
-        directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1).reshape(-1, 2)
-        starts = np.broadcast_to(np.asarray(origins, dtype=float), directions.shape)
+        angle_array = np.asarray(angles, dtype=float).reshape(-1)
+        if not np.isfinite(angle_array).all() or np.isnan(max_range):
+            raise WorldError("World.cast_rays: angles must be finite and max_range a number")
+        directions = np.stack([np.cos(angle_array), np.sin(angle_array)], axis=-1)
+        origin_array = as_points(origins, "World.cast_rays: origins", WorldError)
+        if len(origin_array) not in (1, len(directions)):
+            raise WorldError(
+                f"World.cast_rays: {len(origin_array)} origins for {len(directions)} rays"
+            )
+        starts = np.broadcast_to(origin_array, directions.shape)
         nearest = np.full(len(directions), np.inf)
         # only surfaces whose bounding box comes within range of some origin can be hit
         reach_low = starts.min(axis=0) - max_range
@@ -202,8 +224,13 @@ class World:
 
     def line_of_sight(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
         """Whether each segment from ``starts`` to ``ends`` (``(N, 2)`` each) meets no obstacle."""
-        ends_array = np.asarray(ends, dtype=float).reshape(-1, 2)
-        starts_array = np.broadcast_to(np.asarray(starts, dtype=float), ends_array.shape)
+        ends_array = as_points(ends, "World.line_of_sight: ends", WorldError)
+        start_array = as_points(starts, "World.line_of_sight: starts", WorldError)
+        if len(start_array) not in (1, len(ends_array)):
+            raise WorldError(
+                f"World.line_of_sight: {len(start_array)} starts for {len(ends_array)} ends"
+            )
+        starts_array = np.broadcast_to(start_array, ends_array.shape)
         delta = ends_array - starts_array
         length = np.linalg.norm(delta, axis=1)
         distances, _ = self.cast_rays(starts_array, np.arctan2(delta[:, 1], delta[:, 0]), np.inf)
@@ -280,7 +307,7 @@ def simulate_lidar(
     world: World, pose: np.ndarray, settings: LidarSettings = LidarSettings()
 ) -> LidarScan:
     """Scan the world from a pose ``[x, y, theta]`` (robots do not see one another)."""
-    state = np.asarray(pose, dtype=float)
+    state = as_pose(pose, "simulate_lidar: pose", WorldError)
     origin = state[:2].copy()
     angles = settings.beam_angles(float(state[2]))
     distances, hits = world.cast_rays(origin, angles, settings.max_range)

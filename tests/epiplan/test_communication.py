@@ -9,13 +9,13 @@ from hypothesis import strategies as st
 
 from epiplan.geometry import communication
 from epiplan.geometry.communication import (
+    CommunicationError,
     communication_graph,
     connected_components,
     grid_line_of_sight,
     is_connected,
     neighbours,
 )
-from epiplan.geometry.occupancy import GridError
 from epiplan.sim.world import World
 
 LINE = np.array([[0.0, 0.0], [8.0, 0.0], [16.0, 0.0], [40.0, 0.0]])
@@ -43,7 +43,7 @@ def test_named_nodes():
     graph = communication_graph(LINE[:2], nodes=["A1", "A2"])
     assert sorted(graph.edges) == [("A1", "A2")]
     assert neighbours(graph, "A1") == ("A2",)
-    with pytest.raises(GridError, match="node names"):
+    with pytest.raises(CommunicationError, match="node names"):
         communication_graph(LINE[:2], nodes=["A1"])
 
 
@@ -77,11 +77,11 @@ def test_components_connectivity_and_neighbours():
 
 def test_unknown_robots_are_errors():
     graph = communication_graph(LINE)
-    with pytest.raises(GridError, match="not in the communication graph"):
+    with pytest.raises(CommunicationError, match="not in the communication graph"):
         is_connected(graph, [0, 9])
-    with pytest.raises(GridError, match="not in the communication graph"):
+    with pytest.raises(CommunicationError, match="not in the communication graph"):
         neighbours(graph, 9)
-    with pytest.raises(GridError, match="non-negative"):
+    with pytest.raises(CommunicationError, match="non-negative"):
         communication_graph(LINE, -1.0)
 
 
