@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.assignment import DEFAULT_SPEED_FLOOR, traversal_time_costs
 from epiplan.geometry.conventions import as_points, as_speeds
 
 __all__ = [
@@ -50,8 +51,6 @@ DEFAULT_OBSERVATION_RADIUS = 5.0
 
 DEFAULT_COMPLETION_RADIUS = 1.0
 """r_t in metres: a task is done once a robot comes this close."""
-
-_SPEED_FLOOR = 1e-3  # m/s: a stopped robot bids as if this slow (large, finite times)
 
 
 class TaskError(EpiplanError):
@@ -140,15 +139,16 @@ def traversal_times(
 ) -> np.ndarray:
     """Bids ``(R, T)``: each robot's estimated traversal time to each task (distance / speed).
 
-    A speed below 1e-3 m/s bids as that speed, so a stopped robot's bids are large but finite.
+    The same traversal time as the frontier costs of ``geometry.assignment`` (transposed):
+    a speed below its floor (1e-3 m/s) bids as that speed, so a stopped robot's bids are large
+    but finite.
 
     >>> traversal_times((Task(0, (3.0, 4.0)),), np.zeros((2, 2)), np.array([1.0, 5.0])).tolist()
     [[5.0], [1.0]]
     """
     robots = _as_points(robot_positions, "traversal_times: robot_positions")
     speeds = as_speeds(robot_speeds, robots.shape[0], "traversal_times", TaskError)
-    offsets = task_positions(tasks)[None, :, :] - robots[:, None, :]
-    return np.hypot(offsets[..., 0], offsets[..., 1]) / np.maximum(speeds, _SPEED_FLOOR)[:, None]
+    return traversal_time_costs(task_positions(tasks), robots, speeds, DEFAULT_SPEED_FLOOR).T
 
 
 def auction_tasks(

@@ -25,7 +25,7 @@ import shapely
 from epiplan.errors import EpiplanError
 from epiplan.geometry.conventions import as_points, as_pose
 from epiplan.geometry.kinematics import unicycle_step, wrap_angle
-from epiplan.geometry.occupancy import grid_shape, scan_cells
+from epiplan.geometry.occupancy import cell_centers, grid_shape, scan_cells
 
 __all__ = [
     "LidarScan",
@@ -239,9 +239,9 @@ class World:
 
     def occupied_cells(self, resolution: float = 0.5) -> np.ndarray:
         """Ground-truth occupancy grid ``[iy, ix]``: cells whose centre lies in an obstacle."""
-        ny, nx = grid_shape(self.width, self.height, resolution)
-        xs, ys = np.meshgrid((np.arange(nx) + 0.5) * resolution, (np.arange(ny) + 0.5) * resolution)
-        return self.in_obstacle(np.stack([xs.ravel(), ys.ravel()], axis=1)).reshape(ny, nx)
+        shape = grid_shape(self.width, self.height, resolution)
+        centres = cell_centers(np.ones(shape, dtype=bool), resolution)  # row-major: [iy, ix]
+        return self.in_obstacle(centres).reshape(shape)
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from epiplan import tasks as tasks_module
+from epiplan.geometry.assignment import traversal_time_costs
 from epiplan.geometry.kinematics import unicycle_step
 from epiplan.geometry.tracking import TrackingSettings, track_particle
 from epiplan.tasks import (
@@ -89,6 +90,15 @@ def test_bids_are_traversal_times():
     bids = traversal_times((Task(0, (3.0, 4.0)),), np.array([[0.0, 0.0], [3.0, 0.0]]), [0.5, 0.0])
     assert bids[0, 0] == 10.0
     assert bids[1, 0] == 4.0 / 1e-3  # a stopped robot bids large, but finitely
+
+
+def test_bids_are_the_frontier_assignment_traversal_times():
+    # one definition of traversal time (and of its speed floor) for tasks and frontiers
+    tasks = (Task(0, (3.0, 4.0)), Task(1, (-1.0, 2.0)))
+    robots = np.array([[0.0, 0.0], [1.0, 1.0], [5.0, 5.0]])
+    speeds = np.array([1.0, 0.0, 2.5])
+    expected = traversal_time_costs(task_positions(tasks), robots, speeds).T
+    np.testing.assert_array_equal(traversal_times(tasks, robots, speeds), expected)
 
 
 def test_auction_with_given_bids_and_ties():

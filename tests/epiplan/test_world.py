@@ -192,6 +192,13 @@ def test_ground_truth_cells():
     )
 
 
+def test_ground_truth_cells_use_the_grid_cell_centres():
+    cells = WORLD.occupied_cells(0.5)
+    centres = OccupancyGrid(20.0, 10.0).cell_centers(np.argwhere(cells))
+    assert WORLD.in_obstacle(centres).all()
+    assert not WORLD.in_obstacle(OccupancyGrid(20.0, 10.0).cell_centers(np.argwhere(~cells))).any()
+
+
 def test_world_validation():
     with pytest.raises(WorldError, match="width"):
         World(0.0, 10.0)
