@@ -24,7 +24,8 @@ from epiplan.geometry.assignment import (
 
 
 def test_docstring_examples_run():
-    assert doctest.testmod(assignment).failed == 0
+    failed, attempted = doctest.testmod(assignment)
+    assert attempted > 0 and failed == 0
 
 
 # --- bounds ----------------------------------------------------------------------------------

@@ -27,7 +27,8 @@ EPS = FieldSettings().softening
 
 
 def test_docstring_examples_run():
-    assert doctest.testmod(fields).failed == 0
+    failed, attempted = doctest.testmod(fields)
+    assert attempted > 0 and failed == 0
 
 
 # --- F1, eq:gotofront ------------------------------------------------------------------------

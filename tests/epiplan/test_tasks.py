@@ -29,7 +29,8 @@ from epiplan.tasks import (
 
 
 def test_docstring_examples_run():
-    assert doctest.testmod(tasks_module).failed == 0
+    failed, attempted = doctest.testmod(tasks_module)
+    assert attempted > 0 and failed == 0
 
 
 def _ids(queue):

@@ -23,8 +23,9 @@ RADIUS = SETTINGS.obstacle_radius
 
 
 def test_docstring_examples_run():
-    assert doctest.testmod(kinematics).failed == 0
-    assert doctest.testmod(tracking).failed == 0
+    for module in (kinematics, tracking):
+        failed, attempted = doctest.testmod(module)
+        assert attempted > 0 and failed == 0
 
 
 # --- kinematics ------------------------------------------------------------------------------
@@ -312,9 +313,13 @@ def test_tracker_follows_a_predicted_trajectory():
 
 
 def test_filtered_flag_marks_a_blocked_best_command():
-    obstacles = np.array([[0.55, 0.0]])  # full speed ahead would cut the obstacle's disc
-    command = track_particle(np.zeros(3), np.array([0.55, 0.0]), obstacles)
-    arc = _arc_points(np.zeros(3), command.linear_speed, command.turn_rate, SETTINGS.time_step)
+    # full speed ahead ends clear of the obstacle but cuts its disc on the way (0.3 m from its
+    # centre at x = 0.25): the best sequence's first step is refused, and the flag says so
+    obstacles = np.array([[0.25, 0.3]])
+    command = track_particle(np.zeros(3), np.array([3.0, 0.0]), obstacles, BOLD)
+    assert command.filtered
+    assert (command.linear_speed, command.turn_rate) != (BOLD.max_speed, 0.0)
+    arc = _arc_points(np.zeros(3), command.linear_speed, command.turn_rate, BOLD.time_step)
     assert np.linalg.norm(arc - obstacles, axis=1).min() >= RADIUS - 1e-12
     free = track_particle(np.zeros(3), np.array([3.0, 0.0]), np.zeros((0, 2)))
     assert not free.filtered
