@@ -93,7 +93,7 @@ def _parse_formula(text: str, where: str) -> Formula:
         raise UsageError(f"{where}: {error}") from None
 
 
-def _split_update(text: str) -> tuple[str, str | None]:
+def _split_update(text: str, label: str) -> tuple[str, str | None]:
     """FILE or FILE:EVENT; split at the last ':' only when the whole text is not a file."""
     if os.path.exists(text) or ":" not in text:
         return text, None
@@ -115,6 +115,11 @@ class Plan:
     event_models: Mapping[str, EventModel]
     steps: tuple[tuple[str, str, object], ...]  # (label, kind, payload)
     formulas: tuple[Formula, ...]
+    texts: tuple[str, ...]
+
+    def formula_label(self, index: int) -> str:
+        """How error messages name formula ``index`` (0-based): its number and its text."""
+        return f"formula {index + 1} ({self.texts[index]!r})"
 
 
 def _load_plan(args: argparse.Namespace) -> Plan:
@@ -131,30 +136,38 @@ def _load_plan(args: argparse.Namespace) -> Plan:
     for index, step in enumerate(args.steps, start=1):
         if step.kind == "announce":
             label = f"--announce {step.text!r} (step {index})"
-            steps.append((label, "announce", _parse_formula(step.text, f"--announce {index}")))
+            steps.append((label, "announce", _parse_formula(step.text, label)))
         else:
-            path, event = _split_update(step.text)
             label = f"--update {step.text} (step {index})"
+            path, event = _split_update(step.text, label)
             event_model = _load_event_file(path)
             if event is not None:
-                event_model.event(event)  # unknown event: ModelError naming it
+                try:
+                    event_model.event(event)
+                except DelError as error:
+                    raise UsageError(f"{label}: {error}") from None
             steps.append((label, "update", (event_model, event)))
     formulas = tuple(
         _parse_formula(text, f"formula {index} ({text!r})")
         for index, text in enumerate(args.formulas, start=1)
     )
-    return Plan(loaded.model, event_models, tuple(steps), formulas)
+    return Plan(loaded.model, event_models, tuple(steps), formulas, tuple(args.formulas))
 
 
 # -- running ----------------------------------------------------------------------------------
 
 
-def _apply_steps(plan: Plan, minimize: bool) -> KripkeModel:
+def _apply_steps(plan: Plan, minimize: bool, world: str | None = None
+                 ) -> tuple[KripkeModel, str | None]:
+    """The model after every announcement and update, in order, and, when the world ``world``
+    is in the first model but not in the final one, what made it go (for the error message)."""
     from del_core.semantics.bisimulation import contract
     from del_core.semantics.update import announce, product_update
 
     model = plan.model
+    gone: str | None = None
     for label, kind, payload in plan.steps:
+        before = model
         try:
             if kind == "announce":
                 assert isinstance(payload, Formula)
@@ -165,9 +178,33 @@ def _apply_steps(plan: Plan, minimize: bool) -> KripkeModel:
                                        event_models=plan.event_models)
         except DelError as error:
             raise UsageError(f"{label}: {error}") from None
+        after_step = model
         if minimize:
             model = contract(model)
-    return model
+        if gone is None and world is not None and world in before.world_names:
+            gone = _how_world_went(world, label, kind, after_step, model)
+    return model, gone
+
+
+#: How many world names a message lists.
+_NAMES_SHOWN = 3
+
+
+def _how_world_went(world: str, label: str, kind: str, after_step: KripkeModel,
+                    model: KripkeModel) -> str | None:
+    """Why ``world`` of the model before a step is not in ``model`` after it (None if it is):
+    the step removed it, renamed it (a product update names its copies ``world.event``), or
+    ``--minimize`` merged it with a bisimilar world."""
+    if world in model.world_names:
+        return None
+    if world in after_step.world_names:
+        return f"--minimize after {label} merged it with a bisimilar world"
+    copies = [name for name in model.world_names if name.rpartition(".")[0] == world]
+    if kind == "update" and copies:
+        shown = ", ".join(map(repr, copies[:_NAMES_SHOWN])) + (
+            ", ..." if len(copies) > _NAMES_SHOWN else "")
+        return f"{label} renamed it: its copies are {shown}"
+    return f"{label} removed it"
 
 
 @dataclass(frozen=True)
@@ -180,14 +217,18 @@ class Answer:
     explanation: object | None
 
 
-def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace) -> list[Answer]:
+def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace,
+              gone: str | None = None) -> list[Answer]:
     import numpy as np
 
     from del_core.semantics.checker import Checker
 
     if args.world is not None:
         if args.world not in model.world_names:
-            raise UsageError(f"--world {args.world!r}: no such world in the final model")
+            if gone is not None:
+                raise UsageError(f"--world {args.world!r}: not in the final model ({gone})")
+            where = "the final model" if plan.steps else "the model"
+            raise UsageError(f"--world {args.world!r}: no such world in {where}")
         points = np.array([model.world(args.world)])
     else:
         points = np.array(model.designated, dtype=np.int64)
@@ -195,17 +236,20 @@ def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace) -> list[
             raise UsageError("the final model has no designated world")
     checker = Checker(model, event_models=plan.event_models)
     answers: list[Answer] = []
-    for formula in plan.formulas:
-        extension = checker.extension(formula)
-        holds = bool(extension[points].all())
-        worlds = tuple(sorted(model.world_names[w] for w in np.flatnonzero(extension)))
-        explanation = None
-        if args.explain and not holds:
-            from del_core.semantics.explain import explain
+    for index, formula in enumerate(plan.formulas):
+        try:
+            extension = checker.extension(formula)
+            holds = bool(extension[points].all())
+            worlds = tuple(sorted(model.world_names[w] for w in np.flatnonzero(extension)))
+            explanation = None
+            if args.explain and not holds:
+                from del_core.semantics.explain import explain
 
-            failing = int(points[~extension[points]][0])
-            explanation = explain(model, failing, formula, event_models=plan.event_models,
-                                  checker=checker)
+                failing = int(points[~extension[points]][0])
+                explanation = explain(model, failing, formula, event_models=plan.event_models,
+                                      checker=checker)
+        except DelError as error:
+            raise UsageError(f"{plan.formula_label(index)}: {error}") from None
         answers.append(Answer(formula, holds, worlds, explanation))
     return answers
 
@@ -344,8 +388,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.minimize and plan.steps and _mentions_distributed_knowledge(plan.formulas):
             print(f"{PROGRAM}: warning: --minimize can change the answers of D_ formulas "
                   "(distributed knowledge is not invariant under bisimulation)", file=sys.stderr)
-        model = _apply_steps(plan, args.minimize)
-        answers = _evaluate(model, plan, args)
+        model, gone = _apply_steps(plan, args.minimize, args.world)
+        answers = _evaluate(model, plan, args, gone)
         _write_outputs(model, args)
         _print_answers(answers, args, sys.stdout)
         return 0 if all(answer.holds for answer in answers) else 1
