@@ -18,7 +18,7 @@ from typing import TextIO
 from del_core.errors import DelError, FormulaSyntaxError
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
-from del_core.syntax.formula import Formula
+from del_core.syntax.formula import Formula, is_name
 
 __all__ = ["main", "build_parser"]
 
@@ -98,7 +98,9 @@ def _split_update(text: str, label: str) -> tuple[str, str | None]:
     if os.path.exists(text) or ":" not in text:
         return text, None
     path, _, event = text.rpartition(":")
-    return path, event or None
+    if not event:
+        raise UsageError(f"{label}: event name missing after ':' (write FILE or FILE:EVENT)")
+    return path, event
 
 
 def _load_event_file(path: str) -> EventModel:
@@ -131,6 +133,10 @@ def _load_plan(args: argparse.Namespace) -> Plan:
         name, separator, path = entry.partition("=")
         if not separator or not name or not path:
             raise UsageError(f"--events {entry!r}: expected NAME=FILE")
+        if not is_name(name):
+            raise UsageError(f"--events {entry!r}: invalid event model name {name!r} (names are "
+                             "[A-Za-z][A-Za-z0-9_]*, not a keyword, not beginning with a modal "
+                             "prefix, as in formulas [NAME:e])")
         event_models[name] = _load_event_file(path)
     steps: list[tuple[str, str, object]] = []
     for index, step in enumerate(args.steps, start=1):
