@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from epiplan.geometry import astar
+from epiplan.geometry import astar, fields
 from epiplan.geometry.astar import (
     StagnationDetector,
     astar_path,
@@ -22,7 +22,7 @@ from epiplan.geometry.astar import (
     sample_field,
     traversable_mask,
 )
-from epiplan.geometry.occupancy import GridError, cell_centers
+from epiplan.geometry.occupancy import GridError, cell_centers, points_to_cells
 
 
 def reference_graph(traversable, resolution):
@@ -268,6 +268,45 @@ def test_stagnation_settings_are_checked():
         StagnationDetector(window=1)
     with pytest.raises(GridError, match="threshold"):
         StagnationDetector(threshold=-0.1)
+
+
+def test_a_particle_trapped_by_the_field_leaves_by_astar_and_reaches_its_frontier():
+    # a U-shaped known wall open away from the frontier: the frontier pull (eq:gotofront) and
+    # the obstacle push (eq:avoidobstacles) balance inside the U, a local minimum; the
+    # stagnation detector notices, the particle follows an A* path round the U, and once the
+    # path is done the field takes it on to its frontier point
+    occupied = np.zeros((40, 40), dtype=bool)  # 20 m x 20 m at 0.5 m
+    occupied[14:27, 24] = True  # the bottom of the U, x in [12, 12.5]
+    occupied[14, 14:25] = True
+    occupied[26, 14:25] = True
+    obstacles = cell_centers(occupied, 0.5)
+    frontier = np.array([[17.0, 10.25]])
+    settings = fields.FieldSettings()
+    particle = np.array([[10.0, 10.25]])
+    detector = StagnationDetector()
+    free = traversable_mask(occupied)
+    path, events = None, []
+    for _ in range(400):
+        if path is None:
+            force = fields.total_force(particle, settings, frontier, np.array([0]),
+                                       obstacle_points=obstacles).total
+            particle = fields.propagate_particles(particle, force, 1.0, 0.25)
+            if detector.update(particle[0]):
+                events.append("stuck")
+                path = astar_path(free, particle[0], frontier[0]).points
+                detector.reset()
+        else:
+            step_to = next_waypoint(path, particle[0], lookahead=1.0) - particle[0]
+            particle = particle + step_to * min(1.0, 0.25 / np.linalg.norm(step_to))
+            assert not occupied[tuple(points_to_cells(particle, 0.5, occupied.shape)[0])]
+            if path_completed(path, particle[0]):
+                events.append("path done")
+                path = None
+        if np.linalg.norm(particle[0] - frontier[0]) < 0.5:
+            events.append("reached")
+            break
+    assert events[0] == "stuck" and events[-1] == "reached" and "path done" in events
+    assert particle[0, 0] > 12.5  # past the wall it could not cross by the field alone
 
 
 def test_docstring_examples_hold():
