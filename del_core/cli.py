@@ -109,6 +109,18 @@ def _load_event_file(path: str) -> EventModel:
     return load_event_model(path)
 
 
+def _agent_difference(agents: Sequence[str], model_agents: Sequence[str]) -> str:
+    """How an event model's agents differ from the model's, in words ("" when they agree)."""
+    missing = [agent for agent in model_agents if agent not in agents]
+    unknown = [agent for agent in agents if agent not in model_agents]
+    details = []
+    if missing:
+        details.append(f"missing agents {', '.join(map(repr, missing))}")
+    if unknown:
+        details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
+    return "; ".join(details)
+
+
 @dataclass(frozen=True)
 class Plan:
     """Everything the command line asks for, loaded and parsed."""
@@ -137,7 +149,12 @@ def _load_plan(args: argparse.Namespace) -> Plan:
             raise UsageError(f"--events {entry!r}: invalid event model name {name!r} (names are "
                              "[A-Za-z][A-Za-z0-9_]*, not a keyword, not beginning with a modal "
                              "prefix, as in formulas [NAME:e])")
-        event_models[name] = _load_event_file(path)
+        event_model = _load_event_file(path)
+        difference = _agent_difference(event_model.agents, loaded.model.agents)
+        if difference:
+            raise UsageError(f"--events {entry!r}: the event model's agents must be the "
+                             f"model's ({', '.join(loaded.model.agents)}): {difference}")
+        event_models[name] = event_model
     steps: list[tuple[str, str, object]] = []
     for index, step in enumerate(args.steps, start=1):
         if step.kind == "announce":
@@ -260,16 +277,20 @@ def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace,
     return answers
 
 
-def _write_outputs(model: KripkeModel, args: argparse.Namespace) -> None:
+def _write_outputs(model: KripkeModel, event_models: Mapping[str, EventModel],
+                   args: argparse.Namespace) -> None:
     """Write the saved model and the picture together or not at all: both are made in memory
     first, then written through temporary files that replace the targets only once both are
-    complete (``--save-model -`` writes the model to standard output instead)."""
+    complete (``--save-model -`` writes the model to standard output instead).
+
+    The saved file carries the event models formulas could name (MODEL's ``event_models`` and
+    ``--events``), so it answers formulas as this command did."""
     files: list[tuple[str, bytes]] = []
     model_text = None
     if args.save_model:
         from del_core.io import dumps_model
 
-        model_text = dumps_model(model)
+        model_text = dumps_model(model, event_models=event_models)
         if args.save_model != "-":
             files.append((args.save_model, model_text.encode("utf-8")))
     if args.render:
@@ -396,7 +417,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                   "(distributed knowledge is not invariant under bisimulation)", file=sys.stderr)
         model, gone = _apply_steps(plan, args.minimize, args.world)
         answers = _evaluate(model, plan, args, gone)
-        _write_outputs(model, args)
+        _write_outputs(model, plan.event_models, args)
         _print_answers(answers, args, sys.stdout)
         return 0 if all(answer.holds for answer in answers) else 1
 

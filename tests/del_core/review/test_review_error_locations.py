@@ -32,9 +32,9 @@ def test_unknown_event_model_names_the_formula(capsys):
     assert err.startswith("del-check: formula 1 ('[nothing:e]m0'): unknown event model 'nothing'")
 
 
-def test_event_model_with_other_agents_names_the_formula(capsys):
+def test_event_model_with_other_agents_names_the_option(capsys):
     err = _error(capsys, MUDDY, "--events", f"S={MOVES}", "m0", "<S>m0")
-    assert err.startswith("del-check: formula 2 ('<S>m0'): the event model's agents")
+    assert err.startswith(f"del-check: --events 'S={MOVES}': the event model's agents")
 
 
 def test_unknown_event_of_an_update_names_the_step_and_file(capsys):
