@@ -35,7 +35,8 @@ Two solvers give the same optimum:
   6e-11 spread at 500 points x 5 robots). ``total_cost`` is always summed from the real costs.
 
 Costs default to traversal times (:func:`traversal_time_costs`): Euclidean distance over the
-particle's speed. Any finite ``(|F|, N)`` matrix may be passed instead, such as grid path lengths.
+particle's speed. Any finite ``(|F|, N)`` matrix may be passed instead, such as grid path
+lengths over speed (:func:`grid_traversal_time_costs`).
 
 >>> points = np.array([[0.0, 0.0], [1.0, 0.0], [9.0, 0.0], [10.0, 0.0]])
 >>> robots = np.array([[0.0, 1.0], [10.0, 1.0]])
@@ -55,6 +56,7 @@ import numpy as np
 from ortools.graph.python.min_cost_flow import SimpleMinCostFlow
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.astar import grid_path_lengths
 from epiplan.geometry.conventions import as_points, as_speeds
 
 __all__ = [
@@ -63,6 +65,7 @@ __all__ = [
     "assign_frontiers",
     "build_assignment_model",
     "frontier_share_bounds",
+    "grid_traversal_time_costs",
     "solve_assignment",
     "solve_assignment_model",
     "traversal_time_costs",
@@ -157,6 +160,37 @@ def traversal_time_costs(
         raise AssignmentError(f"traversal_time_costs: speed_floor must be > 0, got {speed_floor}")
     offsets = frontier[:, None, :] - particles[None, :, :]
     return np.hypot(offsets[..., 0], offsets[..., 1]) / np.maximum(speed_array, speed_floor)
+
+
+def grid_traversal_time_costs(
+    points: np.ndarray,
+    positions: np.ndarray,
+    speeds: np.ndarray | float,
+    traversable: np.ndarray,
+    resolution: float = 0.5,
+    speed_floor: float = DEFAULT_SPEED_FLOOR,
+) -> np.ndarray:
+    """Cost matrix Lambda ``(|F|, N)`` by grid path length: the option to Euclidean distance.
+
+    ``lambda_zk = L(p_k, s_z) / max(v_k, speed_floor)`` with L the grid path length on the
+    ``traversable`` mask (``astar.grid_path_lengths``: A*'s moves, finite for points beside
+    obstacles and for unreachable points). Pass the result as ``costs`` to
+    :func:`assign_frontiers`.
+
+    >>> free = np.ones((2, 2), dtype=bool)
+    >>> grid_traversal_time_costs(np.array([[0.75, 0.25]]), np.array([[0.25, 0.25]]), 0.5, free)
+    array([[1.]])
+    """
+    frontier = as_points(points, "grid_traversal_time_costs: points", AssignmentError)
+    particles = as_points(positions, "grid_traversal_time_costs: positions", AssignmentError)
+    speed_array = as_speeds(speeds, particles.shape[0], "grid_traversal_time_costs",
+                            AssignmentError)
+    if not speed_floor > 0:
+        raise AssignmentError(
+            f"grid_traversal_time_costs: speed_floor must be > 0, got {speed_floor}"
+        )
+    lengths = grid_path_lengths(traversable, particles, frontier, resolution=resolution)
+    return lengths.T / np.maximum(speed_array, speed_floor)
 
 
 def build_assignment_model(

@@ -5,7 +5,8 @@ minima is avoided using an A* path planner" (Approach, Belief & Empathy Propagat
 ``StagnationDetector`` tells when a particle has stopped making progress, ``astar_path`` plans
 on the grid, and ``next_waypoint`` / ``path_completed`` let the particle follow the path until
 the field works again. ``distance_field`` gives grid path lengths (Dijkstra) for traversal-time
-costs such as the GAP's (eq:gapProb) when Euclidean distance is too optimistic.
+costs such as the GAP's (eq:gapProb) when Euclidean distance is too optimistic, and
+``grid_path_lengths`` turns it into finite lengths from particles to frontier points.
 
 Moves are 8-connected on the ``traversable`` mask (cost one cell side, or sqrt 2 diagonally); a
 diagonal move needs both cells it cuts past to be traversable, so paths never squeeze between
@@ -40,6 +41,7 @@ __all__ = [
     "astar_path",
     "distance_field",
     "grid_graph",
+    "grid_path_lengths",
     "nearest_traversable_cell",
     "next_waypoint",
     "path_completed",
@@ -297,6 +299,46 @@ def sample_field(field: np.ndarray, points: np.ndarray, resolution: float = 0.5)
         raise GridError(f"sample_field: a field is (ny, nx) or (K, ny, nx), got {values.shape}")
     cells = points_to_cells(points, resolution, values.shape[-2:])
     return values[..., cells[:, 0], cells[:, 1]]
+
+
+def grid_path_lengths(
+    traversable: np.ndarray,
+    sources: np.ndarray,
+    points: np.ndarray,
+    *,
+    resolution: float = 0.5,
+) -> np.ndarray:
+    """Grid path lengths ``(K, N)`` in metres from each source ``(K, 2)`` to each point ``(N, 2)``,
+    finite everywhere, for traversal-time costs (eq:gapProb, task bids).
+
+    Sources are snapped as in ``distance_field``. A point in a blocked cell (a frontier cell
+    inside an obstacle's inflation) is reached at the nearest traversable cell, plus the straight
+    line from that cell's centre to the point. A point no path reaches costs
+    sqrt(2) * (number of cells) * resolution, more than any path on the grid, so it goes to a
+    robot that cannot reach it only when the GAP's bounds leave no other choice.
+
+    >>> free = np.ones((1, 4), dtype=bool)
+    >>> free[0, 2] = False
+    >>> grid_path_lengths(free, np.array([[0.5, 0.5]]), np.array([[1.5, 0.5], [3.5, 0.5]]),
+    ...                   resolution=1.0).round(3).tolist()
+    [[1.0, 5.657]]
+    """
+    mask = np.asarray(traversable, dtype=bool)
+    if mask.ndim != 2:
+        raise GridError(f"grid_path_lengths: traversable must be 2-D, got shape {mask.shape}")
+    targets = as_points(points, "grid_path_lengths: points", GridError)
+    field = distance_field(mask, sources, resolution=resolution)
+    unreachable = math.sqrt(2.0) * mask.size * resolution
+    if not mask.any():
+        return np.full((field.shape[0], len(targets)), unreachable)
+    cells = points_to_cells(targets, resolution, mask.shape)
+    _, (rows, cols) = ndimage.distance_transform_edt(~mask, return_indices=True)
+    near = np.stack([rows[cells[:, 0], cells[:, 1]], cols[cells[:, 0], cells[:, 1]]], axis=1)
+    blocked = ~mask[cells[:, 0], cells[:, 1]]
+    extra = np.where(blocked, np.linalg.norm(targets - cell_centers(near, resolution), axis=1), 0.0)
+    lengths = field[:, near[:, 0], near[:, 1]] + extra
+    lengths[~np.isfinite(lengths)] = unreachable
+    return lengths
 
 
 def next_waypoint(

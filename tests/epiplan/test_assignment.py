@@ -17,10 +17,12 @@ from epiplan.geometry.assignment import (
     assign_frontiers,
     build_assignment_model,
     frontier_share_bounds,
+    grid_traversal_time_costs,
     solve_assignment,
     solve_assignment_model,
     traversal_time_costs,
 )
+from epiplan.geometry.astar import distance_field, sample_field, traversable_mask
 
 
 def test_docstring_examples_run():
@@ -89,6 +91,43 @@ def test_user_cost_matrix_replaces_traversal_time():
     assert result.owners.tolist() == [1, 0]
     with pytest.raises(AssignmentError, match="expected"):
         assign_frontiers(points, robots, 1.0, costs=np.ones((3, 2)))
+
+
+def test_grid_path_costs_go_round_walls():
+    # a wall at x in [5, 5.5] from y = 0 to 9 m of a 10 m x 10 m map: robot 0 is nearer to the
+    # point in Euclidean distance but must go round the wall's top end
+    occupied = np.zeros((20, 20), dtype=bool)
+    occupied[0:18, 10] = True
+    free = traversable_mask(occupied)
+    points = np.array([[6.25, 1.25]])
+    robots = np.array([[4.25, 1.25], [9.25, 1.25]])
+    euclidean = traversal_time_costs(points, robots, 1.0)
+    grid = grid_traversal_time_costs(points, robots, 1.0, free)
+    assert euclidean[0, 0] < euclidean[0, 1] and grid[0, 0] > grid[0, 1]
+    lengths = sample_field(distance_field(free, robots), points)  # (robots, points)
+    np.testing.assert_allclose(grid, lengths.T)
+    assert assign_frontiers(points, robots, 1.0, costs=grid, lower=0, upper=1).owners[0] == 1
+    assert grid_traversal_time_costs(points, robots, np.array([2.0, 0.5]), free)[0] == (
+        pytest.approx(lengths[:, 0] / [2.0, 0.5])
+    )
+
+
+def test_grid_path_costs_are_finite_beside_obstacles_and_for_unreachable_points():
+    occupied = np.zeros((10, 10), dtype=bool)
+    occupied[:, 5] = True  # a full wall: the right half is unreachable from the left
+    free = traversable_mask(occupied)  # also blocks the cells beside the wall
+    beside = np.array([[2.25, 2.25]])  # a frontier cell in the wall's inflation, left side
+    beyond = np.array([[4.25, 2.25]])  # the other side
+    robots = np.array([[0.25, 2.25]])
+    near = grid_traversal_time_costs(beside, robots, 1.0, free)
+    far = grid_traversal_time_costs(beyond, robots, 1.0, free)
+    assert np.isfinite(near).all() and np.isfinite(far).all()
+    assert near[0, 0] == pytest.approx(2.0)  # to the nearest traversable cell, then across
+    assert far[0, 0] > 99 * np.sqrt(2.0) * 0.5  # longer than any path on the 100-cell grid
+    result = assign_frontiers(np.vstack([beside, beyond]), robots, 1.0,
+                              costs=grid_traversal_time_costs(np.vstack([beside, beyond]),
+                                                              robots, 1.0, free))
+    assert result.owners.tolist() == [0, 0]
 
 
 # --- hand instances --------------------------------------------------------------------------
