@@ -27,6 +27,7 @@ import numpy as np
 
 from epiplan.errors import EpiplanError
 from epiplan.geometry.assignment import DEFAULT_SPEED_FLOOR, traversal_time_costs
+from epiplan.geometry.communication import LineOfSight
 from epiplan.geometry.conventions import as_points, as_speeds
 
 __all__ = [
@@ -94,11 +95,13 @@ def visible_tasks(
     position: np.ndarray,
     observation_radius: float = DEFAULT_OBSERVATION_RADIUS,
     known: Iterable[int] = (),
+    line_of_sight: LineOfSight | None = None,
 ) -> TaskQueue:
     """The tasks within ``observation_radius`` (r_o) of the robot, less the ``known`` ones.
 
     ``known`` holds identifiers the robot already has (queued or done), so a task is discovered
-    once.
+    once. With ``line_of_sight`` (as for the communication graph: ``World.line_of_sight`` or
+    ``communication.grid_line_of_sight``) a task behind an obstacle is not seen.
 
     >>> tasks = (Task(0, (3.0, 4.0)), Task(1, (9.0, 0.0)))
     >>> [task.identifier for task in visible_tasks(tasks, np.zeros(2), 5.0)]
@@ -108,9 +111,14 @@ def visible_tasks(
     robot = _as_point(position, "position")
     skip = set(known)
     distances = _distances(tasks, robot)
+    seen = distances <= observation_radius
+    if line_of_sight is not None and seen.any():
+        ends = task_positions(tasks)[seen]
+        starts = np.broadcast_to(robot, ends.shape)
+        seen[seen] = np.asarray(line_of_sight(starts, ends), dtype=bool)
     return tuple(
-        task for task, distance in zip(tasks, distances, strict=True)
-        if distance <= observation_radius and task.identifier not in skip
+        task for task, visible in zip(tasks, seen, strict=True)
+        if visible and task.identifier not in skip
     )
 
 

@@ -13,6 +13,7 @@ from epiplan import tasks as tasks_module
 from epiplan.geometry.assignment import traversal_time_costs
 from epiplan.geometry.kinematics import unicycle_step
 from epiplan.geometry.tracking import TrackingSettings, track_particle
+from epiplan.sim.world import World
 from epiplan.tasks import (
     Task,
     TaskError,
@@ -60,6 +61,15 @@ def test_tasks_are_seen_within_the_observation_radius():
     assert visible_tasks((), np.zeros(2)) == ()
     with pytest.raises(TaskError, match="observation_radius"):
         visible_tasks(tasks, np.zeros(2), -1.0)
+
+
+def test_tasks_behind_walls_are_not_seen_with_a_line_of_sight_test():
+    world = World(20.0, 20.0, (np.array([[4.0, 0.0], [5.0, 0.0], [5.0, 3.0], [4.0, 3.0]]),))
+    tasks = (Task(0, (7.0, 1.0)), Task(1, (2.0, 4.0)))  # behind the wall; in the open
+    robot = np.array([2.0, 1.0])
+    assert _ids(visible_tasks(tasks, robot, 5.0)) == [0, 1]
+    assert _ids(visible_tasks(tasks, robot, 5.0, line_of_sight=world.line_of_sight)) == [1]
+    assert visible_tasks((), robot, 5.0, line_of_sight=world.line_of_sight) == ()
 
 
 def test_tasks_are_done_within_the_completion_radius_of_any_robot():
