@@ -412,6 +412,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     def run() -> int:
         plan = _load_plan(args)
+        if sys.stdout is None and (plan.formulas or args.json or args.save_model == "-"):
+            raise UsageError("standard output is closed: there is nowhere to print the answers")
         if args.minimize and plan.steps and _mentions_distributed_knowledge(plan.formulas):
             print(f"{PROGRAM}: warning: --minimize can change the answers of D_ formulas "
                   "(distributed knowledge is not invariant under bisimulation)", file=sys.stderr)

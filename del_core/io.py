@@ -555,6 +555,8 @@ def _read_text(source: Source, display: str) -> str:
     try:
         if isinstance(source, str) and source == "-":
             stream = sys.stdin
+            if stream is None:  # the process was started with standard input closed
+                raise ModelError(f"{display}: cannot read the file: standard input is closed")
             raw: str | bytes = stream.buffer.read() if hasattr(stream, "buffer") else stream.read()
         elif isinstance(source, (str, os.PathLike)):
             raw = Path(source).read_bytes()
