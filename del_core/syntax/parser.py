@@ -414,9 +414,19 @@ def _explain_token(parser: Lark, text: str, error: UnexpectedToken) -> tuple[str
     if "~" in literals:  # a formula is expected here
         if previous is None and at_end:
             return "empty formula: expected a formula", offset
+        name_hint = ""
+        if tokens and tokens[-1].type in ("AGENT_MODALITY", "GROUP_MODALITY") and (
+                (at_end and len(tokens) > 1) or value in _BINARY_OPERATORS
+                or value in _CLOSERS):
+            # Followed by an operator, a closer or (after other text) the end, as an atom would
+            # be, a modal token is likely a would-be name; alone, it is missing its formula.
+            prefix = _MODAL_PREFIX.match(previous or "")
+            written = prefix.group() if prefix else ""
+            name_hint = (f" (or, if '{previous}' is meant as a name: names may not begin with "
+                         f"the modal prefix '{written}')")
         if at_end:
-            return f"expected a formula{after}", offset
-        hint = " (names begin with a letter)" if token.type == "INTEGER" else ""
+            return f"expected a formula{after}{name_hint}", offset
+        hint = " (names begin with a letter)" if token.type == "INTEGER" else name_hint
         return f"expected a formula{after}, found {found}{hint}", offset
     if previous in {"[", "<"} and "!" in literals:  # the opening of a dynamic modality
         shape = _ANNOUNCEMENT_SHAPES[previous]
