@@ -40,6 +40,7 @@ from scipy.spatial import cKDTree
 from epiplan.errors import EpiplanError
 from epiplan.geometry.conventions import as_points, as_pose
 from epiplan.geometry.kinematics import unicycle_step
+from epiplan.geometry.segments import segment_distances
 
 __all__ = [
     "TrackingCommand",
@@ -343,8 +344,7 @@ def _swept_distances(
     if straight.any():
         sagitta = 0.5 * lengths[straight] * np.tan(0.25 * np.abs(turns[straight]))
         distances[straight] = (
-            _segment_distances(origins[straight], chords[straight], lengths[straight], points)
-            - sagitta[:, None]
+            segment_distances(origins[straight], ends[straight], points) - sagitta[:, None]
         )
     if curved.any():
         headings = starts[curved, 2]
@@ -377,20 +377,6 @@ def _points_near(tree: cKDTree, centre: np.ndarray, radius: float) -> np.ndarray
     if tree.n == 0:
         return np.zeros((0, 2))
     return tree.data[tree.query_ball_point(centre, radius)].reshape(-1, 2)
-
-
-def _segment_distances(
-    starts: np.ndarray, chords: np.ndarray, lengths: np.ndarray, points: np.ndarray
-) -> np.ndarray:
-    """Distances ``(C, M)`` from the segments starts[c] -> starts[c] + chords[c] to the points."""
-    offsets = points[None, :, :] - starts[:, None, :]
-    squared = lengths**2
-    along = np.einsum("cmk,ck->cm", offsets, chords)
-    fraction = np.divide(along, squared[:, None], out=np.zeros_like(along),
-                         where=squared[:, None] > 0)
-    fraction = np.clip(fraction, 0.0, 1.0)
-    gaps = offsets - fraction[..., None] * chords[:, None, :]
-    return np.hypot(gaps[..., 0], gaps[..., 1])
 
 
 def _as_pose(pose: np.ndarray) -> np.ndarray:

@@ -26,6 +26,7 @@ from epiplan.errors import EpiplanError
 from epiplan.geometry.conventions import as_points, as_pose
 from epiplan.geometry.kinematics import unicycle_step, wrap_angle
 from epiplan.geometry.occupancy import cell_centers, grid_shape, scan_cells
+from epiplan.geometry.segments import segment_distances
 
 __all__ = [
     "LidarScan",
@@ -141,13 +142,7 @@ class World:
         nearest = np.maximum(walls, 0.0)
         starts, ends = self._edge_starts[4:], self._edge_ends[4:]
         if len(starts):
-            edge = ends - starts
-            offset = xy[:, None, :] - starts[None, :, :]
-            along = np.clip(
-                np.einsum("nsk,sk->ns", offset, edge) / np.einsum("sk,sk->s", edge, edge), 0.0, 1.0
-            )
-            gap = np.linalg.norm(offset - along[..., None] * edge[None], axis=2)
-            nearest = np.minimum(nearest, gap.min(axis=1))
+            nearest = np.minimum(nearest, segment_distances(starts, ends, xy).min(axis=0))
         if len(self.circles):
             gap = np.linalg.norm(xy[:, None, :] - self.circles[None, :, :2], axis=2)
             nearest = np.minimum(

@@ -199,6 +199,13 @@ def test_ground_truth_cells_use_the_grid_cell_centres():
     assert not WORLD.in_obstacle(OccupancyGrid(20.0, 10.0).cell_centers(np.argwhere(~cells))).any()
 
 
+def test_clearance_with_a_repeated_polygon_vertex_is_finite():
+    square = np.array([[2.0, 2.0], [4.0, 2.0], [4.0, 2.0], [4.0, 4.0], [2.0, 4.0]])
+    world_with_repeat = World(10.0, 10.0, (square,))
+    np.testing.assert_allclose(world_with_repeat.clearance(np.array([[5.0, 3.0], [1.0, 1.0]])),
+                               [1.0, 1.0])
+
+
 def test_world_validation():
     with pytest.raises(WorldError, match="width"):
         World(0.0, 10.0)
