@@ -22,13 +22,16 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from epiplan.errors import EpiplanError
 from epiplan.geometry.assignment import DEFAULT_SPEED_FLOOR, traversal_time_costs
-from epiplan.geometry.communication import LineOfSight
 from epiplan.geometry.conventions import as_points, as_speeds
+
+if TYPE_CHECKING:
+    from epiplan.geometry.communication import LineOfSight
 
 __all__ = [
     "DEFAULT_COMPLETION_RADIUS",

@@ -50,14 +50,17 @@ lengths over speed (:func:`grid_traversal_time_costs`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import cvxpy as cp
 import numpy as np
 from ortools.graph.python.min_cost_flow import SimpleMinCostFlow
 
 from epiplan.errors import EpiplanError
 from epiplan.geometry.astar import grid_path_lengths
 from epiplan.geometry.conventions import as_points, as_speeds
+
+if TYPE_CHECKING:
+    import cvxpy as cp
 
 __all__ = [
     "AssignmentError",
@@ -205,12 +208,16 @@ def build_assignment_model(
     l_k <= sum_z w_zk gamma_zk <= u_k for every k, gamma_zk in {0, 1}.
     The weights w default to 1 (the paper's capacities count points); ``lower`` and ``upper``
     may be scalars or one value per robot. Change the returned problem freely, then call
-    ``problem.solve(solver=cp.HIGHS)``.
+    ``problem.solve(solver="HIGHS")`` (``cp.HIGHS``).
+
+    cvxpy is imported here, on first use, so the per-step fast path never loads it.
 
     >>> problem, gamma = build_assignment_model(np.array([[1.0, 2.0], [3.0, 1.0]]), 0, 2)
-    >>> float(problem.solve(solver=cp.HIGHS)), gamma.value.round().astype(int).tolist()
+    >>> float(problem.solve(solver="HIGHS")), gamma.value.round().astype(int).tolist()
     (2.0, [[1, 0], [0, 1]])
     """
+    import cvxpy as cp
+
     cost_matrix = _as_costs(costs)
     point_count, robot_count = cost_matrix.shape
     lower_bounds, upper_bounds = _as_bounds(lower, upper, robot_count)
@@ -239,7 +246,7 @@ def solve_assignment_model(
     lower: np.ndarray | int | None = None,
     upper: np.ndarray | int | None = None,
     weights: np.ndarray | None = None,
-    solver: str = cp.HIGHS,
+    solver: str = "HIGHS",
 ) -> FrontierAssignment:
     """Solve eq:gapProb as the cvxpy model of :func:`build_assignment_model` (a MILP).
 
@@ -257,7 +264,7 @@ def solve_assignment_model(
         _check_feasible(lower_bounds, upper_bounds, cost_matrix.shape[0], "solve_assignment_model")
     problem, gamma = build_assignment_model(cost_matrix, lower_bounds, upper_bounds, weights)
     problem.solve(solver=solver)
-    if problem.status != cp.OPTIMAL or gamma.value is None:
+    if problem.status != "optimal" or gamma.value is None:
         raise AssignmentError(f"solve_assignment_model: solver {solver} ended '{problem.status}'")
     owners = _owners_from_indicator(gamma.value, "solve_assignment_model")
     return FrontierAssignment.from_owners(owners, cost_matrix)

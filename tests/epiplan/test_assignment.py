@@ -1,6 +1,8 @@
 """Frontier assignment (eq:gapProb): bounds, hand instances, fast path against the cvxpy model."""
 
 import doctest
+import subprocess
+import sys
 
 import cvxpy as cp
 import numpy as np
@@ -23,6 +25,17 @@ from epiplan.geometry.assignment import (
     traversal_time_costs,
 )
 from epiplan.geometry.astar import distance_field, sample_field, traversable_mask
+
+
+def test_the_fast_path_does_not_load_cvxpy():
+    # cvxpy takes most of a second to import: only the readable model needs it
+    code = ("import sys, numpy as np; from epiplan import tasks; "
+            "from epiplan.geometry.assignment import assign_frontiers; "
+            "assign_frontiers(np.ones((3, 2)), np.zeros((2, 2)), 1.0); "
+            "print('cvxpy' in sys.modules)")
+    output = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True).stdout
+    assert output.strip() == "False"
 
 
 def test_docstring_examples_run():
