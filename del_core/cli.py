@@ -51,12 +51,16 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``del-check`` (see docs/cli.md)."""
     parser = argparse.ArgumentParser(
         prog=PROGRAM,
+        usage="%(prog)s MODEL [FORMULA ...] [options]",
         description="Evaluate epistemic formulas on a Kripke model file (JSON). Prints one "
                     "line per formula: true or false. Exit status 0: all hold; 1: some do not; "
                     "2: error.",
         epilog="Formulas stand in single quotes in the shell: del-check muddy3.json 'K_c0 m0'.",
     )
-    parser.add_argument("model", metavar="MODEL", help="model file (JSON), or - for stdin")
+    # Optional for argparse, required by main(): argparse would otherwise also call the
+    # optional FORMULA list "required" in its message.
+    parser.add_argument("model", metavar="MODEL", nargs="?",
+                        help="model file (JSON), or - for stdin")
     parser.add_argument("formulas", metavar="FORMULA", nargs="*", help="formulas to check")
     parser.add_argument("--world", metavar="W", help="evaluate at world W instead of the "
                         "designated worlds")
@@ -400,6 +404,10 @@ def _guarded(run: Callable[[], int]) -> int:
     except MemoryError:
         print(f"{PROGRAM}: out of memory", file=sys.stderr)
         return 2
+    except Exception as error:  # a bug: still a message, never a traceback
+        print(f"{PROGRAM}: internal error ({type(error).__name__}: {error}); please report it "
+              "with the command that caused it", file=sys.stderr)
+        return 2
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -409,6 +417,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_intermixed_args(argv)
     except SystemExit as stop:  # argparse has printed its message
         return int(stop.code or 0) if stop.code in (0, None) else 2
+    if args.model is None:
+        parser.print_usage(sys.stderr)
+        print(f"{PROGRAM}: error: MODEL is required: a model file (JSON), or - for standard "
+              "input", file=sys.stderr)
+        return 2
 
     def run() -> int:
         plan = _load_plan(args)

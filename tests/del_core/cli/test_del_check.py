@@ -284,6 +284,22 @@ def test_unknown_option_is_usage_error(capsys):
     assert status == 2 and out == "" and "usage:" in err
 
 
+def test_missing_model_says_only_model_is_required(capsys):
+    status, out, err = run(capsys)
+    assert status == 2 and out == ""
+    assert "MODEL is required" in err and "FORMULA" not in err.splitlines()[-1]
+
+
+def test_a_bug_is_reported_without_traceback(capsys, monkeypatch):
+    def broken(*args, **kwargs):
+        raise TypeError("simulated defect")
+
+    monkeypatch.setattr("del_core.cli._evaluate", broken)
+    status, out, err = run(capsys, MUDDY, "m0")
+    assert status == 2 and out == ""
+    assert "internal error" in err and "simulated defect" in err and "Traceback" not in err
+
+
 def test_help_exits_zero(capsys):
     status, out, _ = run(capsys, "--help")
     assert status == 0 and "del-check" in out
