@@ -8,9 +8,8 @@ coarse grid held to the end of the horizon), scores each by its discounted mean 
 target, plus a soft penalty for coming within the clearance of a known obstacle and a hard one
 when the whole swept path of the sequence (checked continuously, not only at its sampled poses)
 enters a known obstacle, and applies the first command of the best sequence whose first step is
-admissible. The discount favours progress now
-over the same progress later, so the controller does not keep postponing a move that its coarse
-later commands can only make in full.
+admissible. The discount favours progress now over the same progress later, so the controller
+does not keep postponing a move that its coarse later commands can only make in full.
 
 Known obstacles are occupied-cell centres ``(N, 2)``; each blocks the disc of radius
 ``obstacle_radius`` around it (by default half a 0.5 m cell's diagonal, so the disc covers the
@@ -20,10 +19,11 @@ its turning circle where the point's bearing from the circle's centre falls with
 angular span, else to the nearer end of the arc (exact, less 1 nm for rounding); for a straight
 or nearly straight one (a turn below 1 microradian), the distance to its chord less its sagitta.
 A first command is admissible when that bound is at least min(obstacle_radius, current
-clearance). A zero-speed command (stop or turn in
-place) sweeps no area and is always admissible, and the speed grid always contains 0, so a
-command is always found; hence a robot that starts clear of the known obstacles never enters
-one, and a robot that finds itself inside a newly discovered one never moves deeper.
+clearance). A zero-speed command (stop or turn in place) sweeps no area and is always
+admissible, and the speed grid always contains 0, so a command is always found; hence a robot
+that starts clear of the known obstacles never enters one, and a robot that finds itself inside
+a newly discovered one never moves deeper. The guarantee is for a robot that holds each command
+for ``time_step`` seconds and moves by the same exact arcs (``kinematics.unicycle_step``).
 
 >>> command = track_particle(np.array([0.0, 0.0, 0.0]), np.array([5.0, 0.0]), np.zeros((0, 2)))
 >>> command.linear_speed, command.turn_rate
