@@ -225,14 +225,13 @@ def _predicted_path(pose, command, dt, samples=32):
     st.tuples(st.floats(0.0, 6.0), st.floats(0.0, 6.0)),
     st.sampled_from([TrackingSettings(max_speed=2.0), TrackingSettings(max_speed=3.0), BOLD]),
 )
-def test_a_plan_scored_clear_is_clear_along_its_whole_path(cells, start, target, settings):
-    # the hard penalty is for a sequence whose swept path enters an obstacle, not only for one
-    # with a sampled pose inside: a fast plan must not tunnel between its samples
+def test_the_chosen_plan_is_clear_along_its_whole_path(cells, start, target, settings):
+    # stopping is always a clear plan, so the plan chosen from a clear start never enters an
+    # obstacle, checked continuously: a fast plan must not tunnel between its sampled poses
     tree = cKDTree(_cell_centres(cells))
     pose = np.array(start)
     assume(tree.query(pose[:2])[0] >= settings.obstacle_radius)
     command = track_particle(pose, np.array(target), tree, settings)
-    assume(command.cost < tracking._HARD_PENALTY)
     path = _predicted_path(pose, command, settings.time_step)
     assert tree.query(path)[0].min() >= settings.obstacle_radius - 1e-6
 
