@@ -565,6 +565,21 @@ class OccupancyGrid:
         """Centres ``(N, 2)`` of the occupied cells: obstacle points s_o of eq:avoidobstacles."""
         return cell_centers(self.occupied_mask(), self.resolution)
 
+    def boundary_points(self) -> np.ndarray:
+        """Centres ``(2 (nx + ny) + 4, 2)`` of the ring of cells just outside the map.
+
+        The map's edge is a wall the lidar's hits beyond the grid never mark (``scan_cells``
+        drops them); add these points to the known obstacles so the tracking controller keeps
+        the robot on the map and F3 (eq:avoidobstacles) keeps particles off the edge.
+
+        >>> OccupancyGrid(1.0, 0.5).boundary_points()[:3].tolist()
+        [[-0.25, -0.25], [0.25, -0.25], [0.75, -0.25]]
+        """
+        rows, cols = self.shape
+        ring = np.ones((rows + 2, cols + 2), dtype=bool)
+        ring[1:-1, 1:-1] = False
+        return cell_centers(np.argwhere(ring) - 1, self.resolution)
+
     def cell_centers(self, cells_or_mask: np.ndarray) -> np.ndarray:
         """Centres of cells of this grid (see the module function ``cell_centers``)."""
         return cell_centers(cells_or_mask, self.resolution)

@@ -288,6 +288,16 @@ def test_frontier_is_exactly_the_free_cells_with_an_unknown_edge_neighbour(value
     np.testing.assert_array_equal(frontier_mask(states), expected)
 
 
+def test_boundary_points_ring_the_map_one_cell_outside():
+    grid = OccupancyGrid(1.0, 0.5)  # 1 x 2 cells
+    ring = grid.boundary_points()
+    assert len(ring) == 2 * (2 + 2) + 2 * 1  # rows below and above (corners included), sides
+    assert {tuple(point) for point in ring.tolist()} >= {(-0.25, -0.25), (1.25, 0.75),
+                                                         (-0.25, 0.25), (1.25, 0.25)}
+    inside = (ring[:, 0] > 0) & (ring[:, 0] < 1.0) & (ring[:, 1] > 0) & (ring[:, 1] < 0.5)
+    assert not inside.any()
+
+
 def test_frontier_points_are_free_cell_centres():
     grid = OccupancyGrid(2.0, 1.0)
     grid.integrate_scan([0.25, 0.25], [[1.6, 0.25]], [True])

@@ -10,6 +10,7 @@ from scipy.spatial import cKDTree
 
 from epiplan.geometry import kinematics, tracking
 from epiplan.geometry.kinematics import KinematicsError, unicycle_rollout, unicycle_step
+from epiplan.geometry.occupancy import OccupancyGrid
 from epiplan.geometry.tracking import (
     TrackingError,
     TrackingSettings,
@@ -265,6 +266,19 @@ def test_robot_facing_a_wall_at_full_speed_stays_out():
 
 
 # --- tracking ------------------------------------------------------------------------------------
+
+
+def test_robot_stays_on_the_map_when_the_boundary_is_among_the_obstacles():
+    # a particle pushed off the map: with the grid's boundary ring as known obstacles the robot
+    # follows it only to the edge (without, it drives off the 50 m map)
+    grid = OccupancyGrid()
+    obstacles = np.vstack([grid.occupied_points(), grid.boundary_points()])
+    pose = np.array([48.0, 25.0, 0.0])
+    for _ in range(30):
+        command = track_particle(pose, np.array([55.0, 25.0]), obstacles)
+        pose = unicycle_step(pose, command.linear_speed, command.turn_rate, SETTINGS.time_step)
+        assert 0.0 < pose[0] < 50.0 and 0.0 < pose[1] < 50.0
+    assert pose[0] > 49.0  # as close to the particle as the edge allows
 
 
 def test_tracker_reaches_a_point_in_free_space():
