@@ -8,26 +8,14 @@ over the repeats.
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
-from collections.abc import Callable
 
 import numpy as np
 import scipy.sparse as sp
+from timing import median_seconds
 
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, SparseRelation
 from del_core.semantics.bisimulation import contract
-
-
-def median_seconds(action: Callable[[], object], repeats: int) -> float:
-    """The median wall time of ``action`` over ``repeats`` runs."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        action()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def muddy_children_model(n_children: int, valuation: str) -> KripkeModel:

@@ -26,12 +26,12 @@ import argparse
 import resource
 import statistics
 import sys
-import time
 import tracemalloc
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from timing import median_seconds, timed
 
 from del_core.models.builders import from_observations
 from del_core.models.kripke import KripkeModel
@@ -75,14 +75,8 @@ def at_least_one(n: int) -> Formula:
     return Or(tuple(Atom(f"m{i}") for i in range(n)))
 
 
-def timed(action: Callable[[], object]) -> float:
-    start = time.perf_counter()
-    action()
-    return time.perf_counter() - start
 
 
-def median_time(action: Callable[[], object], repeats: int) -> float:
-    return statistics.median(timed(action) for _ in range(repeats))
 
 
 def fresh_with_atoms(model: KripkeModel) -> Checker:
@@ -141,8 +135,8 @@ def reference_comparison(n: int, repeats: int) -> None:
     model = muddy_children(n)
     for label, formula in (("n Kw", parse(nobody_knows_text(n))),
                            ("C_G", CommonKnowledge(tuple(model.agents), at_least_one(n)))):
-        fast = median_time(lambda f=formula: Checker(model).extension(f), repeats)
-        slow = median_time(lambda f=formula: reference_extension(model, f), max(1, repeats // 2))
+        fast = median_seconds(lambda f=formula: Checker(model).extension(f), repeats)
+        slow = median_seconds(lambda f=formula: reference_extension(model, f), max(1, repeats // 2))
         agree = Checker(model).extension(formula).tolist() == reference_extension(model, formula)
         print(f"  n={n:2d} {label:5s} checker {fast * 1e3:9.2f} ms   reference "
               f"{slow * 1e3:10.1f} ms   ratio {slow / fast:8.0f}x   agree={agree}")
@@ -160,8 +154,8 @@ def main() -> None:
           f"{'rss':>7} {'traced':>7}")
     for n in args.sizes:
         repeats = args.repeats if n < 18 else max(1, args.repeats // 2)
-        build = median_time(lambda n=n: muddy_children(n), repeats)
-        library = median_time(lambda n=n: library_muddy_children(n), repeats)
+        build = median_seconds(lambda n=n: muddy_children(n), repeats)
+        library = median_seconds(lambda n=n: library_muddy_children(n), repeats)
         model = muddy_children(n)
         k_time = per_operator(model, lambda i: Knows(f"c{i}", Atom(f"m{i}")), repeats)
         kw_time = per_operator(model, lambda i: KnowsWhether(f"c{i}", Atom(f"m{i}")), repeats)
@@ -169,7 +163,7 @@ def main() -> None:
         sparse_first, sparse_again = common_knowledge_times(as_sparse(model),
                                                             max(1, repeats // 2))
         text = nobody_knows_text(n)
-        whole = median_time(lambda m=model, t=text: Checker(m).check(t), repeats)
+        whole = median_seconds(lambda m=model, t=text: Checker(m).check(t), repeats)
         traced = traced_megabytes(n)
         print(f"{n:3d} {2**n:8d} {build * 1e3:8.1f} {library * 1e3:8.1f} {k_time * 1e3:7.2f} "
               f"{kw_time * 1e3:7.2f} {c_first * 1e3:8.1f} {c_again * 1e3:8.2f} "

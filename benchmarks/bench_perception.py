@@ -21,11 +21,9 @@ repeats, in milliseconds.
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
-from collections.abc import Callable
 
 import numpy as np
+from timing import median_milliseconds
 
 from epiplan.geometry.astar import astar_path, distance_field, traversable_mask
 from epiplan.geometry.communication import communication_graph, grid_line_of_sight
@@ -35,14 +33,6 @@ from epiplan.sim.world import LidarSettings, random_scenario, simulate_lidar, un
 BEHAVIOURS = 3
 
 
-def median_milliseconds(action: Callable[[], object], repeats: int) -> float:
-    """The median wall time of ``action`` over ``repeats`` runs, in milliseconds."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        action()
-        times.append(time.perf_counter() - start)
-    return 1e3 * statistics.median(times)
 
 
 def explored_team(robot_count: int, steps: int = 80):

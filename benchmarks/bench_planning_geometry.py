@@ -21,14 +21,13 @@ forces of one robot < 20 ms (2 robots); one controller solve < 10 ms.
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 from collections.abc import Callable
 
 import numpy as np
 import scipy.sparse as sparse
 from scipy.optimize import linprog
 from scipy.spatial import cKDTree
+from timing import median_milliseconds
 
 from epiplan.geometry.assignment import (
     frontier_share_bounds,
@@ -45,14 +44,6 @@ OBSTACLE_CELLS = 1500
 RESOLUTION = 0.5
 
 
-def median_milliseconds(action: Callable[[], object], repeats: int) -> float:
-    """The median wall time of ``action`` over ``repeats`` runs, in milliseconds."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        action()
-        times.append(time.perf_counter() - start)
-    return 1e3 * statistics.median(times)
 
 
 def cell_centres(points: np.ndarray) -> np.ndarray:
