@@ -1,0 +1,70 @@
+"""Pictures of models: DOT text, and SVG/PNG through Graphviz or, without it, matplotlib."""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+
+from del_core.models.kripke import KripkeModel
+from del_core.models.relations import Partition, SparseRelation
+from del_core.render import MAX_RENDERED_WORLDS, RenderError, picture, render, to_dot
+
+
+def small_model() -> KripkeModel:
+    return KripkeModel(
+        ("a", "b"), ("w0", "w1", "w2"), ("p", "q"), np.array([[1, 0], [0, 1], [1, 1]]),
+        {"a": Partition.from_blocks([[0, 1], [2]], 3),
+         "b": SparseRelation.from_edges([(0, 2), (2, 2), (1, 1)], 3)},
+        (0,), belief={"a": SparseRelation.from_edges([(0, 1), (1, 1), (2, 2)], 3)})
+
+
+def test_dot_marks_designated_worlds_atoms_agents_and_beliefs():
+    dot = to_dot(small_model())
+    assert 'w0 [label="w0\\np", peripheries=2];' in dot
+    assert 'w2 [label="w2\\np, q"];' in dot
+    # A partition block is one undirected edge, its reflexive loops left implicit.
+    assert 'w0 -> w1 [label="a", color="#1f77b4", fontcolor="#1f77b4", dir=none];' in dot
+    assert "w0 -> w0" not in dot and "w2 -> w2 [label=\"a\"" not in dot
+    # Sparse relations keep their loops; beliefs are dashed.
+    assert 'w2 -> w2 [label="b"' in dot
+    assert 'w0 -> w1 [label="B a"' in dot and "style=dashed" in dot
+
+
+@pytest.mark.parametrize("suffix", [".png", ".svg"])
+def test_matplotlib_fallback_without_graphviz(monkeypatch, suffix):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    data = picture(small_model(), f"model{suffix}")
+    assert data.startswith(b"\x89PNG") if suffix == ".png" else b"<svg" in data
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz's dot is not installed")
+def test_graphviz_when_installed():
+    assert b"<svg" in picture(small_model(), "model.svg")
+
+
+def test_graphviz_failure_is_a_render_error(monkeypatch):
+    class Failed:
+        returncode, stdout, stderr = 1, b"", b"syntax error in line 1"
+
+    monkeypatch.setattr(shutil, "which", lambda name: "/usr/bin/dot")
+    monkeypatch.setattr("del_core.render.subprocess.run", lambda *args, **kwargs: Failed())
+    with pytest.raises(RenderError, match="Graphviz failed: syntax error"):
+        picture(small_model(), "model.png")
+
+
+def test_too_many_worlds_to_draw_but_dot_is_fine():
+    n = MAX_RENDERED_WORLDS + 1
+    model = KripkeModel(("a",), tuple(f"w{i}" for i in range(n)), (), np.zeros((n, 0)),
+                        {"a": Partition.identity(n)}, (0,))
+    with pytest.raises(RenderError, match="too many to draw"):
+        picture(model, "big.png")
+    assert picture(model, "big.dot").startswith(b"digraph")
+
+
+def test_render_writes_the_file_and_reports_unwritable_folders(tmp_path):
+    target = render(small_model(), tmp_path / "m.dot")
+    assert target.read_bytes().startswith(b"digraph")
+    with pytest.raises(RenderError, match="cannot write"):
+        render(small_model(), tmp_path / "missing" / "m.dot")
