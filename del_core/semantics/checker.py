@@ -674,7 +674,7 @@ class Checker:
                     f"({' -> '.join(cycle)}): the pre- and postconditions of an event model "
                     "cannot use [E:e] of that event model, directly or through others")
             product, world_of, event_of = product_with_origins(
-                self._model, event_model, event_models=self._event_models)
+                self._model, event_model, checker=self)
             self._products[name] = Product(
                 Checker(product, self._event_models), event_model,
                 _readonly(np.asarray(world_of, dtype=np.int64)),

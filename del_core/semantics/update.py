@@ -44,7 +44,7 @@ from del_core.models.event_builders import announcement_event
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
-from del_core.semantics import checker
+from del_core.semantics import checker as checking
 from del_core.syntax.formula import Formula
 
 __all__ = ["product_with_origins", "product_update", "announce", "announcement_event"]
@@ -58,6 +58,7 @@ def product_with_origins(
     event_model: EventModel,
     *,
     event_models: Mapping[str, EventModel] | None = None,
+    checker: checking.Checker | None = None,
 ) -> tuple[KripkeModel, np.ndarray, np.ndarray]:
     """The full product M ⊗ E over every pair (w, e) with M, w ⊨ pre(e), and each new world's
     origin: ``world_of[k]``, ``event_of[k]`` are the world of M and the event of E that new world
@@ -65,7 +66,10 @@ def product_with_origins(
 
     The product is designated at the surviving pairs of designated worlds and designated events
     and may have none (the model checker evaluates ``[E:e]ψ`` on it). ``event_models`` names the
-    event models that dynamic sub-formulas of pre- and postconditions refer to.
+    event models that dynamic sub-formulas of pre- and postconditions refer to. ``checker``, a
+    :class:`~del_core.semantics.checker.Checker` of ``model``, lends its memo (and its event
+    models) to the pre- and postconditions, so what the caller has already evaluated is not
+    evaluated again; it excludes ``event_models``.
 
     >>> import numpy as np
     >>> from del_core.models.kripke import KripkeModel
@@ -84,7 +88,13 @@ def product_with_origins(
     (Partition(blocks=[[0], [1]]), Partition(blocks=[[0, 1]]))
     """
     _check_same_agents(model, event_model)
-    before = checker.Checker(model, event_models)
+    if checker is None:
+        before = checking.Checker(model, event_models)
+    elif checker.model is not model or event_models is not None:
+        raise ValueError("the checker must be one of this model, and comes with its own "
+                         "event models")
+    else:
+        before = checker
     preconditions = np.column_stack(
         [before.extension(pre) for pre in event_model.preconditions]
     ).reshape(model.n_worlds, event_model.n_events)
@@ -174,8 +184,8 @@ def announce(
     >>> announce(coin, "p").check("K_a p")
     True
     """
-    announced = checker.as_formula(formula)
-    holds = checker.extension(model, announced, event_models)
+    announced = checking.as_formula(formula)
+    holds = checking.extension(model, announced, event_models)
     if not holds[list(model.designated)].any():
         raise UpdateError(f"cannot announce {announced}: it is false at every designated world "
                           f"({_designated_names(model)})")
@@ -233,7 +243,7 @@ def _relation_product(
 
 def _updated_valuation(
     event_model: EventModel,
-    before: checker.Checker,
+    before: checking.Checker,
     world_of: np.ndarray,
     event_of: np.ndarray,
 ) -> tuple[tuple[str, ...], np.ndarray]:
