@@ -53,9 +53,16 @@ from del_core.models.frames import (
 )
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
-from del_core.semantics.bisimulation import bisimilar, bisimulation_classes, contract
+from del_core.models.renaming import rename_worlds
+from del_core.semantics.bisimulation import (
+    bisimilar,
+    bisimilar_models,
+    bisimulation_classes,
+    contract,
+)
 from del_core.semantics.checker import Checker, check, extension, holds_at, worlds_where
 from del_core.semantics.explain import Explanation, explain
+from del_core.semantics.revision import contradicted_agents, revise_beliefs
 from del_core.semantics.update import announce, product_update, product_with_origins
 from del_core.syntax.analysis import (
     agents,
@@ -106,6 +113,7 @@ __all__ = [
     "ModelFile", "Not", "Observes", "Or", "Partition", "Predicate", "Relation",
     "SparseRelation", "Top", "UnknownAgentError", "UpdateError",
     "agents", "announce", "announcement_event", "atom_keys", "atoms", "bisimilar",
+    "bisimilar_models", "contradicted_agents", "rename_worlds", "revise_beliefs",
     "bisimulation_classes", "check", "contract", "depth", "dumps_event_model", "dumps_model",
     "event_model_from_dict", "event_model_names", "event_model_to_dict", "explain",
     "extension", "factual_change_event", "frame_report", "from_indistinguishability",

@@ -96,9 +96,11 @@ Models, worlds and relations:
    their shared observation and no separate communication event is needed.
 10. The meeting contradicts A1's and A2's beliefs (they believed A3 on particle 1), and the
     product update leaves them believing nothing (``B_A1 false``). Assumption: a robot whose
-    beliefs became empty falls back on what it knows (:func:`revise_beliefs`); the paper's
+    beliefs became empty falls back on what it knows (del_core's
+    :func:`~del_core.semantics.revision.revise_beliefs` with equal ranks); the paper's
     "updating its belief after observing" is no more specific. In this example the revised
-    beliefs are KD45 again.
+    beliefs are KD45 again. (epiplan's epistemic layer revises to the most likely behaviours
+    instead, with ranks.)
 11. a_1 = ``anchor(A_j, p_ij,b+1 ∀ j)`` (:func:`anchor_advance`): a public factual change,
     every robot's anchor moves from particles b to particles b + 1. Its precondition is that
     the meeting did not reconnect the whole team ("This strategy is used until all robots
@@ -130,12 +132,12 @@ from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import ModelError
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
+from del_core.semantics.revision import revise_beliefs
 from del_core.semantics.update import product_update
 from del_core.syntax.formula import (
     And,
@@ -159,7 +161,6 @@ __all__ = [
     "possible_failure",
     "reconsider_anchors",
     "meeting",
-    "revise_beliefs",
     "anchor_advance",
     "consensus_step",
     "Example",
@@ -402,28 +403,6 @@ def meeting(behaviour: int = 1, n_robots: int = 3) -> EventModel:
         knowledge=knowledge,
         designated=tuple(range(len(patterns))),
     )
-
-
-def revise_beliefs(model: KripkeModel) -> KripkeModel:
-    """Belief revision by falling back on knowledge: wherever an agent's belief relation has no
-    successor (an observation contradicted everything it believed), it believes what it knows.
-    Worlds, names, valuation, knowledge and designated worlds are kept.
-
-    >>> revised = revise_beliefs(paper_example().after_meeting_unrevised)
-    >>> revised.check("B_A1 !track(A3, p13_1) & !B_A1 false")
-    True
-    """
-    belief: dict[str, Relation] = {}
-    for agent, relation in model.belief.items():
-        matrix = relation.to_csr()
-        empty = np.diff(matrix.indptr) == 0
-        if not empty.any():
-            belief[agent] = relation
-            continue
-        fallback = sp.csr_matrix(model.knowledge[agent].to_csr().multiply(empty[:, None]))
-        belief[agent] = SparseRelation((matrix + fallback).astype(bool))
-    return KripkeModel(model.agents, model.world_names, model.atoms, model.valuation,
-                       model.knowledge, model.designated, belief)
 
 
 def anchor_advance(behaviour: int = 1, n_robots: int = 3) -> EventModel:

@@ -41,7 +41,7 @@ from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.semantics.checker import world_index
 
-__all__ = ["bisimulation_classes", "contract", "bisimilar"]
+__all__ = ["bisimulation_classes", "contract", "bisimilar", "bisimilar_models"]
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX_1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -327,6 +327,27 @@ def _disjoint_union(first: Relation, second: Relation) -> Relation:
     return SparseRelation(sp.block_diag((first.to_csr(), second.to_csr()), format="csr"))
 
 
+def _check_same_agents(model1: KripkeModel, model2: KripkeModel, operation: str) -> None:
+    if set(model1.agents) != set(model2.agents):
+        only_first = sorted(set(model1.agents) - set(model2.agents))
+        only_second = sorted(set(model2.agents) - set(model1.agents))
+        raise ModelError(f"{operation}: the models have different agents (only in the first: "
+                         f"{only_first}; only in the second: {only_second})")
+
+
+def _union_classes(model1: KripkeModel, model2: KripkeModel) -> np.ndarray:
+    """The bisimulation classes of the two models' disjoint union (the second's worlds after
+    the first's), atoms matched by valuation key."""
+    atoms = sorted(set(model1.atoms) | set(model2.atoms))
+    valuation = np.vstack([_aligned_valuation(model1, atoms), _aligned_valuation(model2, atoms)])
+    relations = [
+        _disjoint_union(relation_of(model1, agent), relation_of(model2, agent))
+        for agent in model1.agents
+        for relation_of in (KripkeModel.knowledge_relation, KripkeModel.belief_relation)
+    ]
+    return _refine(valuation, relations)
+
+
 def bisimilar(model1: KripkeModel, world1: int | str, model2: KripkeModel, world2: int | str
               ) -> bool:
     """Whether ``world1`` of ``model1`` and ``world2`` of ``model2`` (indices or names) are
@@ -343,19 +364,27 @@ def bisimilar(model1: KripkeModel, world1: int | str, model2: KripkeModel, world
     >>> bisimilar(one, "u", two, "v1")
     True
     """
-    if set(model1.agents) != set(model2.agents):
-        only_first = sorted(set(model1.agents) - set(model2.agents))
-        only_second = sorted(set(model2.agents) - set(model1.agents))
-        raise ModelError(f"bisimilar: the models have different agents (only in the first: "
-                         f"{only_first}; only in the second: {only_second})")
+    _check_same_agents(model1, model2, "bisimilar")
     index1 = _world_of(model1, world1, "first")
     index2 = _world_of(model2, world2, "second")
-    atoms = sorted(set(model1.atoms) | set(model2.atoms))
-    valuation = np.vstack([_aligned_valuation(model1, atoms), _aligned_valuation(model2, atoms)])
-    relations = [
-        _disjoint_union(relation_of(model1, agent), relation_of(model2, agent))
-        for agent in model1.agents
-        for relation_of in (KripkeModel.knowledge_relation, KripkeModel.belief_relation)
-    ]
-    classes = _refine(valuation, relations)
+    classes = _union_classes(model1, model2)
     return bool(classes[index1] == classes[model1.n_worlds + index2])
+
+
+def bisimilar_models(model1: KripkeModel, model2: KripkeModel) -> bool:
+    """Whether two multi-pointed models are bisimilar as pointed models: every designated world
+    of each is bisimilar to some designated world of the other (so both satisfy the same
+    formulas without distributed knowledge). One refinement of the disjoint union answers it.
+
+    >>> import numpy as np
+    >>> from del_core.models.relations import Partition
+    >>> two = KripkeModel(("a",), ("v0", "v1"), ("p",), np.array([[True], [False]]),
+    ...     {"a": Partition.total(2)}, (0, 1))
+    >>> bisimilar_models(two, two.with_designated([0])), bisimilar_models(two, two)
+    (False, True)
+    """
+    _check_same_agents(model1, model2, "bisimilar_models")
+    classes = _union_classes(model1, model2)
+    first = set(classes[list(model1.designated)].tolist())
+    second = set(classes[[model1.n_worlds + w for w in model2.designated]].tolist())
+    return first == second

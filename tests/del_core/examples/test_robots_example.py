@@ -13,6 +13,7 @@ from del_core.errors import ModelError, UpdateError
 from del_core.examples import robots
 from del_core.models.frames import is_kd45, is_s5, is_serial
 from del_core.semantics.bisimulation import contract
+from del_core.semantics.revision import revise_beliefs
 from del_core.semantics.update import product_update
 from del_core.syntax.parser import parse
 
@@ -146,7 +147,7 @@ def test_without_a_failure_the_team_reunites_and_the_strategy_stops() -> None:
         model = product_update(model, robots.possible_failure(index))
     assert actual_name(model) == "w0.skip.skip.skip"
     model = product_update(model, robots.reconsider_anchors())
-    met = robots.revise_beliefs(product_update(model, robots.meeting(1, 3)))
+    met = revise_beliefs(product_update(model, robots.meeting(1, 3)))
     assert met.check("A1 @ A2 & A1 @ A3 & A2 @ A3 & C_{A1,A2,A3} (A1 @ A2 & A1 @ A3 & A2 @ A3)")
     with pytest.raises(UpdateError, match="'advance'"):
         product_update(met, robots.anchor_advance(1, 3))

@@ -487,3 +487,18 @@ def test_larger_models_agree_with_a_plain_signature_refinement(model):
     small = contract(model)
     assert small.n_worlds == classes.max() + 1
     assert contract(small) == small
+
+
+@given(kripke_models(separate_beliefs=True, max_worlds=5), st.data())
+def test_bisimilar_models_is_matching_designated_worlds_both_ways(model, data):
+    from del_core import bisimilar_models
+
+    other = model.with_designated(data.draw(st.sets(st.integers(0, model.n_worlds - 1),
+                                                    min_size=1)))
+    assert bisimilar_models(model, contract(model))
+
+    def matched(first, second):
+        return all(any(bisimilar(first, w, second, v) for v in second.designated)
+                   for w in first.designated)
+
+    assert bisimilar_models(model, other) == (matched(model, other) and matched(other, model))
