@@ -28,6 +28,7 @@ RULES = [
     ("del_core/syntax", ("del_core.models", "del_core.semantics", "del_core.io")),
     ("del_core/models", ("del_core.semantics", "del_core.io")),
     ("epiplan/geometry", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic")),
+    ("epiplan/epistemic", ("epiplan.geometry", "epiplan.planner", "epiplan.sim")),
 ]
 
 
@@ -40,5 +41,15 @@ def test_import_rules(folder, forbidden):
         for path in files
         for name in top_level_imports(path)
         if any(name == bad or name.startswith(bad + ".") for bad in forbidden)
+    ]
+    assert offending == []
+
+
+def test_epiplan_reaches_del_core_through_its_public_names_only():
+    offending = [
+        f"{path.relative_to(ROOT)} imports {name}"
+        for path in sorted((ROOT / "epiplan").rglob("*.py"))
+        for name in top_level_imports(path)
+        if name.startswith("del_core.")
     ]
     assert offending == []

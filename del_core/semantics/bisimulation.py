@@ -139,7 +139,9 @@ def _first_appearance_order(labels: np.ndarray, n_classes: int) -> np.ndarray:
 # -- partition refinement ---------------------------------------------------------------------
 
 def _valuation_classes(valuation: np.ndarray) -> np.ndarray:
-    """An id per world, equal for worlds with equal rows of the valuation."""
+    """An id per world, equal for worlds with equal rows of the valuation: rows packed into
+    64-bit words, hashed, grouped, and confirmed word by word (a sort of a thousand-column
+    boolean matrix row by row is what this avoids)."""
     n_worlds, n_atoms = valuation.shape
     if n_atoms == 0:
         return np.zeros(n_worlds, dtype=np.int64)
@@ -148,6 +150,18 @@ def _valuation_classes(valuation: np.ndarray) -> np.ndarray:
         padded = np.zeros((n_worlds, 8), dtype=np.uint8)
         padded[:, :packed.shape[1]] = packed
         return _group(padded.view(np.uint64).reshape(-1))[0]
+    width = -(-packed.shape[1] // 8) * 8
+    padded = np.zeros((n_worlds, width), dtype=np.uint8)
+    padded[:, :packed.shape[1]] = packed
+    words = padded.view(np.uint64)
+    hashes = np.zeros(n_worlds, dtype=np.uint64)
+    for column in words.T:
+        hashes *= _MIX_1
+        hashes += column ^ _GOLDEN
+    ids, member = _group(hashes)
+    if np.array_equal(words, words[member[ids]]):
+        return ids
+    # A hash collision: compare the rows themselves.
     _, ids = np.unique(packed, axis=0, return_inverse=True)
     return ids.reshape(-1).astype(np.int64)
 

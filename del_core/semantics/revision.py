@@ -40,7 +40,7 @@ import scipy.sparse as sp
 
 from del_core.errors import ModelError, UnknownAgentError
 from del_core.models.kripke import KripkeModel
-from del_core.models.relations import Relation, SparseRelation
+from del_core.models.relations import Partition, Relation, SparseRelation
 
 __all__ = ["revise_beliefs", "contradicted_agents"]
 
@@ -58,6 +58,8 @@ def _ranks_of(model: KripkeModel, ranks: Sequence[int] | np.ndarray | None) -> n
 
 
 def _empty_rows(relation: Relation) -> np.ndarray:
+    if isinstance(relation, Partition):
+        return np.zeros(relation.n_worlds, dtype=bool)  # reflexive: never empty
     return np.diff(relation.to_csr().indptr) == 0
 
 
@@ -68,21 +70,48 @@ def contradicted_agents(model: KripkeModel) -> tuple[str, ...]:
                  if _empty_rows(model.belief_relation(agent)).any())
 
 
-def _revised(knowledge: Relation, belief: Relation, ranks: np.ndarray) -> SparseRelation:
-    """The belief relation with every successor-less row replaced by the lowest-ranked worlds of
-    the same row of the knowledge relation."""
+def _best_in_blocks(knowledge: Partition, sources: np.ndarray, ranks: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """The edges from each world of ``sources`` to the lowest-ranked worlds of its block,
+    without building the partition's (block size squared) matrix."""
+    labels = knowledge.labels
+    lowest = np.full(knowledge.n_blocks, np.inf)
+    np.minimum.at(lowest, labels, ranks)
+    best = np.flatnonzero(ranks == lowest[labels])
+    best = best[np.argsort(labels[best], kind="stable")]
+    counts = np.bincount(labels[best], minlength=knowledge.n_blocks)
+    starts = np.cumsum(counts) - counts
+    per_source = counts[labels[sources]]
+    rows = np.repeat(sources, per_source)
+    offsets = np.arange(rows.size) - np.repeat(np.cumsum(per_source) - per_source, per_source)
+    return rows, best[starts[labels[rows]] + offsets]
+
+
+def _best_in_rows(knowledge: Relation, sources: np.ndarray, ranks: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """The edges from each world of ``sources`` to its lowest-ranked knowledge successors."""
     known = knowledge.to_csr()
-    empty = _empty_rows(belief)
     rows = np.repeat(np.arange(known.shape[0]), np.diff(known.indptr))
-    wanted = empty[rows]
-    rows, columns = rows[wanted], known.indices[wanted]
+    wanted = np.zeros(known.shape[0], dtype=bool)
+    wanted[sources] = True
+    keep = wanted[rows]
+    rows, columns = rows[keep], known.indices[keep]
     if rows.size:
         lowest = np.full(known.shape[0], np.inf)
         np.minimum.at(lowest, rows, ranks[columns])
         best = ranks[columns] == lowest[rows]
         rows, columns = rows[best], columns[best]
-    fallback = sp.csr_matrix((np.ones(rows.size, dtype=bool), (rows, columns)),
-                             shape=known.shape)
+    return rows, columns
+
+
+def _revised(knowledge: Relation, belief: Relation, ranks: np.ndarray) -> SparseRelation:
+    """The belief relation with every successor-less row replaced by the lowest-ranked worlds of
+    the same row of the knowledge relation."""
+    sources = np.flatnonzero(_empty_rows(belief))
+    pick = _best_in_blocks if isinstance(knowledge, Partition) else _best_in_rows
+    rows, columns = pick(knowledge, sources, ranks)
+    n = knowledge.n_worlds
+    fallback = sp.csr_matrix((np.ones(rows.size, dtype=bool), (rows, columns)), shape=(n, n))
     return SparseRelation((belief.to_csr() + fallback).astype(bool))
 
 

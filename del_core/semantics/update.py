@@ -249,20 +249,28 @@ def _updated_valuation(
 ) -> tuple[tuple[str, ...], np.ndarray]:
     """The atoms and valuation matrix of the product: row k is world_of[k]'s row, each assigned
     atom rewritten to its postcondition under event_of[k], evaluated before the update (by the
-    checker of the model before the update, which memoises shared sub-formulas)."""
+    checker of the model before the update, which memoises shared sub-formulas).
+
+    Each assigned atom's column is read at the surviving pairs only: its distinct
+    postconditions (plus "unchanged") are evaluated once each, and every pair picks the one of
+    its event, so the cost grows with pairs and distinct formulas, not worlds times events."""
     model = before.model
     changed = sorted(event_model.changed_atoms())
     atoms = model.atoms + tuple(atom for atom in changed if atom not in model.atoms)
     valuation = np.zeros((len(world_of), len(atoms)), dtype=bool)
     valuation[:, : len(model.atoms)] = model.valuation[world_of]
     column_of = {atom: column for column, atom in enumerate(atoms)}
+    choices = {atom: np.zeros(event_model.n_events, dtype=np.int64) for atom in changed}
+    formulas: dict[str, dict[Formula, int]] = {atom: {} for atom in changed}
+    for event, post in enumerate(event_model.postconditions):
+        for atom, assigned in post.items():
+            known = formulas[atom]
+            choices[atom][event] = known.setdefault(assigned, len(known) + 1)
     for atom in changed:
-        after = np.empty((model.n_worlds, event_model.n_events), dtype=bool)
-        unchanged = model.atom_extension(atom)
-        for event, post in enumerate(event_model.postconditions):
-            assigned = post.get(atom)
-            after[:, event] = unchanged if assigned is None else before.extension(assigned)
-        valuation[:, column_of[atom]] = after[world_of, event_of]
+        extensions = [model.atom_extension(atom)]
+        extensions += [before.extension(formula) for formula in formulas[atom]]
+        stacked = np.column_stack(extensions)
+        valuation[:, column_of[atom]] = stacked[world_of, choices[atom][event_of]]
     return atoms, valuation
 
 

@@ -1,0 +1,101 @@
+"""The epistemic layer's costs, per robot: each event of a typical period apart, and each
+decision query, for teams of 2, 3, 5 and 8 robots with 3 behaviours.
+
+The timeline: the team separates (every robot applies "anyone may fail unseen"), the last robot
+fails to its second particle (only that robot updates), the first particles meet without it
+(every robot applies the meeting a_0, revision, the advance a_1 and "anyone may fail unseen"
+again), the first robot fails to its third particle, and two more meetings bring the team
+together (the last one resets). For each event: the worlds of a robot's model after it
+(contracted), and the median wall time of one robot's update (product, revision, submodel,
+contraction and renaming included). For decisions: the median time of ``decisions()`` on a
+fresh checker (every K/B query of one robot: its particle, its anchor, its beliefs about each
+teammate and what it believes each believes about it), and of one ``K_Ai`` query.
+
+Run: ``python benchmarks/bench_epistemic.py [--repeats N] [--robots 2 3 5 8]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from timing import median_milliseconds
+
+from epiplan.epistemic import Failure, Meeting, Separation, Team
+from epiplan.epistemic.strategy import queries
+
+
+def timeline(n_robots: int) -> list:
+    """The benchmark's events for a team of ``n_robots``."""
+    return [Separation(), Failure(n_robots, 1.0), Meeting(), Failure(1, 0.5), Meeting(),
+            Meeting()]
+
+
+def robot_update(team: Team, event):
+    """One robot's update for ``event`` (robot 1's, or the failing robot's) as a callable, the
+    team after the event, and the worlds of that robot's model after it."""
+    robot = event.robot if isinstance(event, Failure) else 1
+    state = team.state(robot)
+    after = team.apply(event)
+    if isinstance(event, Failure):
+        def act():
+            return state.failed(event.speed_cap)
+    elif isinstance(event, Separation):
+        def act():
+            return state.separated()
+    else:
+        tracks, anchor = team.true_tracks(), team.true_anchor()
+        present = {j for j in team.shape.robots if tracks[j] == anchor} - set(event.absent)
+
+        def act():
+            if robot in present:
+                return state.met(True, present - {robot})
+            return state.met(False)
+    return act, after, after.state(robot).model.n_worlds
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--robots", type=int, nargs="+", default=[2, 3, 5, 8])
+    args = parser.parse_args(argv)
+    print(f"{'robots':>6} {'event':<34} {'worlds':>7} {'ms/robot':>9}")
+    for n in args.robots:
+        team = Team.start(n)
+        per_event = []
+        for event in timeline(n):
+            act, after, worlds = robot_update(team, event)
+            repeats = args.repeats if n < 8 or not isinstance(event, Meeting) else 1
+            ms = median_milliseconds(act, repeats)
+            per_event.append(ms)
+            print(f"{n:>6} {event!s:<34} {worlds:>7} {ms:>9.2f}")
+            if isinstance(event, Meeting) and worlds > 1:
+                decided = after
+            team = after
+        state = decided.state(1)
+
+        def decide(state=state):
+            return replace(state).decisions()
+
+        decision_ms = median_milliseconds(decide, args.repeats * 4)
+        one = queries(state.shape, 1).own[2]
+
+        def query(state=state, one=one):
+            return replace(state).holds(one)
+
+        print(f"{n:>6} {'decisions() (all queries, fresh)':<34} {state.model.n_worlds:>7} "
+              f"{decision_ms:>9.3f}")
+        print(f"{n:>6} {'one K_A1 query (fresh checker)':<34} {state.model.n_worlds:>7} "
+              f"{median_milliseconds(query, args.repeats * 4):>9.3f}")
+        print(f"{n:>6} {'median over the events':<34} {'':>7} "
+              f"{statistics.median(per_event):>9.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

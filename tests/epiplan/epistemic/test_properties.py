@@ -1,0 +1,102 @@
+"""Property-based verification of the consensus strategy (the layer's headline use), with the
+strategies and properties that :mod:`epiplan.testing` exports for users' own strategies."""
+
+from __future__ import annotations
+
+import doctest
+import time
+from dataclasses import dataclass
+
+import pytest
+from hypothesis import HealthCheck, find, given, settings
+
+import epiplan.epistemic.events
+import epiplan.epistemic.names
+import epiplan.epistemic.state
+import epiplan.epistemic.strategy
+import epiplan.epistemic.team
+import epiplan.testing
+from epiplan.epistemic import PaperStrategy, advance_event
+from epiplan.epistemic.team import Communication
+from epiplan.testing import (
+    consensus_violations,
+    exact_robots,
+    frame_violations,
+    group_knowledge_violations,
+    privacy_violations,
+    rendezvous_violations,
+    runs,
+)
+
+MODULES = [epiplan.epistemic.events, epiplan.epistemic.names, epiplan.epistemic.state,
+           epiplan.epistemic.strategy, epiplan.epistemic.team, epiplan.testing]
+
+
+@pytest.mark.parametrize("module", MODULES, ids=[m.__name__ for m in MODULES])
+def test_docstring_examples_run(module):
+    failed, attempted = doctest.testmod(module)
+    assert attempted > 0 and failed == 0
+
+
+def all_violations(run) -> list[str]:
+    """Every property, after every event of the run."""
+    found = rendezvous_violations(run)
+    for k, (event, team) in enumerate(zip(run.events, run.teams, strict=True)):
+        found += consensus_violations(team) + frame_violations(team)
+        found += privacy_violations(team, exact_robots(run, k))
+        if isinstance(event, Communication) and not team.connected:
+            found += group_knowledge_violations(team, sorted(event.group))
+    return found
+
+
+@settings(max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+@given(runs(max_robots=4, max_behaviours=3, max_events=10))
+def test_consensus_rendezvous_group_knowledge_and_privacy_hold(run):
+    assert all_violations(run) == []
+
+
+@settings(max_examples=25, suppress_health_check=[HealthCheck.too_slow])
+@given(runs(max_robots=4, max_behaviours=3, max_events=10, communications=False))
+def test_without_communication_every_model_is_the_observer_s_seen_from_its_robot(run):
+    for team in run.teams:
+        assert privacy_violations(team) == []
+
+
+@dataclass(frozen=True)
+class NeverCatchUp(PaperStrategy):
+    """A deliberately wrong strategy: the anchor advances, but robots never move onto later
+    particles."""
+
+    name: str = "never catch up"
+
+    def advance_event(self, shape, behaviour):
+        return advance_event(shape, behaviour, move_tracks=False)
+
+
+def test_hypothesis_finds_and_shrinks_the_wrong_strategy_s_failure():
+    counterexample = find(
+        runs(max_robots=3, max_events=8, communications=False, strategy=NeverCatchUp()),
+        lambda run: bool(rendezvous_violations(run)),
+        settings=settings(max_examples=500, database=None),
+    )
+    assert counterexample.start.shape.n_robots == 2
+    assert len(counterexample.events) <= 5
+
+
+@pytest.mark.slow
+def test_ten_thousand_timelines(capsys):
+    """The slow sweep: 10,000 timelines over 2-4 robots (``pytest -m slow``)."""
+    started = time.perf_counter()
+    checked = []
+
+    @settings(max_examples=10_000, deadline=None, database=None,
+              suppress_health_check=list(HealthCheck))
+    @given(runs(max_robots=4, max_behaviours=3, max_events=10))
+    def sweep(run):
+        checked.append(len(run.events))
+        assert all_violations(run) == []
+
+    sweep()
+    with capsys.disabled():
+        print(f"\n{len(checked)} timelines, {sum(checked)} events, "
+              f"{time.perf_counter() - started:.0f} s")
