@@ -214,6 +214,15 @@ def _designated_names(model: KripkeModel) -> str:
     return (", ".join(names) + more) if names else "none"
 
 
+def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """The concatenation of ``arange(start, start + count)`` for each pair, without a loop."""
+    total = int(counts.sum())
+    if total == 0:
+        return np.zeros(0, dtype=np.int64)
+    offsets = np.repeat(np.cumsum(counts) - counts, counts)
+    return np.repeat(starts, counts) + (np.arange(total) - offsets)
+
+
 def _relation_product(
     world_relation: Relation,
     event_relation: Relation,
@@ -222,23 +231,32 @@ def _relation_product(
 ) -> Relation:
     """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs.
 
-    Two partitions give the partition of (block of w, block of e) pairs. Otherwise the result is
-    the Kronecker product of the two relation matrices indexed by the surviving pairs: the world
-    relation restricted to ``world_of`` (a world once per surviving event), each of its entries
-    kept where the (small, dense) event relation relates the two entries' events."""
+    Two partitions give the partition of (block of w, block of e) pairs. Otherwise each new
+    world k = (w, e) takes every successor v of w, every new world l = (v, f) (the new worlds
+    of one old world are contiguous, since the pairs are ordered by world), and keeps l where
+    the (small, dense) event relation relates e to f: a few array operations over the edges,
+    rows and columns coming out sorted."""
     if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
         # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
         # np.unique(..., return_inverse=True), in order of their first world.
         return Partition(world_relation.labels[world_of] * event_relation.n_blocks
                          + event_relation.labels[event_of])
-    restricted = world_relation.restrict(world_of).to_csr()
-    rows = np.repeat(np.arange(len(world_of)), np.diff(restricted.indptr))
-    event_matrix = event_relation.to_csr().toarray()
-    kept = event_matrix[event_of[rows], event_of[restricted.indices]]
-    indptr = np.concatenate([[0], np.cumsum(np.bincount(rows[kept], minlength=len(world_of)))])
-    return SparseRelation(sp.csr_matrix(
-        (np.ones(int(kept.sum()), dtype=bool), restricted.indices[kept], indptr),
-        shape=restricted.shape))
+    matrix = world_relation.to_csr()
+    n_new = len(world_of)
+    first = np.searchsorted(world_of, np.arange(matrix.shape[0] + 1))
+    starts = matrix.indptr[world_of].astype(np.int64)
+    counts = matrix.indptr[world_of + 1].astype(np.int64) - starts
+    sources = np.repeat(np.arange(n_new), counts)
+    successors = matrix.indices[_ranges(starts, counts)].astype(np.int64)
+    spans = first[successors + 1] - first[successors]
+    rows = np.repeat(sources, spans)
+    columns = _ranges(first[successors], spans)
+    kept = event_relation.to_csr().toarray()[event_of[rows], event_of[columns]]
+    rows, columns = rows[kept], columns[kept]
+    indptr = np.zeros(n_new + 1, dtype=np.int64)
+    np.cumsum(np.bincount(rows, minlength=n_new), out=indptr[1:])
+    return SparseRelation(sp.csr_matrix((np.ones(rows.size, dtype=bool), columns, indptr),
+                                        shape=(n_new, n_new)))
 
 
 def _updated_valuation(

@@ -1,14 +1,15 @@
 """Property-based verification of the consensus strategy (the layer's headline use), with the
-strategies and properties that :mod:`epiplan.testing` exports for users' own strategies."""
+strategies and properties that :mod:`epiplan.testing` exports for users' own strategies. (The
+deliberately wrong strategy whose failure Hypothesis finds and shrinks is docs/verify.md's
+example, run by tests/test_docs.py.)"""
 
 from __future__ import annotations
 
 import doctest
 import time
-from dataclasses import dataclass
 
 import pytest
-from hypothesis import HealthCheck, find, given, settings
+from hypothesis import HealthCheck, given, settings
 
 import epiplan.epistemic.events
 import epiplan.epistemic.names
@@ -16,7 +17,6 @@ import epiplan.epistemic.state
 import epiplan.epistemic.strategy
 import epiplan.epistemic.team
 import epiplan.testing
-from epiplan.epistemic import PaperStrategy, advance_event
 from epiplan.epistemic.team import Communication
 from epiplan.testing import (
     consensus_violations,
@@ -60,27 +60,6 @@ def test_consensus_rendezvous_group_knowledge_and_privacy_hold(run):
 def test_without_communication_every_model_is_the_observer_s_seen_from_its_robot(run):
     for team in run.teams:
         assert privacy_violations(team) == []
-
-
-@dataclass(frozen=True)
-class NeverCatchUp(PaperStrategy):
-    """A deliberately wrong strategy: the anchor advances, but robots never move onto later
-    particles."""
-
-    name: str = "never catch up"
-
-    def advance_event(self, shape, behaviour):
-        return advance_event(shape, behaviour, move_tracks=False)
-
-
-def test_hypothesis_finds_and_shrinks_the_wrong_strategy_s_failure():
-    counterexample = find(
-        runs(max_robots=3, max_events=8, communications=False, strategy=NeverCatchUp()),
-        lambda run: bool(rendezvous_violations(run)),
-        settings=settings(max_examples=500, database=None),
-    )
-    assert counterexample.start.shape.n_robots == 2
-    assert len(counterexample.events) <= 5
 
 
 @pytest.mark.slow
