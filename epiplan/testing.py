@@ -83,11 +83,12 @@ def _event(draw: st.DrawFn, team: Team, communications: bool) -> TimelineEvent:
 
 
 @st.composite
-def runs(draw: st.DrawFn, *, min_robots: int = 2, max_robots: int = 4,
-         max_behaviours: int = 3, max_events: int = 12, communications: bool = True,
+def runs(draw: st.DrawFn, *, min_robots: int = 2, max_robots: int = 6,
+         max_behaviours: int = 4, max_events: int = 12, communications: bool = True,
          strategy: Strategy = PAPER_STRATEGY) -> Run:
     """A team of ``min_robots``..``max_robots`` robots with 2..``max_behaviours`` behaviours
-    under ``strategy``, and a timeline of up to ``max_events`` events that starts with the
+    under ``strategy`` (a model has up to behaviours ** robots worlds: keep both small where
+    many examples must run), and a timeline of up to ``max_events`` events that starts with the
     separation (failures of any robots at any time, any number of times; meetings with anyone
     absent; with ``communications``, groups that connect, share, see their members' failures
     and part; reunions), run event by event."""

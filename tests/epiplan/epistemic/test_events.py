@@ -100,3 +100,13 @@ def test_may_fail_unseen_is_idempotent(run, data):
                         what="again")
     assert bisimilar_models(again, state.model)
     assert is_kd45(again)
+
+
+def test_only_the_advance_and_the_reset_touch_anchor_atoms():
+    shape = TeamShape(3)
+    anchors = {shape.anchor(i, b).key for i in shape.robots for b in shape.behaviours}
+    for event in (failure_event(shape, 1, observers=[2]), meeting_event(shape, 1),
+                  communication_event(shape, [1, 3])):
+        assert not event.changed_atoms() & anchors, event
+    assert advance_event(shape, 1).changed_atoms() & anchors
+    assert reset_event(shape).changed_atoms() >= anchors
