@@ -205,19 +205,24 @@ class EpistemicState:
         return self.checker.check(formula)
 
     def decisions(self) -> Decisions:
-        """What the robot decides now (the strategy's reading of the model)."""
-        return self.strategy.decisions(self)
+        """What the robot decides now (the strategy's reading of the model, read once per
+        state)."""
+        return self._decisions
 
     @cached_property
+    def _decisions(self) -> Decisions:
+        return self.strategy.decisions(self)
+
+    @property
     def tracked(self) -> int:
         """The particle index the robot knows it tracks."""
         return self.decisions().track
 
-    def _updated(self, event_model: EventModel, designated: Iterable[int | str], what: str,
-                 **changes: object) -> EpistemicState:
+    def _updated(self, event_model: EventModel, designated: Iterable[int | str], what: str
+                 ) -> EpistemicState:
         model = apply_event(self.model, event_model, designated, self.shape, self.strategy,
                             what=f"robot {self.name}: {what}")
-        return replace(self, model=model, **changes)
+        return replace(self, model=model)
 
     # -- events ----------------------------------------------------------------------------
 
