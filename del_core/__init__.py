@@ -54,7 +54,7 @@ from del_core.models.frames import (
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.models.renaming import rename_worlds
-from del_core.models.submodels import generated_submodel, reachable_worlds
+from del_core.models.submodels import generated_submodel, reachable_worlds, without_false_atoms
 from del_core.semantics.bisimulation import (
     bisimilar,
     bisimilar_models,
@@ -115,7 +115,7 @@ __all__ = [
     "SparseRelation", "Top", "UnknownAgentError", "UpdateError",
     "agents", "announce", "announcement_event", "atom_keys", "atoms", "bisimilar",
     "bisimilar_models", "contradicted_agents", "generated_submodel", "reachable_worlds",
-    "rename_worlds", "revise_beliefs",
+    "rename_worlds", "revise_beliefs", "without_false_atoms",
     "bisimulation_classes", "check", "contract", "depth", "dumps_event_model", "dumps_model",
     "event_model_from_dict", "event_model_names", "event_model_to_dict", "explain",
     "extension", "factual_change_event", "frame_report", "from_indistinguishability",

@@ -45,7 +45,7 @@ from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.semantics import checker as checking
-from del_core.syntax.formula import Formula
+from del_core.syntax.formula import Bottom, Formula, Top
 
 __all__ = ["product_with_origins", "product_update", "announce", "announcement_event"]
 
@@ -269,26 +269,42 @@ def _updated_valuation(
     atom rewritten to its postcondition under event_of[k], evaluated before the update (by the
     checker of the model before the update, which memoises shared sub-formulas).
 
-    Each assigned atom's column is read at the surviving pairs only: its distinct
-    postconditions (plus "unchanged") are evaluated once each, and every pair picks the one of
-    its event, so the cost grows with pairs and distinct formulas, not worlds times events."""
+    Every assigned atom gets a code per event: keep, ``true``, ``false``, or one of its distinct
+    other postconditions, evaluated once each. The codes of all assigned atoms are read at the
+    surviving pairs in one step, so the cost grows with pairs times assigned atoms, never with
+    worlds times events, and constant postconditions cost no evaluation at all."""
     model = before.model
     changed = sorted(event_model.changed_atoms())
     atoms = model.atoms + tuple(atom for atom in changed if atom not in model.atoms)
     valuation = np.zeros((len(world_of), len(atoms)), dtype=bool)
     valuation[:, : len(model.atoms)] = model.valuation[world_of]
-    column_of = {atom: column for column, atom in enumerate(atoms)}
-    choices = {atom: np.zeros(event_model.n_events, dtype=np.int64) for atom in changed}
-    formulas: dict[str, dict[Formula, int]] = {atom: {} for atom in changed}
+    if not changed:
+        return atoms, valuation
+    position = {atom: j for j, atom in enumerate(changed)}
+    keep, true, false, first_formula = 0, 1, 2, 3
+    codes = np.zeros((event_model.n_events, len(changed)), dtype=np.int64)
+    formulas: list[dict[Formula, int]] = [{} for _ in changed]
     for event, post in enumerate(event_model.postconditions):
         for atom, assigned in post.items():
-            known = formulas[atom]
-            choices[atom][event] = known.setdefault(assigned, len(known) + 1)
-    for atom in changed:
-        extensions = [model.atom_extension(atom)]
-        extensions += [before.extension(formula) for formula in formulas[atom]]
-        stacked = np.column_stack(extensions)
-        valuation[:, column_of[atom]] = stacked[world_of, choices[atom][event_of]]
+            j = position[atom]
+            if isinstance(assigned, Top):
+                codes[event, j] = true
+            elif isinstance(assigned, Bottom):
+                codes[event, j] = false
+            else:
+                known = formulas[j]
+                codes[event, j] = first_formula + known.setdefault(assigned, len(known))
+    column_of = {atom: k for k, atom in enumerate(atoms)}
+    columns = np.array([column_of[atom] for atom in changed])
+    at_pairs = codes[event_of]
+    block = np.where(at_pairs == keep, valuation[:, columns], at_pairs == true)
+    for j, known in enumerate(formulas):
+        if not known:
+            continue
+        extensions = np.column_stack([before.extension(formula) for formula in known])
+        rows = np.flatnonzero(at_pairs[:, j] >= first_formula)
+        block[rows, j] = extensions[world_of[rows], at_pairs[rows, j] - first_formula]
+    valuation[:, columns] = block
     return atoms, valuation
 
 

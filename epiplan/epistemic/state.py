@@ -54,6 +54,7 @@ from del_core import (
     product_update,
     rename_worlds,
     revise_beliefs,
+    without_false_atoms,
 )
 from epiplan.epistemic.events import (
     STAY,
@@ -88,7 +89,8 @@ def initial_model(shape: TeamShape) -> KripkeModel:
 def settle(model: KripkeModel, shape: TeamShape, strategy: Strategy = PAPER_STRATEGY
            ) -> KripkeModel:
     """The model after an update, made ready for the next: contradicted beliefs revised by the
-    strategy's plausibility, worlds no designated world reaches dropped, contracted, renamed."""
+    strategy's plausibility, worlds no designated world reaches and atoms false everywhere
+    dropped, contracted, renamed."""
     return _compact(_revised(model, shape, strategy))
 
 
@@ -97,7 +99,7 @@ def _revised(model: KripkeModel, shape: TeamShape, strategy: Strategy) -> Kripke
 
 
 def _compact(model: KripkeModel) -> KripkeModel:
-    return rename_worlds(contract(generated_submodel(model)))
+    return rename_worlds(contract(without_false_atoms(generated_submodel(model))))
 
 
 #: One step of an update: an event model, its events the robot cannot rule out, and what it is

@@ -12,6 +12,7 @@ from del_core import (
     check,
     generated_submodel,
     reachable_worlds,
+    without_false_atoms,
 )
 from del_core.testing import formulas, kripke_models
 
@@ -21,6 +22,9 @@ from del_core.testing import formulas, kripke_models
 def test_a_generated_submodel_satisfies_the_same_formulas(model, formula):
     small = generated_submodel(model)
     assert check(small, formula) == check(model, formula)
+    narrow = without_false_atoms(model)
+    assert check(narrow, formula) == check(model, formula)
+    assert narrow.valuation.any(axis=0).all()
     assert set(small.world_names) == {model.world_names[w]
                                       for w in np.flatnonzero(reachable_worlds(model))}
 
