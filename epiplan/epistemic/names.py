@@ -46,6 +46,11 @@ PAPER_SPEEDS: tuple[float, ...] = (2.0, 1.0, 0.5)
 LONG_NAMES_FROM = 10
 
 
+def _is_integer(value: object) -> bool:
+    """Whether ``value`` is an integer and not a bool."""
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
 @dataclass(frozen=True)
 class TeamShape:
     """How many robots and behaviours the team has: everything the names and event models
@@ -55,11 +60,9 @@ class TeamShape:
     n_behaviours: int = len(PAPER_SPEEDS)
 
     def __post_init__(self) -> None:
-        if isinstance(self.n_robots, bool) or not isinstance(self.n_robots, int) \
-                or self.n_robots < 2:
+        if not _is_integer(self.n_robots) or self.n_robots < 2:
             raise EpiplanError(f"a team has at least 2 robots, not {self.n_robots!r}")
-        if isinstance(self.n_behaviours, bool) or not isinstance(self.n_behaviours, int) \
-                or self.n_behaviours < 2:
+        if not _is_integer(self.n_behaviours) or self.n_behaviours < 2:
             raise EpiplanError(f"a team needs at least 2 behaviours per robot, not "
                                f"{self.n_behaviours!r}")
 
@@ -80,16 +83,14 @@ class TeamShape:
 
     def check_robot(self, index: object, role: str = "robot") -> int:
         """``index`` if it names a robot of the team, else an ``EpiplanError`` naming it."""
-        if isinstance(index, bool) or not isinstance(index, int) \
-                or not 1 <= index <= self.n_robots:
+        if not (_is_integer(index) and 1 <= index <= self.n_robots):
             raise EpiplanError(f"{role}: no robot {index!r} in a team of {self.n_robots} "
                                f"(robots are numbered 1 to {self.n_robots})")
         return index
 
     def check_behaviour(self, index: object, role: str = "behaviour") -> int:
         """``index`` if it names a behaviour, else an ``EpiplanError`` naming it."""
-        if isinstance(index, bool) or not isinstance(index, int) \
-                or not 1 <= index <= self.n_behaviours:
+        if not (_is_integer(index) and 1 <= index <= self.n_behaviours):
             raise EpiplanError(f"{role}: no behaviour {index!r} (behaviours are numbered 1 to "
                                f"{self.n_behaviours})")
         return index

@@ -91,26 +91,26 @@ class Meeting:
 
 
 @dataclass(frozen=True)
-class Communication:
-    """The connected ``group`` of robots shares what each tracks."""
+class _GroupEvent:
+    """An event of a connected group of robots (given as any collection of indices)."""
 
     group: frozenset[int]
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "group", frozenset(self.group))
+
+
+@dataclass(frozen=True)
+class Communication(_GroupEvent):
+    """The connected ``group`` of robots shares what each tracks."""
 
     def __str__(self) -> str:
         return f"communication in {{{_robots(self.group)}}}"
 
 
 @dataclass(frozen=True)
-class Parting:
+class Parting(_GroupEvent):
     """The connected ``group`` parts: its members are out of range of each other again."""
-
-    group: frozenset[int]
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "group", frozenset(self.group))
 
     def __str__(self) -> str:
         return f"parting of {{{_robots(self.group)}}}"
