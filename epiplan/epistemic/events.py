@@ -115,9 +115,10 @@ def _move_to(shape: TeamShape, robot: int, behaviour: int) -> dict[str, Formula]
 
 def failure_event(shape: TeamShape, robot: int, *, observers: Iterable[int] = ()) -> EventModel:
     """Robot ``robot`` may fail: ``stay``, or ``to_u`` (it now tracks its u-th particle,
-    possible from any earlier one) for u = 2 .. Nb. The robot and ``observers`` (robots
-    connected to it) see which; the others cannot tell and believe ``stay``. Every event is
-    designated: applied so, it is "the robot may have failed since last seen".
+    possible from any earlier one) for u = 2 .. Nb: the paper's failure after which robot j
+    tracks the most likely particle of its suitable set P^t_j. The robot and ``observers``
+    (robots connected to it) see which; the others cannot tell and believe ``stay``. Every
+    event is designated: applied so, it is "the robot may have failed since last seen".
 
     >>> from epiplan.epistemic.names import TeamShape
     >>> str(failure_event(TeamShape(2), 1).preconditions[2])
@@ -291,7 +292,8 @@ def _track_patterns(shape: TeamShape, group: list[int], model: KripkeModel | Non
 
 def communication_event(shape: TeamShape, group: Iterable[int],
                         model: KripkeModel | None = None) -> EventModel:
-    """The connected ``group`` shares what each member tracks: one event ``share_...`` per
+    """The connected ``group`` shares what each member tracks (the paper's "when connected,
+    epistemic planning is reduced to direct communication of states"): one event ``share_...`` per
     combination of the members' tracked particles (given ``model``, only those some world has),
     which the members tell apart, and ``silent``, no communication. The others cannot tell any
     of them apart and believe ``silent``: they learn nothing, not even that it happened. Every
