@@ -9,7 +9,9 @@ together (the last one resets). For each event: the worlds of a robot's model af
 (contracted), and the median wall time of one robot's update (product, revision, submodel,
 contraction and renaming included). For decisions: the median time of ``decisions()`` on a
 fresh checker (every K/B query of one robot: its particle, its anchor, its beliefs about each
-teammate and what it believes each believes about it), and of one ``K_Ai`` query.
+teammate and what it believes each believes about it), and of one ``K_Ai`` query; and the
+meeting a_0 alone (its event model built from the robot's model, the update and settling), the
+part the paper's meeting is.
 
 Run: ``python benchmarks/bench_epistemic.py [--repeats N] [--robots 2 3 5 8]``.
 """
@@ -26,8 +28,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_milliseconds
 
-from epiplan.epistemic import Failure, Meeting, Separation, Team
-from epiplan.epistemic.strategy import queries
+from epiplan.epistemic import Failure, Meeting, Separation, Team, meeting_event
+from epiplan.epistemic.events import meeting_name
+from epiplan.epistemic.state import apply_event
+from epiplan.epistemic.strategy import PAPER_STRATEGY, queries
 
 
 def timeline(n_robots: int) -> list:
@@ -68,6 +72,14 @@ def main(argv: list[str] | None = None) -> int:
     for n in args.robots:
         team = Team.start(n)
         per_event = []
+        first_meeting = team.apply(Separation()).apply(Failure(n, 1.0))
+        before = first_meeting.state(1)
+        seen = set(range(1, n))
+
+        def meeting_alone(before=before, seen=seen):
+            event = meeting_event(before.shape, 1, before.model)
+            return apply_event(before.model, event, [meeting_name(seen)], before.shape,
+                               PAPER_STRATEGY, what="a_0")
         for event in timeline(n):
             act, after, worlds = robot_update(team, event)
             repeats = args.repeats if n < 8 or not isinstance(event, Meeting) else 1
@@ -92,6 +104,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{decision_ms:>9.3f}")
         print(f"{n:>6} {'one K_A1 query (fresh checker)':<34} {state.model.n_worlds:>7} "
               f"{median_milliseconds(query, args.repeats * 4):>9.3f}")
+        print(f"{n:>6} {'a_0 alone (first meeting)':<34} {before.model.n_worlds:>7} "
+              f"{median_milliseconds(meeting_alone, args.repeats):>9.2f}")
         print(f"{n:>6} {'median over the events':<34} {'':>7} "
               f"{statistics.median(per_event):>9.2f}")
     return 0
