@@ -90,8 +90,12 @@ def test_revision_only_fills_empty_beliefs(example) -> None:
                     before.knowledge[agent].successors(world).tolist())
 
 
-def test_consensus_step_is_the_strategy_update(example) -> None:
-    assert robots.consensus_step(example.after_reconsidering, 1) == example.after_advance
+def test_consensus_step_reaches_consensus_with_consistent_beliefs(example) -> None:
+    stepped = robots.consensus_step(example.after_reconsidering, 1)
+    assert stepped.check(f"C_{{A1,A2,A3}} ({robots.anchored_on(2, 3)})")
+    assert stepped.check("!B_A1 false & !B_A2 false & !B_A3 false")
+    assert is_kd45(stepped) and is_s5(stepped)
+    assert not stepped.check(f"C_{{A1,A2,A3}} ({robots.anchored_on(1, 3)})")
 
 
 def test_what_a3_believes_after_the_meeting(example) -> None:
