@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from del_core.errors import DelError
+from del_core.extras import require
 from del_core.files import write_atomically
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation
@@ -101,8 +102,8 @@ def to_dot(model: KripkeModel) -> str:
 def _draw_with_matplotlib(model: KripkeModel, fmt: str) -> bytes:
     import io
 
-    import matplotlib
-
+    matplotlib = require("matplotlib", "render",
+                         "drawing a model without Graphviz's dot program")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import networkx as nx

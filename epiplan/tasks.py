@@ -27,8 +27,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from epiplan.errors import EpiplanError
-from epiplan.geometry.assignment import DEFAULT_SPEED_FLOOR, traversal_time_costs
 from epiplan.geometry.conventions import as_points, as_speeds
+from epiplan.geometry.costs import DEFAULT_SPEED_FLOOR, traversal_time_costs
 
 if TYPE_CHECKING:
     from epiplan.geometry.communication import LineOfSight

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -32,7 +33,7 @@ def test_module_entry_points(tmp_path):
     assert result.returncode == 0 and "epiplan" in result.stdout
 
 
-def test_fresh_non_editable_install_finds_its_grammar(tmp_path):
+def _copy_source(tmp_path: Path) -> Path:
     source = tmp_path / "source"
     source.mkdir()
     for name in SHIPPED:
@@ -42,6 +43,11 @@ def test_fresh_non_editable_install_finds_its_grammar(tmp_path):
                             ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
         else:
             shutil.copy(origin, source / name)
+    return source
+
+
+def test_fresh_non_editable_install_finds_its_grammar(tmp_path):
+    source = _copy_source(tmp_path)
     venv = tmp_path / "venv"
     created = _run([sys.executable, "-m", "venv", str(venv)], tmp_path)
     assert created.returncode == 0, created.stderr
@@ -70,3 +76,40 @@ def test_fresh_non_editable_install_finds_its_grammar(tmp_path):
     assert "line 1, column" in result.stderr
     result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "K_c0 m0 | !K_c0 m0"], empty)
     assert (result.returncode, result.stdout) == (0, "true\n")
+
+
+BASE = {"epiplan", "lark", "numpy", "scipy", "networkx"}
+"""The base install: the project and what del_core needs."""
+INSTALLER = {"pip", "setuptools", "wheel"}
+"""What a fresh virtual environment may hold before anything is installed."""
+
+
+def test_the_base_install_alone_runs_del_check(tmp_path):
+    """``pip install .`` with its dependencies, into a fresh environment that borrows nothing:
+    it must hold only the base distributions, and del-check must run there."""
+    source = _copy_source(tmp_path)
+    venv = tmp_path / "venv"
+    created = _run([sys.executable, "-m", "venv", str(venv)], tmp_path)
+    assert created.returncode == 0, created.stderr
+    python = str(venv / "bin" / "python")
+    installed = _run([python, "-m", "pip", "install", "--quiet", str(source)], tmp_path)
+    assert installed.returncode == 0, installed.stderr
+    shutil.rmtree(source)
+    listed = _run([python, "-c", "import importlib.metadata as m, json; "
+                   "print(json.dumps(sorted(d.metadata['Name'].lower() "
+                   "for d in m.distributions())))"], tmp_path)
+    assert set(json.loads(listed.stdout)) - INSTALLER == BASE
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "--announce", "m0 | m1 | m2",
+                   "K_c2 m2", "--worlds"], empty)
+    assert (result.returncode, result.stdout, result.stderr) == (1, "K_c2 m2\tw001\n", "")
+    result = _run([python, "-c", "import del_core.testing"], empty)
+    assert result.returncode == 1
+    assert "pip install 'epiplan[testing]'" in result.stderr.splitlines()[-1]
+    result = _run([python, "-c", "import epiplan.sim"], empty)
+    assert "pip install 'epiplan[planner]'" in result.stderr.splitlines()[-1]
+    result = _run([python, "-c", "import numpy as np; from epiplan.geometry.assignment import "
+                   "solve_assignment; print(solve_assignment(np.array([[1.0, 2.0], "
+                   "[3.0, 1.0]])).owners.tolist())"], empty)
+    assert (result.returncode, result.stdout) == (0, "[0, 1]\n"), result.stderr

@@ -53,16 +53,21 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from ortools.graph.python.min_cost_flow import SimpleMinCostFlow
 
-from epiplan.errors import EpiplanError
-from epiplan.geometry.astar import grid_path_lengths
-from epiplan.geometry.conventions import as_points, as_speeds
+from epiplan.errors import AssignmentError
+from epiplan.extras import require
+from epiplan.geometry.conventions import as_points
+from epiplan.geometry.costs import (
+    DEFAULT_SPEED_FLOOR,
+    grid_traversal_time_costs,
+    traversal_time_costs,
+)
 
 if TYPE_CHECKING:
     import cvxpy as cp
 
 __all__ = [
+    "DEFAULT_SPEED_FLOOR",
     "AssignmentError",
     "FrontierAssignment",
     "assign_frontiers",
@@ -74,15 +79,8 @@ __all__ = [
     "traversal_time_costs",
 ]
 
-DEFAULT_SPEED_FLOOR = 1e-3
-"""Speed (m/s) below which a particle counts as this slow when costs are traversal times."""
-
 _INTEGRALITY_TOLERANCE = 1e-6
 _INT64_MAX = np.iinfo(np.int64).max
-
-
-class AssignmentError(EpiplanError):
-    """Bad input to the frontier assignment: shapes, bounds, costs, or a solver failure."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,60 +140,6 @@ def frontier_share_bounds(point_count: int, robot_count: int) -> tuple[int, int]
     return lower, min(upper, point_count)
 
 
-def traversal_time_costs(
-    points: np.ndarray,
-    positions: np.ndarray,
-    speeds: np.ndarray | float,
-    speed_floor: float = DEFAULT_SPEED_FLOOR,
-) -> np.ndarray:
-    """Cost matrix Lambda ``(|F|, N)``: Euclidean distance from each particle over its speed.
-
-    ``lambda_zk = ||s_z - p_k|| / max(v_k, speed_floor)``; the floor keeps a stopped particle's
-    costs finite (large), so the problem stays solvable when a behaviour is "stop".
-
-    >>> traversal_time_costs(np.array([[3.0, 4.0]]), np.array([[0.0, 0.0], [3.0, 0.0]]), [1.0, 2.0])
-    array([[5., 2.]])
-    """
-    frontier = as_points(points, "traversal_time_costs: points", AssignmentError)
-    particles = as_points(positions, "traversal_time_costs: positions", AssignmentError)
-    speed_array = as_speeds(speeds, particles.shape[0], "traversal_time_costs", AssignmentError)
-    if not speed_floor > 0:
-        raise AssignmentError(f"traversal_time_costs: speed_floor must be > 0, got {speed_floor}")
-    offsets = frontier[:, None, :] - particles[None, :, :]
-    return np.hypot(offsets[..., 0], offsets[..., 1]) / np.maximum(speed_array, speed_floor)
-
-
-def grid_traversal_time_costs(
-    points: np.ndarray,
-    positions: np.ndarray,
-    speeds: np.ndarray | float,
-    traversable: np.ndarray,
-    resolution: float = 0.5,
-    speed_floor: float = DEFAULT_SPEED_FLOOR,
-) -> np.ndarray:
-    """Cost matrix Lambda ``(|F|, N)`` by grid path length: the option to Euclidean distance.
-
-    ``lambda_zk = L(p_k, s_z) / max(v_k, speed_floor)`` with L the grid path length on the
-    ``traversable`` mask (``astar.grid_path_lengths``: A*'s moves, finite for points beside
-    obstacles and for unreachable points). Pass the result as ``costs`` to
-    :func:`assign_frontiers`.
-
-    >>> free = np.ones((2, 2), dtype=bool)
-    >>> grid_traversal_time_costs(np.array([[0.75, 0.25]]), np.array([[0.25, 0.25]]), 0.5, free)
-    array([[1.]])
-    """
-    frontier = as_points(points, "grid_traversal_time_costs: points", AssignmentError)
-    particles = as_points(positions, "grid_traversal_time_costs: positions", AssignmentError)
-    speed_array = as_speeds(speeds, particles.shape[0], "grid_traversal_time_costs",
-                            AssignmentError)
-    if not speed_floor > 0:
-        raise AssignmentError(
-            f"grid_traversal_time_costs: speed_floor must be > 0, got {speed_floor}"
-        )
-    lengths = grid_path_lengths(traversable, particles, frontier, resolution=resolution)
-    return lengths.T / np.maximum(speed_array, speed_floor)
-
-
 def build_assignment_model(
     costs: np.ndarray,
     lower: np.ndarray | int,
@@ -210,13 +154,14 @@ def build_assignment_model(
     may be scalars or one value per robot. Change the returned problem freely, then call
     ``problem.solve(solver="HIGHS")`` (``cp.HIGHS``).
 
-    cvxpy is imported here, on first use, so the per-step fast path never loads it.
+    cvxpy (the ``planner`` extra) is imported here, on first use, so the per-step fast path
+    never loads it.
 
     >>> problem, gamma = build_assignment_model(np.array([[1.0, 2.0], [3.0, 1.0]]), 0, 2)
     >>> float(problem.solve(solver="HIGHS")), gamma.value.round().astype(int).tolist()
     (2.0, [[1, 0], [0, 1]])
     """
-    import cvxpy as cp
+    cp = require("cvxpy", "planner", "build_assignment_model")
 
     cost_matrix = _as_costs(costs)
     point_count, robot_count = cost_matrix.shape
@@ -280,6 +225,9 @@ def solve_assignment(
     Bounds default to :func:`frontier_share_bounds`; they may be scalars or per robot. The
     result is optimal for the costs rounded to the solver's integer grid, within
     ``|F| spread / C`` of the real optimum (module docstring); ``total_cost`` uses the real costs.
+    Without OR-Tools (the ``planner`` extra) the same problem is solved, more slowly, as its
+    LP relaxation by scipy's HiGHS dual simplex, whose vertex optimum is integral (the
+    constraint matrix is totally unimodular) and optimal for the real costs.
 
     >>> costs = np.array([[1.0, 5.0], [1.0, 4.0], [1.0, 9.0]])
     >>> solve_assignment(costs, lower=1, upper=2).owners.tolist()  # robot 1 must take one
@@ -287,20 +235,45 @@ def solve_assignment(
     """
     cost_matrix = _as_costs(costs)
     lower_bounds, upper_bounds = _bounds_or_defaults(cost_matrix, lower, upper)
-    point_count, robot_count = cost_matrix.shape
+    point_count = cost_matrix.shape[0]
     # Counts are integers: l <= n is ceil(l) <= n, and n <= u is n <= floor(u) (at most |F|).
     lower_bounds = np.ceil(lower_bounds - _INTEGRALITY_TOLERANCE).astype(np.int64)
     upper_bounds = np.floor(np.minimum(upper_bounds, point_count) + _INTEGRALITY_TOLERANCE)
     upper_bounds = upper_bounds.astype(np.int64)
+    _check_feasible(lower_bounds, upper_bounds, point_count, "solve_assignment")
+    if point_count == 0:
+        return FrontierAssignment.from_owners(np.zeros(0, dtype=np.intp), cost_matrix)
+    solver = _min_cost_flow_solver()
+    if solver is None:
+        owners = _owners_by_linear_program(cost_matrix, lower_bounds, upper_bounds)
+    else:
+        owners = _owners_by_min_cost_flow(solver, cost_matrix, lower_bounds, upper_bounds)
+    return FrontierAssignment.from_owners(owners, cost_matrix)
+
+
+def _min_cost_flow_solver() -> type | None:
+    """OR-Tools' ``SimpleMinCostFlow`` class, or None when OR-Tools is not installed."""
+    try:
+        from ortools.graph.python.min_cost_flow import SimpleMinCostFlow
+    except ModuleNotFoundError:
+        return None
+    return SimpleMinCostFlow
+
+
+def _owners_by_min_cost_flow(
+    solver: type, costs: np.ndarray, lower_bounds: np.ndarray, upper_bounds: np.ndarray
+) -> np.ndarray:
+    """The owners of an optimal assignment as OR-Tools' min-cost flow (module docstring)."""
+    point_count, robot_count = costs.shape
     points = np.arange(point_count, dtype=np.int32)
     robots = np.arange(point_count, point_count + robot_count, dtype=np.int32)
     slack = point_count + robot_count
-    flow = SimpleMinCostFlow()
+    flow = solver()
     flow.add_arcs_with_capacity_and_unit_cost(
         np.concatenate([np.repeat(points, robot_count), robots]),
         np.concatenate([np.tile(robots, point_count), np.full(robot_count, slack, np.int32)]),
         np.concatenate([np.ones(point_count * robot_count, np.int64), upper_bounds - lower_bounds]),
-        np.concatenate([_integer_costs(cost_matrix).ravel(), np.zeros(robot_count, np.int64)]),
+        np.concatenate([_integer_costs(costs).ravel(), np.zeros(robot_count, np.int64)]),
     )
     flow.set_nodes_supplies(
         np.arange(slack + 1, dtype=np.int32),
@@ -308,19 +281,45 @@ def solve_assignment(
                         [lower_bounds.sum() - point_count]]),
     )
     status = flow.solve()
-    if status == SimpleMinCostFlow.INFEASIBLE:
-        raise AssignmentError(
-            f"solve_assignment: no split of {point_count} points meets the bounds "
-            f"(sum of l = {lower_bounds.sum()}, sum of u = {upper_bounds.sum()})"
-        )
-    if status != SimpleMinCostFlow.OPTIMAL:
+    if status != solver.OPTIMAL:
         raise AssignmentError(
             f"solve_assignment: OR-Tools min-cost flow ended {status.name} on "
             f"{point_count} points x {robot_count} robots"
         )
     point_flows = flow.flows(np.arange(point_count * robot_count, dtype=np.int32))
-    owners = np.argmax(point_flows.reshape(point_count, robot_count), axis=1)
-    return FrontierAssignment.from_owners(owners, cost_matrix)
+    return np.argmax(point_flows.reshape(point_count, robot_count), axis=1)
+
+
+def _owners_by_linear_program(
+    costs: np.ndarray, lower_bounds: np.ndarray, upper_bounds: np.ndarray
+) -> np.ndarray:
+    """The owners of an optimal assignment as the LP relaxation, by scipy's HiGHS dual simplex.
+
+    Variables x_zk (row-major); every point once (sum_k x_zk = 1), every robot between its
+    bounds (l_k <= sum_z x_zk <= u_k), 0 <= x_zk <= 1. A simplex vertex of this totally
+    unimodular system is 0/1.
+    """
+    from scipy import sparse
+    from scipy.optimize import linprog
+
+    point_count, robot_count = costs.shape
+    once = sparse.kron(sparse.eye(point_count), np.ones((1, robot_count)), format="csr")
+    load = sparse.kron(np.ones((1, point_count)), sparse.eye(robot_count), format="csr")
+    result = linprog(
+        costs.ravel(),
+        A_ub=sparse.vstack([load, -load], format="csr"),
+        b_ub=np.concatenate([upper_bounds, -lower_bounds]),
+        A_eq=once,
+        b_eq=np.ones(point_count),
+        bounds=(0.0, 1.0),
+        method="highs-ds",
+    )
+    if result.status != 0:
+        raise AssignmentError(
+            f"solve_assignment: scipy's linear program ended '{result.message}' on "
+            f"{point_count} points x {robot_count} robots"
+        )
+    return _owners_from_indicator(result.x.reshape(point_count, robot_count), "solve_assignment")
 
 
 def assign_frontiers(

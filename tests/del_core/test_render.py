@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import shutil
+import sys
 
 import numpy as np
 import pytest
 
+from del_core.extras import MissingExtraError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, SparseRelation
 from del_core.render import MAX_RENDERED_WORLDS, RenderError, picture, render, to_dot
@@ -37,6 +39,13 @@ def test_matplotlib_fallback_without_graphviz(monkeypatch, suffix):
     monkeypatch.setattr(shutil, "which", lambda name: None)
     data = picture(small_model(), f"model{suffix}")
     assert data.startswith(b"\x89PNG") if suffix == ".png" else b"<svg" in data
+
+
+def test_without_graphviz_or_matplotlib_the_error_names_the_render_extra(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    with pytest.raises(MissingExtraError, match=r"pip install 'epiplan\[render\]'"):
+        picture(small_model(), "model.svg")
 
 
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz's dot is not installed")

@@ -377,3 +377,59 @@ def test_infeasible_per_robot_bounds_name_the_sums():
         solve_assignment(np.ones((5, 3)), lower=np.array([2, 2, 2]), upper=5)
     with pytest.raises(AssignmentError, match=r"sum of u = 2"):
         solve_assignment(np.zeros((3, 2)), lower=0, upper=1)
+
+
+# --- without the planner extra ---------------------------------------------------------------
+
+
+def test_tasks_and_costs_load_no_solver():
+    code = ("import sys; from epiplan import tasks; from epiplan.geometry import costs; "
+            "print(sorted(m for m in ('ortools', 'cvxpy') if m in sys.modules))")
+    output = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True).stdout
+    assert output.strip() == "[]"
+
+
+def test_cost_functions_are_reexported_unchanged():
+    from epiplan.geometry import costs
+
+    assert assignment.traversal_time_costs is costs.traversal_time_costs
+    assert assignment.grid_traversal_time_costs is costs.grid_traversal_time_costs
+    assert assignment.DEFAULT_SPEED_FLOOR == costs.DEFAULT_SPEED_FLOOR
+
+
+def test_without_ortools_the_solver_is_absent(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ortools.graph.python.min_cost_flow", None)
+    assert assignment._min_cost_flow_solver() is None
+
+
+@pytest.mark.parametrize("robot_count", [1, 2, 5])
+def test_scipy_fallback_finds_the_same_optimum(monkeypatch, robot_count):
+    rng = np.random.default_rng(70 + robot_count)
+    costs = traversal_time_costs(rng.uniform(0, 50, (120, 2)),
+                                 rng.uniform(0, 50, (robot_count, 2)), 1.0)
+    costs[:, 0] -= 20.0  # the upper bound binds
+    fast = solve_assignment(costs)
+    monkeypatch.setattr(assignment, "_min_cost_flow_solver", lambda: None)
+    fallback = solve_assignment(costs)
+    lower, upper = frontier_share_bounds(120, robot_count)
+    assert np.all(fallback.counts() >= lower) and np.all(fallback.counts() <= upper)
+    assert fallback.total_cost == pytest.approx(fast.total_cost, abs=_rounding_tolerance(costs))
+    assert fallback.total_cost <= fast.total_cost + 1e-9  # exact for the real costs
+
+
+def test_scipy_fallback_keeps_bounds_and_errors(monkeypatch):
+    monkeypatch.setattr(assignment, "_min_cost_flow_solver", lambda: None)
+    costs = np.array([[1.0, 5.0], [1.0, 4.0], [1.0, 9.0]])
+    assert solve_assignment(costs, lower=1, upper=2).owners.tolist() == [0, 1, 0]
+    assert solve_assignment(np.zeros((0, 2))).counts().tolist() == [0, 0]
+    with pytest.raises(AssignmentError, match="no split of 4 points"):
+        solve_assignment(np.ones((4, 2)), lower=3, upper=4)
+
+
+def test_without_cvxpy_the_model_names_the_planner_extra(monkeypatch):
+    from epiplan.errors import MissingExtraError
+
+    monkeypatch.setitem(sys.modules, "cvxpy", None)
+    with pytest.raises(MissingExtraError, match=r"pip install 'epiplan\[planner\]'"):
+        build_assignment_model(np.ones((2, 2)), 0, 2)

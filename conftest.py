@@ -1,0 +1,29 @@
+"""Collection for ``pytest --doctest-modules del_core epiplan``: a module that needs an extra
+whose library is not installed is skipped, not failed (the base install has no Hypothesis,
+shapely or cvxpy)."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+
+NEEDS = {
+    "del_core/testing": "hypothesis",  # testing extra
+    "epiplan/sim": "shapely",  # planner extra
+    "epiplan/geometry/assignment.py": "cvxpy",  # planner extra: the model's examples
+}
+"""Files and folders, and the optional library whose absence skips them."""
+
+
+def missing_extra(path: Path) -> str | None:
+    """The optional library ``path`` needs and that is not installed, or None."""
+    for needer, library in NEEDS.items():
+        if path.is_relative_to(ROOT / needer) and importlib.util.find_spec(library) is None:
+            return library
+    return None
+
+
+def pytest_ignore_collect(collection_path: Path, config) -> bool | None:
+    return True if missing_extra(collection_path) else None
