@@ -92,7 +92,11 @@ def report_sizes() -> None:
 
 
 def report_startup(rounds: int) -> None:
-    del_check = shutil.which("del-check") or sys.exit("del-check is not installed")
+    # The del-check beside this interpreter: the one this environment installed.
+    beside = Path(sys.executable).with_name("del-check")
+    del_check = str(beside) if beside.exists() else shutil.which("del-check")
+    if del_check is None:
+        sys.exit("del-check is not installed")
     muddy = str(ROOT / "examples" / "muddy3.json")
     commands = {
         "python -c 'import numpy'": [sys.executable, "-c", "import numpy"],
@@ -109,7 +113,7 @@ def report_startup(rounds: int) -> None:
             times[label].append(time.perf_counter() - start)
     medians = {label: statistics.median(values) for label, values in times.items()}
     floor = medians["python -c 'import numpy'"]
-    print(f"\nstart-up, median of {rounds} interleaved rounds")
+    print(f"\nstart-up, median of {rounds} interleaved rounds ({del_check})")
     print(f"{'command':<36} {'median s':>9} {'min s':>7} {'x numpy':>8}")
     for label, values in times.items():
         print(f"{label:<36} {medians[label]:>9.3f} {min(values):>7.3f} "

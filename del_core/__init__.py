@@ -1,6 +1,9 @@
 """del_core: dynamic epistemic logic — formulas, Kripke and event models, product update,
 bisimulation contraction and a vectorised model checker.
 
+Every public name is importable from here; each is loaded on first use (PEP 562), so
+``import del_core`` and the ``del-check`` command start quickly.
+
 >>> from del_core import load_model, parse
 >>> model = load_model("examples/muddy3.json")          # doctest: +SKIP
 >>> model.check("K_c0 m0")                               # doctest: +SKIP
@@ -9,111 +12,296 @@ False
 'p & q | r'
 """
 
-from del_core.convert import from_networkx, to_networkx
-from del_core.errors import (
-    DelError,
-    FormulaSyntaxError,
-    ModelError,
-    UnknownAgentError,
-    UpdateError,
-)
-from del_core.io import (
-    ModelFile,
-    dumps_event_model,
-    dumps_model,
-    event_model_from_dict,
-    event_model_to_dict,
-    load_event_model,
-    load_model,
-    load_model_file,
-    model_from_dict,
-    model_to_dict,
-    save_event_model,
-    save_model,
-)
-from del_core.models.builders import from_indistinguishability, from_observations
-from del_core.models.event_builders import (
-    announcement_event,
-    factual_change_event,
-    observed_action_event,
-    private_announcement_event,
-    semi_private_announcement_event,
-)
-from del_core.models.events import EventModel
-from del_core.models.frames import (
-    frame_report,
-    is_equivalence,
-    is_euclidean,
-    is_kd45,
-    is_reflexive,
-    is_s5,
-    is_serial,
-    is_symmetric,
-    is_transitive,
-)
-from del_core.models.kripke import KripkeModel
-from del_core.models.relations import Partition, Relation, SparseRelation
-from del_core.semantics.bisimulation import bisimilar, bisimulation_classes, contract
-from del_core.semantics.checker import Checker, check, extension, holds_at, worlds_where
-from del_core.semantics.explain import Explanation, explain
-from del_core.semantics.update import announce, product_update, product_with_origins
-from del_core.syntax.analysis import (
-    agents,
-    atom_keys,
-    atoms,
-    depth,
-    event_model_names,
-    modal_depth,
-    size,
-    subformulas,
-)
-from del_core.syntax.formula import (
-    And,
-    Announcement,
-    AnnouncementDual,
-    Atom,
-    AtomicFormula,
-    Believes,
-    Bottom,
-    CommonBelief,
-    CommonKnowledge,
-    DistributedKnowledge,
-    EventUpdate,
-    EventUpdateDual,
-    EverybodyKnows,
-    Formula,
-    Iff,
-    Implies,
-    Knows,
-    KnowsWhether,
-    Not,
-    Observes,
-    Or,
-    Predicate,
-    Top,
-)
-from del_core.syntax.latex import to_latex
-from del_core.syntax.parser import parse
-from del_core.syntax.printer import to_text
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
 
+# Each public name and the module that defines it, one a line.
+_EXPORTS = {
+    "from_networkx": "del_core.convert",
+    "to_networkx": "del_core.convert",
+    "DelError": "del_core.errors",
+    "FormulaSyntaxError": "del_core.errors",
+    "ModelError": "del_core.errors",
+    "UnknownAgentError": "del_core.errors",
+    "UpdateError": "del_core.errors",
+    "ModelFile": "del_core.io",
+    "dumps_event_model": "del_core.io",
+    "dumps_model": "del_core.io",
+    "event_model_from_dict": "del_core.io",
+    "event_model_to_dict": "del_core.io",
+    "load_event_model": "del_core.io",
+    "load_model": "del_core.io",
+    "load_model_file": "del_core.io",
+    "model_from_dict": "del_core.io",
+    "model_to_dict": "del_core.io",
+    "save_event_model": "del_core.io",
+    "save_model": "del_core.io",
+    "from_indistinguishability": "del_core.models.builders",
+    "from_observations": "del_core.models.builders",
+    "announcement_event": "del_core.models.event_builders",
+    "factual_change_event": "del_core.models.event_builders",
+    "observed_action_event": "del_core.models.event_builders",
+    "private_announcement_event": "del_core.models.event_builders",
+    "semi_private_announcement_event": "del_core.models.event_builders",
+    "EventModel": "del_core.models.events",
+    "frame_report": "del_core.models.frames",
+    "is_equivalence": "del_core.models.frames",
+    "is_euclidean": "del_core.models.frames",
+    "is_kd45": "del_core.models.frames",
+    "is_reflexive": "del_core.models.frames",
+    "is_s5": "del_core.models.frames",
+    "is_serial": "del_core.models.frames",
+    "is_symmetric": "del_core.models.frames",
+    "is_transitive": "del_core.models.frames",
+    "KripkeModel": "del_core.models.kripke",
+    "Partition": "del_core.models.relations",
+    "Relation": "del_core.models.relations",
+    "SparseRelation": "del_core.models.relations",
+    "bisimilar": "del_core.semantics.bisimulation",
+    "bisimulation_classes": "del_core.semantics.bisimulation",
+    "contract": "del_core.semantics.bisimulation",
+    "Checker": "del_core.semantics.checker",
+    "check": "del_core.semantics.checker",
+    "extension": "del_core.semantics.checker",
+    "holds_at": "del_core.semantics.checker",
+    "worlds_where": "del_core.semantics.checker",
+    "Explanation": "del_core.semantics.explain",
+    "explain": "del_core.semantics.explain",
+    "announce": "del_core.semantics.update",
+    "product_update": "del_core.semantics.update",
+    "product_with_origins": "del_core.semantics.update",
+    "agents": "del_core.syntax.analysis",
+    "atom_keys": "del_core.syntax.analysis",
+    "atoms": "del_core.syntax.analysis",
+    "depth": "del_core.syntax.analysis",
+    "event_model_names": "del_core.syntax.analysis",
+    "modal_depth": "del_core.syntax.analysis",
+    "size": "del_core.syntax.analysis",
+    "subformulas": "del_core.syntax.analysis",
+    "And": "del_core.syntax.formula",
+    "Announcement": "del_core.syntax.formula",
+    "AnnouncementDual": "del_core.syntax.formula",
+    "Atom": "del_core.syntax.formula",
+    "AtomicFormula": "del_core.syntax.formula",
+    "Believes": "del_core.syntax.formula",
+    "Bottom": "del_core.syntax.formula",
+    "CommonBelief": "del_core.syntax.formula",
+    "CommonKnowledge": "del_core.syntax.formula",
+    "DistributedKnowledge": "del_core.syntax.formula",
+    "EventUpdate": "del_core.syntax.formula",
+    "EventUpdateDual": "del_core.syntax.formula",
+    "EverybodyKnows": "del_core.syntax.formula",
+    "Formula": "del_core.syntax.formula",
+    "Iff": "del_core.syntax.formula",
+    "Implies": "del_core.syntax.formula",
+    "Knows": "del_core.syntax.formula",
+    "KnowsWhether": "del_core.syntax.formula",
+    "Not": "del_core.syntax.formula",
+    "Observes": "del_core.syntax.formula",
+    "Or": "del_core.syntax.formula",
+    "Predicate": "del_core.syntax.formula",
+    "Top": "del_core.syntax.formula",
+    "to_latex": "del_core.syntax.latex",
+    "parse": "del_core.syntax.parser",
+    "to_text": "del_core.syntax.printer",
+}
+
 __all__ = [
-    "And", "Announcement", "AnnouncementDual", "Atom", "AtomicFormula", "Believes", "Bottom",
-    "Checker", "CommonBelief", "CommonKnowledge", "DelError", "DistributedKnowledge",
-    "EventModel", "EventUpdate", "EventUpdateDual", "EverybodyKnows", "Explanation", "Formula",
-    "FormulaSyntaxError", "Iff", "Implies", "KripkeModel", "Knows", "KnowsWhether", "ModelError",
-    "ModelFile", "Not", "Observes", "Or", "Partition", "Predicate", "Relation",
-    "SparseRelation", "Top", "UnknownAgentError", "UpdateError",
-    "agents", "announce", "announcement_event", "atom_keys", "atoms", "bisimilar",
-    "bisimulation_classes", "check", "contract", "depth", "dumps_event_model", "dumps_model",
-    "event_model_from_dict", "event_model_names", "event_model_to_dict", "explain",
-    "extension", "factual_change_event", "frame_report", "from_indistinguishability",
-    "from_networkx", "from_observations", "holds_at", "is_equivalence", "is_euclidean",
-    "is_kd45", "is_reflexive", "is_s5", "is_serial", "is_symmetric", "is_transitive",
-    "load_event_model", "load_model", "load_model_file", "modal_depth", "model_from_dict",
-    "model_to_dict", "observed_action_event", "parse", "private_announcement_event",
-    "product_update", "product_with_origins", "save_event_model", "save_model",
-    "semi_private_announcement_event", "size", "subformulas", "to_latex", "to_networkx",
-    "to_text", "worlds_where",
+    "And",
+    "Announcement",
+    "AnnouncementDual",
+    "Atom",
+    "AtomicFormula",
+    "Believes",
+    "Bottom",
+    "Checker",
+    "CommonBelief",
+    "CommonKnowledge",
+    "DelError",
+    "DistributedKnowledge",
+    "EventModel",
+    "EventUpdate",
+    "EventUpdateDual",
+    "EverybodyKnows",
+    "Explanation",
+    "Formula",
+    "FormulaSyntaxError",
+    "Iff",
+    "Implies",
+    "KripkeModel",
+    "Knows",
+    "KnowsWhether",
+    "ModelError",
+    "ModelFile",
+    "Not",
+    "Observes",
+    "Or",
+    "Partition",
+    "Predicate",
+    "Relation",
+    "SparseRelation",
+    "Top",
+    "UnknownAgentError",
+    "UpdateError",
+    "agents",
+    "announce",
+    "announcement_event",
+    "atom_keys",
+    "atoms",
+    "bisimilar",
+    "bisimulation_classes",
+    "check",
+    "contract",
+    "depth",
+    "dumps_event_model",
+    "dumps_model",
+    "event_model_from_dict",
+    "event_model_names",
+    "event_model_to_dict",
+    "explain",
+    "extension",
+    "factual_change_event",
+    "frame_report",
+    "from_indistinguishability",
+    "from_networkx",
+    "from_observations",
+    "holds_at",
+    "is_equivalence",
+    "is_euclidean",
+    "is_kd45",
+    "is_reflexive",
+    "is_s5",
+    "is_serial",
+    "is_symmetric",
+    "is_transitive",
+    "load_event_model",
+    "load_model",
+    "load_model_file",
+    "modal_depth",
+    "model_from_dict",
+    "model_to_dict",
+    "observed_action_event",
+    "parse",
+    "private_announcement_event",
+    "product_update",
+    "product_with_origins",
+    "save_event_model",
+    "save_model",
+    "semi_private_announcement_event",
+    "size",
+    "subformulas",
+    "to_latex",
+    "to_networkx",
+    "to_text",
+    "worlds_where",
 ]
+
+if TYPE_CHECKING:  # the same names, for type checkers and editors
+    from del_core.convert import from_networkx, to_networkx
+    from del_core.errors import (
+        DelError,
+        FormulaSyntaxError,
+        ModelError,
+        UnknownAgentError,
+        UpdateError,
+    )
+    from del_core.io import (
+        ModelFile,
+        dumps_event_model,
+        dumps_model,
+        event_model_from_dict,
+        event_model_to_dict,
+        load_event_model,
+        load_model,
+        load_model_file,
+        model_from_dict,
+        model_to_dict,
+        save_event_model,
+        save_model,
+    )
+    from del_core.models.builders import from_indistinguishability, from_observations
+    from del_core.models.event_builders import (
+        announcement_event,
+        factual_change_event,
+        observed_action_event,
+        private_announcement_event,
+        semi_private_announcement_event,
+    )
+    from del_core.models.events import EventModel
+    from del_core.models.frames import (
+        frame_report,
+        is_equivalence,
+        is_euclidean,
+        is_kd45,
+        is_reflexive,
+        is_s5,
+        is_serial,
+        is_symmetric,
+        is_transitive,
+    )
+    from del_core.models.kripke import KripkeModel
+    from del_core.models.relations import Partition, Relation, SparseRelation
+    from del_core.semantics.bisimulation import bisimilar, bisimulation_classes, contract
+    from del_core.semantics.checker import Checker, check, extension, holds_at, worlds_where
+    from del_core.semantics.explain import Explanation, explain
+    from del_core.semantics.update import announce, product_update, product_with_origins
+    from del_core.syntax.analysis import (
+        agents,
+        atom_keys,
+        atoms,
+        depth,
+        event_model_names,
+        modal_depth,
+        size,
+        subformulas,
+    )
+    from del_core.syntax.formula import (
+        And,
+        Announcement,
+        AnnouncementDual,
+        Atom,
+        AtomicFormula,
+        Believes,
+        Bottom,
+        CommonBelief,
+        CommonKnowledge,
+        DistributedKnowledge,
+        EventUpdate,
+        EventUpdateDual,
+        EverybodyKnows,
+        Formula,
+        Iff,
+        Implies,
+        Knows,
+        KnowsWhether,
+        Not,
+        Observes,
+        Or,
+        Predicate,
+        Top,
+    )
+    from del_core.syntax.latex import to_latex
+    from del_core.syntax.parser import parse
+    from del_core.syntax.printer import to_text
+
+
+def __getattr__(name: str) -> object:
+    """Import a public name (or a submodule such as ``del_core.io``) on first use."""
+    module = _EXPORTS.get(name)
+    if module is not None:
+        value = getattr(importlib.import_module(module), name)
+    elif not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
+        value = importlib.import_module(f"{__name__}.{name}")
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

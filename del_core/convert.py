@@ -29,7 +29,6 @@ from collections.abc import Hashable, Iterable
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import DelError, ModelError
 from del_core.models.frames import equivalence_partition
@@ -115,6 +114,8 @@ def from_networkx(graph: nx.Graph, agents: Iterable[str] | None = None,
     >>> model.knowledge["a"], model.world_names[model.designated[0]]
     (Partition(blocks=[[0, 1]]), 'sun')
     """
+    import scipy.sparse as sp
+
     nodes = list(graph.nodes)
     names = tuple(str(node) for node in nodes)
     if len(set(names)) != len(names):

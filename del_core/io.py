@@ -41,7 +41,6 @@ from types import MappingProxyType
 from typing import IO, Any
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import DelError, ModelError
 from del_core.files import write_atomically
@@ -380,6 +379,8 @@ def _read_partition(reader: _Reader, value: object, path: str, index: Mapping[st
 
 def _read_edges(reader: _Reader, value: object, path: str, index: Mapping[str, int],
                 kind: str) -> SparseRelation:
+    import scipy.sparse as sp
+
     edges = reader.array(value, path, f"an array of edges (pairs of {kind} names)")
     pair = f"a pair [from, to] of {kind} names"
     flat = _flatten(reader, edges, lambda edge: _item(path, edge), pair)

@@ -42,3 +42,25 @@ def test_import_rules(folder, forbidden):
         if any(name == bad or name.startswith(bad + ".") for bad in forbidden)
     ]
     assert offending == []
+
+
+def all_imports(path: Path) -> set[str]:
+    """Modules imported anywhere in the file, inside functions too."""
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names.add(node.module)
+    return names
+
+
+def test_no_del_core_module_imports_the_package_root():
+    """The root re-exports lazily; a module that imported it would load everything again."""
+    offending = [
+        str(path.relative_to(ROOT))
+        for path in sorted((ROOT / "del_core").rglob("*.py"))
+        if path.name != "__init__.py" or path.parent != ROOT / "del_core"
+        if "del_core" in all_imports(path)
+    ]
+    assert offending == []

@@ -24,7 +24,6 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import ModelError
 from del_core.models.events import EventModel
@@ -137,6 +136,8 @@ def semi_private_announcement_event(
 
 def _with_skip(relation: Relation) -> Relation:
     """The relation over one more event (``skip``, last) that relates skip only to itself."""
+    import scipy.sparse as sp
+
     if isinstance(relation, Partition):
         return Partition(np.append(relation.labels, relation.n_blocks))
     return SparseRelation(sp.block_diag([relation.matrix, sp.eye(1, dtype=bool)], format="csr"))

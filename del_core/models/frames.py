@@ -19,12 +19,18 @@ sparse relation R is tested with sparse matrix algebra:
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, as_relation
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
+
+    RelationLike = Relation | sp.spmatrix | np.ndarray
+    """What the frame tests accept: a relation, a scipy sparse matrix or a dense matrix."""
 
 __all__ = [
     "is_reflexive",
@@ -39,9 +45,6 @@ __all__ = [
     "frame_name",
     "frame_report",
 ]
-
-RelationLike = Relation | sp.spmatrix | np.ndarray
-
 
 def _matrix(relation: RelationLike) -> sp.csr_matrix | None:
     """The relation's boolean CSR matrix, or None for a partition (which needs no algebra)."""

@@ -17,9 +17,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
 
 __all__ = ["Partition", "SparseRelation", "Relation", "as_relation"]
 
@@ -123,6 +126,8 @@ class Partition:
 
     def to_csr(self) -> sp.csr_matrix:
         """The relation as a boolean n x n CSR matrix."""
+        import scipy.sparse as sp
+
         n = self.n_worlds
         membership = sp.csr_matrix(
             (np.ones(n, dtype=bool), (np.arange(n), self.labels)), shape=(n, self.n_blocks)
@@ -155,6 +160,8 @@ class SparseRelation:
     matrix: sp.csr_matrix
 
     def __post_init__(self) -> None:
+        import scipy.sparse as sp
+
         matrix = sp.csr_matrix(self.matrix, dtype=bool)
         if matrix.shape[0] != matrix.shape[1]:
             raise ValueError("a relation matrix must be square")
@@ -169,6 +176,8 @@ class SparseRelation:
     @classmethod
     def from_edges(cls, edges: Iterable[tuple[int, int]], n_worlds: int) -> SparseRelation:
         """The relation holding exactly the given pairs (w, v)."""
+        import scipy.sparse as sp
+
         pairs = np.array(list(edges), dtype=np.int64).reshape(-1, 2)
         data = np.ones(len(pairs), dtype=bool)
         return cls(sp.csr_matrix((data, (pairs[:, 0], pairs[:, 1])), shape=(n_worlds, n_worlds)))
@@ -228,4 +237,6 @@ def as_relation(value: Relation | sp.spmatrix | np.ndarray) -> Relation:
     """Accept a relation, a scipy sparse matrix or a dense boolean matrix."""
     if isinstance(value, (Partition, SparseRelation)):
         return value
+    import scipy.sparse as sp
+
     return SparseRelation(sp.csr_matrix(value))

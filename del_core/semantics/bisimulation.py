@@ -34,7 +34,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import ModelError
 from del_core.models.kripke import KripkeModel
@@ -242,6 +241,8 @@ def _quotient_relation(relation: Relation, classes: np.ndarray, representative: 
     For a partition, every block meets exactly the classes of one quotient block (bisimulation
     forces it), so a class's quotient block is named after the smallest class meeting the
     block of its representative."""
+    import scipy.sparse as sp
+
     if isinstance(relation, Partition):
         smallest_class_in_block = np.full(relation.n_blocks, n_classes, dtype=np.int64)
         np.minimum.at(smallest_class_in_block, relation.labels, classes)
@@ -322,6 +323,8 @@ def _aligned_valuation(model: KripkeModel, atoms: Sequence[str]) -> np.ndarray:
 
 def _disjoint_union(first: Relation, second: Relation) -> Relation:
     """The relation on the worlds of both models side by side (the second's shifted)."""
+    import scipy.sparse as sp
+
     if isinstance(first, Partition) and isinstance(second, Partition):
         return Partition(np.concatenate([first.labels, second.labels + first.n_blocks]))
     return SparseRelation(sp.block_diag((first.to_csr(), second.to_csr()), format="csr"))

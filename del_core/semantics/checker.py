@@ -50,7 +50,6 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import DelError, ModelError
 from del_core.models.kripke import KripkeModel
@@ -79,6 +78,8 @@ from del_core.syntax.formula import (
 )
 
 if TYPE_CHECKING:
+    import scipy.sparse as sp
+
     from del_core.models.events import EventModel
 
 __all__ = [
@@ -189,6 +190,8 @@ def intersect_relations(relations: Sequence[Relation]) -> Relation:
     >>> intersect_relations([a, b])
     Partition(blocks=[[0, 1], [2], [3]])
     """
+    import scipy.sparse as sp
+
     if not relations:
         raise ValueError("cannot intersect an empty list of relations")
     if len(relations) == 1:
@@ -264,6 +267,8 @@ class TransitiveClosure:
     @cached_property
     def components(self) -> Partition | None:
         """For partitions only, the connected components of the union (None otherwise)."""
+        import scipy.sparse as sp
+
         if not all(isinstance(r, Partition) for r in self.relations):
             return None
         if len(self.relations) == 1:
@@ -292,6 +297,8 @@ class TransitiveClosure:
     def _graph(self) -> sp.csr_matrix:
         """Worlds 0..n-1 then the block nodes: every sparse pair as an edge, and for each
         partition block an edge from each member to the block node and back."""
+        import scipy.sparse as sp
+
         n = self.n_worlds
         sources, targets = [], []
         offset = n
@@ -392,6 +399,8 @@ def _csgraph():
 
 def _with_source(graph: sp.csr_matrix, first: np.ndarray) -> sp.csr_matrix:
     """The graph with one more node, numbered last, whose edges go to the nodes ``first``."""
+    import scipy.sparse as sp
+
     count = graph.shape[0]
     indptr = np.concatenate([graph.indptr, [graph.indptr[-1] + len(first)]])
     indices = np.concatenate([graph.indices, first])

@@ -37,7 +37,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import UpdateError
 from del_core.models.event_builders import announcement_event
@@ -226,6 +225,8 @@ def _relation_product(
     the Kronecker product of the two relation matrices indexed by the surviving pairs: the world
     relation restricted to ``world_of`` (a world once per surviving event), each of its entries
     kept where the (small, dense) event relation relates the two entries' events."""
+    import scipy.sparse as sp
+
     if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
         # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
         # np.unique(..., return_inverse=True), in order of their first world.

@@ -25,7 +25,6 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from lark.lexer import BasicLexer, LexerThread
 
-import del_core
 from del_core.errors import FormulaSyntaxError
 from del_core.syntax.formula import (
     KEYWORDS,
@@ -79,7 +78,7 @@ def grammar_text() -> str:
             encoding="utf-8"
         )
     except (ModuleNotFoundError, FileNotFoundError):
-        source = Path(del_core.__file__).resolve().parent.parent / "grammar" / _GRAMMAR_FILE
+        source = Path(__file__).resolve().parents[2] / "grammar" / _GRAMMAR_FILE
         return source.read_text(encoding="utf-8")
 
 

@@ -1,8 +1,9 @@
 """Cost matrices Lambda ``(|F|, N)`` of the frontier assignment (eq:gapProb) and of the task
 auction: traversal times from each particle or robot to each point.
 
-They need numpy alone (and the grid path lengths of ``astar``), so a user of costs, such as
-``epiplan.tasks``, never loads a solver; :mod:`epiplan.geometry.assignment` re-exports them.
+They need numpy alone (the grid path lengths of ``astar``, and with them scipy.ndimage, are
+imported by the function that uses them), so a user of costs, such as ``epiplan.tasks``, never
+loads a solver; :mod:`epiplan.geometry.assignment` re-exports them.
 
 >>> import numpy as np
 >>> traversal_time_costs(np.array([[3.0, 4.0]]), np.zeros((1, 2)), 5.0)
@@ -14,7 +15,6 @@ from __future__ import annotations
 import numpy as np
 
 from epiplan.errors import AssignmentError
-from epiplan.geometry.astar import grid_path_lengths
 from epiplan.geometry.conventions import as_points, as_speeds
 
 __all__ = ["DEFAULT_SPEED_FLOOR", "grid_traversal_time_costs", "traversal_time_costs"]
@@ -73,5 +73,7 @@ def grid_traversal_time_costs(
         raise AssignmentError(
             f"grid_traversal_time_costs: speed_floor must be > 0, got {speed_floor}"
         )
+    from epiplan.geometry.astar import grid_path_lengths
+
     lengths = grid_path_lengths(traversable, particles, frontier, resolution=resolution)
     return lengths.T / np.maximum(speed_array, speed_floor)

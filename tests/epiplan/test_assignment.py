@@ -382,9 +382,9 @@ def test_infeasible_per_robot_bounds_name_the_sums():
 # --- without the planner extra ---------------------------------------------------------------
 
 
-def test_tasks_and_costs_load_no_solver():
+def test_tasks_and_costs_load_no_solver_and_no_scipy():
     code = ("import sys; from epiplan import tasks; from epiplan.geometry import costs; "
-            "print(sorted(m for m in ('ortools', 'cvxpy') if m in sys.modules))")
+            "print(sorted(m for m in ('ortools', 'cvxpy', 'scipy') if m in sys.modules))")
     output = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True).stdout
     assert output.strip() == "[]"

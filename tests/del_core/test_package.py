@@ -1,0 +1,100 @@
+"""The package root: every public name re-exported lazily (PEP 562), and a quick start."""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import del_core
+
+ROOT = Path(__file__).resolve().parents[2]
+MUDDY = ROOT / "examples" / "muddy3.json"
+
+
+def _loaded_after(code: str) -> set[str]:
+    """The top-level packages in sys.modules after running ``code`` in a fresh interpreter."""
+    probe = code + "\nimport sys\nprint(' '.join(sorted(sys.modules)))"
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                            check=True, cwd=ROOT)
+    return set(result.stdout.splitlines()[-1].split())
+
+
+def _type_checking_names() -> set[str]:
+    tree = ast.parse((ROOT / "del_core" / "__init__.py").read_text())
+    names: set[str] = set()
+    for node in tree.body:
+        if isinstance(node, ast.If) and getattr(node.test, "id", None) == "TYPE_CHECKING":
+            for statement in node.body:
+                assert isinstance(statement, ast.ImportFrom)
+                for alias in statement.names:
+                    assert del_core._EXPORTS[alias.name] == statement.module, alias.name
+                    names.add(alias.name)
+    return names
+
+
+def test_all_the_table_and_the_type_checking_imports_agree():
+    assert len(del_core.__all__) == len(set(del_core.__all__))
+    assert set(del_core.__all__) == set(del_core._EXPORTS) == _type_checking_names()
+
+
+@pytest.mark.parametrize("name", del_core.__all__)
+def test_every_public_name_is_the_object_its_module_defines(name):
+    module = importlib.import_module(del_core._EXPORTS[name])
+    assert getattr(del_core, name) is getattr(module, name)
+
+
+def test_star_import_and_dir_list_every_public_name():
+    namespace: dict[str, object] = {}
+    exec("from del_core import *", namespace)
+    assert set(del_core.__all__) <= set(namespace)
+    assert set(del_core.__all__) <= set(dir(del_core))
+    assert del_core.__version__
+
+
+def test_submodules_and_unknown_names():
+    assert del_core.io.load_model is del_core.load_model
+    assert del_core.semantics.checker.Checker is del_core.Checker
+    with pytest.raises(AttributeError, match="no attribute 'no_such_name'"):
+        del_core.no_such_name  # noqa: B018
+    assert not hasattr(del_core, "_private")
+
+
+def test_importing_the_package_loads_nothing_else():
+    loaded = _loaded_after("import del_core")
+    assert not {"numpy", "scipy", "lark", "networkx"} & loaded
+    assert not {name for name in loaded if name.startswith("del_core.")}
+
+
+def test_one_name_loads_only_what_it_needs():
+    loaded = _loaded_after("from del_core import Knows, DelError")
+    assert "del_core.syntax.formula" in loaded
+    assert not {"numpy", "scipy", "lark", "del_core.io", "del_core.semantics"} & loaded
+
+
+def test_del_check_on_partitions_loads_no_scipy_sparse():
+    # (common knowledge does: its components come from scipy.sparse.csgraph)
+    code = ("from del_core.cli import main\n"
+            f"assert main([{str(MUDDY)!r}, '--announce', 'm0 | m1 | m2', '--minimize', "
+            "'K_c0 m0', 'E_{c0,c1} (m0 | m1 | m2)', '[!m0] K_c1 m0', '--worlds']) == 1")
+    loaded = _loaded_after(code)
+    assert "scipy" not in loaded and "scipy.sparse" not in loaded
+
+
+def test_help_loads_neither_lark_nor_scipy():
+    code = ("from del_core.cli import main\n"
+            "import contextlib, io\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    assert main(['--help']) == 0")
+    assert not {"lark", "scipy"} & _loaded_after(code)
+
+
+def test_a_sparse_relation_loads_scipy_when_it_is_built():
+    code = ("from del_core.models.relations import SparseRelation\n"
+            "import sys\nassert 'scipy.sparse' not in sys.modules\n"
+            "SparseRelation.from_edges([(0, 1)], 2)")
+    assert "scipy.sparse" in _loaded_after(code)
