@@ -18,14 +18,16 @@ import importlib
 import importlib.util
 from typing import TYPE_CHECKING
 
-__version__ = "0.1.0"
+from del_core._version import __version__ as __version__
 
 # Each public name and the module that defines it, one a line.
 _EXPORTS = {
     "from_networkx": "del_core.convert",
     "to_networkx": "del_core.convert",
     "DelError": "del_core.errors",
+    "FormulaError": "del_core.errors",
     "FormulaSyntaxError": "del_core.errors",
+    "FormulaTypeError": "del_core.errors",
     "ModelError": "del_core.errors",
     "UnknownAgentError": "del_core.errors",
     "UpdateError": "del_core.errors",
@@ -130,7 +132,9 @@ __all__ = [
     "EverybodyKnows",
     "Explanation",
     "Formula",
+    "FormulaError",
     "FormulaSyntaxError",
+    "FormulaTypeError",
     "Iff",
     "Implies",
     "KripkeModel",
@@ -205,7 +209,9 @@ if TYPE_CHECKING:  # the same names, for type checkers and editors
     from del_core.convert import from_networkx, to_networkx
     from del_core.errors import (
         DelError,
+        FormulaError,
         FormulaSyntaxError,
+        FormulaTypeError,
         ModelError,
         UnknownAgentError,
         UpdateError,

@@ -13,8 +13,10 @@ import os
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from enum import Enum
 from typing import TextIO
 
+from del_core._version import __version__
 from del_core.errors import DelError, FormulaSyntaxError
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
@@ -29,11 +31,18 @@ class UsageError(DelError):
     """A command-line argument is wrong (unknown world, malformed option value, ...)."""
 
 
+class StepKind(Enum):
+    """What a step of the command line does to the model."""
+
+    ANNOUNCE = "announce"
+    UPDATE = "update"
+
+
 @dataclass(frozen=True)
 class Step:
     """One announcement or update, in command-line order."""
 
-    kind: str  # "announce" or "update"
+    kind: StepKind
     text: str
 
 
@@ -66,10 +75,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "designated worlds")
     parser.add_argument("--worlds", action="store_true", help="print, per formula, every "
                         "world where it holds")
-    parser.add_argument("--announce", metavar="F", action=_OrderedStep, const="announce",
+    parser.add_argument("--announce", metavar="F", action=_OrderedStep, const=StepKind.ANNOUNCE,
                         dest="steps", help="publicly announce F before checking (repeatable)")
     parser.add_argument("--update", metavar="FILE[:EVENT]", action=_OrderedStep,
-                        const="update", dest="steps",
+                        const=StepKind.UPDATE, dest="steps",
                         help="product-update with the event model in FILE (repeatable)")
     parser.add_argument("--events", metavar="NAME=FILE", action="append", default=[],
                         help="make an event model available to formulas as [NAME:e]")
@@ -78,6 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--json", action="store_true", help="print one JSON array")
     parser.add_argument("--explain", action="store_true", help="print a witness for each "
                         "false formula")
+    parser.add_argument("--version", action="version", version=f"{PROGRAM} {__version__}")
     parser.add_argument("--save-model", metavar="OUT.json", help="write the final model")
     parser.add_argument("--render", metavar="OUT", help="draw the final model (.dot, .svg, "
                         ".png)")
@@ -131,7 +141,7 @@ class Plan:
 
     model: KripkeModel
     event_models: Mapping[str, EventModel]
-    steps: tuple[tuple[str, str, object], ...]  # (label, kind, payload)
+    steps: tuple[tuple[str, StepKind, object], ...]  # (label, kind, payload)
     formulas: tuple[Formula, ...]
     texts: tuple[str, ...]
 
@@ -159,11 +169,11 @@ def _load_plan(args: argparse.Namespace) -> Plan:
             raise UsageError(f"--events {entry!r}: the event model's agents must be the "
                              f"model's ({', '.join(loaded.model.agents)}): {difference}")
         event_models[name] = event_model
-    steps: list[tuple[str, str, object]] = []
+    steps: list[tuple[str, StepKind, object]] = []
     for index, step in enumerate(args.steps, start=1):
-        if step.kind == "announce":
+        if step.kind is StepKind.ANNOUNCE:
             label = f"--announce {step.text!r} (step {index})"
-            steps.append((label, "announce", _parse_formula(step.text, label)))
+            steps.append((label, StepKind.ANNOUNCE, _parse_formula(step.text, label)))
         else:
             label = f"--update {step.text} (step {index})"
             path, event = _split_update(step.text, label)
@@ -173,7 +183,7 @@ def _load_plan(args: argparse.Namespace) -> Plan:
                     event_model.event(event)
                 except DelError as error:
                     raise UsageError(f"{label}: {error}") from None
-            steps.append((label, "update", (event_model, event)))
+            steps.append((label, StepKind.UPDATE, (event_model, event)))
     formulas = tuple(
         _parse_formula(text, f"formula {index} ({text!r})")
         for index, text in enumerate(args.formulas, start=1)
@@ -196,7 +206,7 @@ def _apply_steps(plan: Plan, minimize: bool, world: str | None = None
     for label, kind, payload in plan.steps:
         before = model
         try:
-            if kind == "announce":
+            if kind is StepKind.ANNOUNCE:
                 assert isinstance(payload, Formula)
                 model = announce(model, payload, event_models=plan.event_models)
             else:
@@ -217,7 +227,7 @@ def _apply_steps(plan: Plan, minimize: bool, world: str | None = None
 _NAMES_SHOWN = 3
 
 
-def _how_world_went(world: str, label: str, kind: str, after_step: KripkeModel,
+def _how_world_went(world: str, label: str, kind: StepKind, after_step: KripkeModel,
                     model: KripkeModel) -> str | None:
     """Why ``world`` of the model before a step is not in ``model`` after it (None if it is):
     the step removed it, renamed it (a product update names its copies ``world.event``), or
@@ -227,7 +237,7 @@ def _how_world_went(world: str, label: str, kind: str, after_step: KripkeModel,
     if world in after_step.world_names:
         return f"--minimize after {label} merged it with a bisimilar world"
     copies = [name for name in model.world_names if name.rpartition(".")[0] == world]
-    if kind == "update" and copies:
+    if kind is StepKind.UPDATE and copies:
         shown = ", ".join(map(repr, copies[:_NAMES_SHOWN])) + (
             ", ..." if len(copies) > _NAMES_SHOWN else "")
         return f"{label} renamed it: its copies are {shown}"

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 __all__ = [
     "DelError",
+    "FormulaError",
     "FormulaSyntaxError",
+    "FormulaTypeError",
     "ModelError",
     "UnknownAgentError",
     "UpdateError",
@@ -13,6 +15,22 @@ __all__ = [
 
 class DelError(Exception):
     """Base of every error del_core raises on bad input."""
+
+
+class FormulaError(DelError, ValueError):
+    """A formula node cannot be built: an invalid agent, atom or event model name, a predicate
+    without arguments, a connective with too few operands, an empty group.
+
+    >>> from del_core.syntax.formula import Knows, Atom
+    >>> Knows("K_a", Atom("p"))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    del_core.errors.FormulaError: invalid agent name 'K_a': names are [A-Za-z][A-Za-z0-9_]*, ...
+    """
+
+
+class FormulaTypeError(FormulaError, TypeError):
+    """A value that is not a formula (or, for the parser, not text) stands where one is needed."""
 
 
 class FormulaSyntaxError(DelError, ValueError):

@@ -6,6 +6,8 @@ import argparse
 import sys
 from collections.abc import Sequence
 
+from epiplan import __version__
+
 __all__ = ["main", "build_parser"]
 
 
@@ -15,6 +17,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="epiplan",
         description="Epistemic multi-robot planning: simulate missions and compare methods.",
     )
+    parser.add_argument("--version", action="version", version=f"epiplan {__version__}")
     parser.add_subparsers(dest="command", metavar="COMMAND")
     return parser
 

@@ -66,10 +66,12 @@ def test_fresh_non_editable_install_finds_its_grammar(tmp_path):
     empty.mkdir()
     where = _run([str(python), "-c", "import del_core, importlib.resources as r; "
                   "print(del_core.__file__); "
-                  "print(r.files('del_core.grammar').joinpath('del.lark').is_file())"], empty)
+                  "print(r.files('del_core.grammar').joinpath('del.lark').is_file()); "
+                  "print(all(r.files(p).joinpath('py.typed').is_file() "
+                  "for p in ('del_core', 'epiplan')))"], empty)
     assert where.returncode == 0, where.stderr
-    module_file, grammar_found = where.stdout.split()
-    assert Path(module_file).is_relative_to(venv) and grammar_found == "True"
+    module_file, grammar_found, typed = where.stdout.split()
+    assert Path(module_file).is_relative_to(venv) and grammar_found == typed == "True"
     result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "K_c0 m0 | !K_c0 m0",
                    "K_c0 ("], empty)
     assert result.returncode == 2 and result.stdout == ""

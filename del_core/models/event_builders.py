@@ -25,11 +25,11 @@ from collections.abc import Iterable, Mapping
 
 import numpy as np
 
-from del_core.errors import ModelError
+from del_core.errors import FormulaSyntaxError, ModelError
 from del_core.models.events import EventModel
 from del_core.models.relations import Partition, Relation, SparseRelation
-from del_core.syntax.formula import Bottom, Formula, Not, Top
-from del_core.syntax.parser import parse
+from del_core.syntax.formula import AtomicFormula, Bottom, Formula, Not, Top, is_name
+from del_core.syntax.parser import parse, parse_atom
 
 __all__ = [
     "announcement_event",
@@ -45,6 +45,22 @@ SKIP = "skip"
 
 def _formula(value: Formula | str) -> Formula:
     return parse(value) if isinstance(value, str) else value
+
+
+def _atom_key(atom: str | AtomicFormula, where: str) -> str:
+    """The valuation key of the atom written ``atom`` (``"track(A1, p11_2)"`` is the key
+    ``track(A1,p11_2)``, ``"A2 @ A1"`` is ``A1@A2``), or a ModelError saying why it is none."""
+    if isinstance(atom, AtomicFormula):
+        return atom.key
+    if not isinstance(atom, str):
+        raise ModelError(f"{where}: an atom is its text or an atom node, not "
+                         f"{type(atom).__name__} {atom!r}")
+    if is_name(atom):
+        return atom
+    try:
+        return parse_atom(atom).key
+    except FormulaSyntaxError as error:
+        raise ModelError(f"{where}: {atom!r} is not an atom: {error.reason}") from None
 
 
 def _agents(agents: Iterable[str]) -> tuple[str, ...]:
@@ -82,23 +98,30 @@ def announcement_event(formula: Formula | str, agents: Iterable[str]) -> EventMo
 
 
 def factual_change_event(
-    assignments: Mapping[str, Formula | str | bool],
+    assignments: Mapping[str | AtomicFormula, Formula | str | bool],
     agents: Iterable[str],
     *,
     precondition: Formula | str = "true",
 ) -> EventModel:
-    """A public factual change: one event ``e`` that sets each atom (by valuation key) to the
-    value its formula had before the event, where ``precondition`` holds; every agent sees it.
+    """A public factual change: one event ``e`` that sets each atom to the value its formula
+    had before the event, where ``precondition`` holds; every agent sees it.
 
-    >>> change = factual_change_event({"p": True, "q": "p"}, ("a",))
+    Atoms are written as in formulas (or given as atom nodes) and stored by their valuation key,
+    so ``"track(A1, p11_2)"`` and ``"track(A1,p11_2)"`` are one atom; text that is not an atom,
+    or an atom assigned twice, is a :class:`~del_core.errors.ModelError`.
+
+    >>> change = factual_change_event({"p": True, "q": "p", "A2 @ A1": False}, ("a",))
     >>> dict(change.postconditions[0])
-    {'p': Top(), 'q': Atom('p')}
+    {'p': Top(), 'q': Atom('p'), 'A1@A2': Bottom()}
     """
     members = _agents(agents)
-    post = {
-        atom: (Top() if value else Bottom()) if isinstance(value, bool) else _formula(value)
-        for atom, value in assignments.items()
-    }
+    post: dict[str, Formula] = {}
+    for atom, value in assignments.items():
+        key = _atom_key(atom, "factual_change_event")
+        if key in post:
+            raise ModelError(f"factual_change_event: atom {key!r} is assigned twice "
+                             f"(as {atom!r} and before)")
+        post[key] = (Top() if value else Bottom()) if isinstance(value, bool) else _formula(value)
     return EventModel(
         agents=members,
         event_names=("e",),

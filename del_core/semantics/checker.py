@@ -45,13 +45,14 @@ from __future__ import annotations
 import numbers
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from enum import Enum
 from functools import cached_property
 from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from del_core.errors import DelError, ModelError
+from del_core.errors import DelError, FormulaTypeError, ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.syntax.formula import (
@@ -85,6 +86,7 @@ if TYPE_CHECKING:
 __all__ = [
     "KNOWLEDGE",
     "BELIEF",
+    "RelationKind",
     "Checker",
     "Restriction",
     "Product",
@@ -107,10 +109,19 @@ __all__ = [
     "diamond_after_events",
 ]
 
-#: Which relations a group modality quantifies over: ``K``, ``E``, ``D``, ``C`` use knowledge.
-KNOWLEDGE = "knowledge"
-#: ``B`` and ``CB`` use the belief relations (an agent without one believes by knowledge).
-BELIEF = "belief"
+class RelationKind(str, Enum):
+    """Which relations a modality quantifies over: ``K``, ``E``, ``D``, ``C`` use knowledge;
+    ``B`` and ``CB`` use the belief relations (an agent without one believes by knowledge).
+    Members equal their text (``RelationKind.BELIEF == "belief"``)."""
+
+    KNOWLEDGE = "knowledge"
+    BELIEF = "belief"
+
+
+#: The knowledge relations (``K``, ``E``, ``D``, ``C``).
+KNOWLEDGE = RelationKind.KNOWLEDGE
+#: The belief relations (``B``, ``CB``).
+BELIEF = RelationKind.BELIEF
 
 
 def _readonly(array: np.ndarray) -> np.ndarray:
@@ -131,7 +142,7 @@ def as_formula(formula: Formula | str) -> Formula:
         from del_core.syntax.parser import parse
 
         return parse(formula)
-    raise TypeError(f"expected a Formula or its text, got {type(formula).__name__}")
+    raise FormulaTypeError(f"expected a Formula or its text, got {type(formula).__name__}")
 
 
 # -- the modal operators, one vectorised step each ----------------------------------------------
@@ -601,23 +612,27 @@ class Checker:
 
     # -- derived structure, each built once ---------------------------------------------------
 
-    def relations(self, group: Sequence[str], kind: str = KNOWLEDGE) -> tuple[Relation, ...]:
+    def relations(self, group: Sequence[str], kind: RelationKind | str = KNOWLEDGE
+                  ) -> tuple[Relation, ...]:
         """The knowledge (or belief) relations of the group's agents, in group order; an
         agent the model does not have is an ``UnknownAgentError`` naming it."""
         model = self._model
         if kind not in (KNOWLEDGE, BELIEF):
-            raise ValueError(f"relation kind must be {KNOWLEDGE!r} or {BELIEF!r}, not {kind!r}")
+            raise ValueError(f"relation kind must be {KNOWLEDGE.value!r} or {BELIEF.value!r}, "
+                             f"not {kind!r}")
         relation_of = model.knowledge_relation if kind == KNOWLEDGE else model.belief_relation
         return tuple(relation_of(agent) for agent in group)
 
-    def intersection(self, group: tuple[str, ...], kind: str = KNOWLEDGE) -> Relation:
+    def intersection(self, group: tuple[str, ...], kind: RelationKind | str = KNOWLEDGE
+                     ) -> Relation:
         """The intersection of the group's relations (``D_G``), built once per group."""
         key = (kind, group)
         if key not in self._intersections:
             self._intersections[key] = intersect_relations(self.relations(group, kind))
         return self._intersections[key]
 
-    def closure(self, group: tuple[str, ...], kind: str = KNOWLEDGE) -> TransitiveClosure:
+    def closure(self, group: tuple[str, ...], kind: RelationKind | str = KNOWLEDGE
+                ) -> TransitiveClosure:
         """The transitive closure of the union of the group's relations (``C_G``, ``CB_G``)."""
         key = (kind, group)
         if key not in self._closures:

@@ -23,6 +23,8 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, fields
 from typing import ClassVar
 
+from del_core.errors import FormulaError, FormulaTypeError
+
 __all__ = [
     "KEYWORDS",
     "NAME_PATTERN",
@@ -73,7 +75,7 @@ def is_name(text: str) -> bool:
 
 def _check_name(kind: str, text: object) -> None:
     if not isinstance(text, str) or not is_name(text):
-        raise ValueError(f"invalid {kind} name {text!r}: names are [A-Za-z][A-Za-z0-9_]*, "
+        raise FormulaError(f"invalid {kind} name {text!r}: names are [A-Za-z][A-Za-z0-9_]*, "
                          "not a keyword and not beginning with a modal prefix (K_, B_, ...)")
 
 
@@ -277,10 +279,10 @@ class Predicate(AtomicFormula):
         _check_name("predicate", self.name)
         args = tuple(str(arg) if isinstance(arg, int) else arg for arg in self.args)
         if not args:
-            raise ValueError(f"predicate {self.name!r} needs at least one argument")
+            raise FormulaError(f"predicate {self.name!r} needs at least one argument")
         for arg in args:
             if not (isinstance(arg, str) and (is_name(arg) or _INTEGER.fullmatch(arg))):
-                raise ValueError(f"invalid argument {arg!r} of predicate {self.name!r}")
+                raise FormulaError(f"invalid argument {arg!r} of predicate {self.name!r}")
         object.__setattr__(self, "args", args)
 
     @property
@@ -321,10 +323,10 @@ class Not(Formula):
 def _operand_tuple(node: Formula, operands: Iterable[Formula]) -> tuple[Formula, ...]:
     items = tuple(operands)
     if len(items) < 2:
-        raise ValueError(f"{type(node).__name__} needs at least two operands, got {len(items)}")
+        raise FormulaError(f"{type(node).__name__} needs at least two operands, got {len(items)}")
     for item in items:
         if not isinstance(item, Formula):
-            raise TypeError(f"{type(node).__name__} operand {item!r} is not a Formula")
+            raise FormulaTypeError(f"{type(node).__name__} operand {item!r} is not a Formula")
     return items
 
 
@@ -404,7 +406,7 @@ def _group_tuple(group: Iterable[str] | str) -> tuple[str, ...]:
     for member in members:
         _check_name("agent", member)
     if not members:
-        raise ValueError("a group of agents must not be empty")
+        raise FormulaError("a group of agents must not be empty")
     return tuple(sorted(set(members)))
 
 

@@ -25,7 +25,7 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from lark.lexer import BasicLexer, LexerThread
 
-from del_core.errors import FormulaSyntaxError
+from del_core.errors import FormulaSyntaxError, FormulaTypeError
 from del_core.syntax.formula import (
     KEYWORDS,
     And,
@@ -227,7 +227,7 @@ def parse(text: str) -> Formula:
          ^
     """
     if not isinstance(text, str):
-        raise TypeError(f"parse() takes formula text (str), not {type(text).__name__}")
+        raise FormulaTypeError(f"parse() takes formula text (str), not {type(text).__name__}")
     try:
         return _parser().parse(text)
     except _InvalidName as error:

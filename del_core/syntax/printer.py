@@ -25,6 +25,7 @@ from collections.abc import Callable
 from enum import IntEnum
 from typing import NamedTuple
 
+from del_core.errors import FormulaTypeError
 from del_core.syntax.formula import (
     And,
     Announcement,
@@ -183,7 +184,7 @@ def layout(formula: Formula) -> list[Piece]:
         return _event_pieces(node, "event_open", "event_close")
     if isinstance(node, EventUpdateDual):
         return _event_pieces(node, "event_dual_open", "event_dual_close")
-    raise TypeError(f"not a formula node: {formula!r}")
+    raise FormulaTypeError(f"not a formula node: {formula!r}")
 
 
 def render(
@@ -198,7 +199,7 @@ def render(
     ``open_parenthesis`` and ``close_parenthesis``. Iterative: any depth prints.
     """
     if not isinstance(formula, Formula):
-        raise TypeError(f"expected a formula, not {type(formula).__name__}")
+        raise FormulaTypeError(f"expected a formula, not {type(formula).__name__}")
     opening, closing = Symbol("open_parenthesis"), Symbol("close_parenthesis")
     pieces: list[str] = []
     stack: list[Piece] = [Operand(formula, Level.EQUIVALENCE)]

@@ -49,6 +49,10 @@ lengths over speed (:func:`grid_traversal_time_costs`).
 
 from __future__ import annotations
 
+import os
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -208,7 +212,8 @@ def solve_assignment_model(
     if weights is None:
         _check_feasible(lower_bounds, upper_bounds, cost_matrix.shape[0], "solve_assignment_model")
     problem, gamma = build_assignment_model(cost_matrix, lower_bounds, upper_bounds, weights)
-    problem.solve(solver=solver)
+    with _solver_banner_off_stdout():
+        problem.solve(solver=solver)
     if problem.status != "optimal" or gamma.value is None:
         raise AssignmentError(f"solve_assignment_model: solver {solver} ended '{problem.status}'")
     owners = _owners_from_indicator(gamma.value, "solve_assignment_model")
@@ -249,6 +254,25 @@ def solve_assignment(
     else:
         owners = _owners_by_min_cost_flow(solver, cost_matrix, lower_bounds, upper_bounds)
     return FrontierAssignment.from_owners(owners, cost_matrix)
+
+
+@contextmanager
+def _solver_banner_off_stdout() -> Iterator[None]:
+    """Send what native solvers print on the process's standard output (HiGHS prints its
+    banner there, below Python) to standard error while the block runs."""
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no standard output to protect
+        yield
+        return
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def _min_cost_flow_solver() -> type | None:

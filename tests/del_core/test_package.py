@@ -67,7 +67,7 @@ def test_submodules_and_unknown_names():
 def test_importing_the_package_loads_nothing_else():
     loaded = _loaded_after("import del_core")
     assert not {"numpy", "scipy", "lark", "networkx"} & loaded
-    assert not {name for name in loaded if name.startswith("del_core.")}
+    assert {name for name in loaded if name.startswith("del_core.")} == {"del_core._version"}
 
 
 def test_one_name_loads_only_what_it_needs():

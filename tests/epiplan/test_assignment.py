@@ -433,3 +433,11 @@ def test_without_cvxpy_the_model_names_the_planner_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "cvxpy", None)
     with pytest.raises(MissingExtraError, match=r"pip install 'epiplan\[planner\]'"):
         build_assignment_model(np.ones((2, 2)), 0, 2)
+
+
+def test_the_cvxpy_model_keeps_the_solver_banner_off_stdout():
+    code = ("import numpy as np\nfrom epiplan.geometry.assignment import solve_assignment_model\n"
+            "print(solve_assignment_model(np.array([[1.0, 2.0], [3.0, 1.0]])).owners.tolist())")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True)
+    assert result.stdout == "[0, 1]\n"

@@ -303,3 +303,10 @@ def test_a_bug_is_reported_without_traceback(capsys, monkeypatch):
 def test_help_exits_zero(capsys):
     status, out, _ = run(capsys, "--help")
     assert status == 0 and "del-check" in out
+
+
+def test_version_is_the_distribution_version(capsys):
+    import importlib.metadata
+
+    status, out, err = run(capsys, "--version")
+    assert (status, out, err) == (0, f"del-check {importlib.metadata.version('epiplan')}\n", "")

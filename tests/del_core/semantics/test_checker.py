@@ -308,3 +308,13 @@ def test_large_partition_model_matches_the_definition():
 def test_docstring_examples(module):
     failures, tried = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
     assert tried > 0 and failures == 0
+
+
+def test_relation_kinds_are_an_enum_that_still_accepts_its_text():
+    from del_core.semantics.checker import BELIEF, KNOWLEDGE, RelationKind
+
+    assert RelationKind("belief") is BELIEF and KNOWLEDGE == "knowledge"
+    checker = Checker(three_worlds())
+    assert checker.relations(("a", "b"), "belief") == checker.relations(("a", "b"), BELIEF)
+    with pytest.raises(ValueError, match="relation kind must be 'knowledge' or 'belief'"):
+        checker.relations(("a",), "desire")

@@ -164,3 +164,32 @@ def test_builder_errors_name_what_is_wrong():
                         knowledge={a: Partition.total(1) for a in AGENTS}, designated=(0,))
     with pytest.raises(ModelError, match="already has an event named 'skip'"):
         observed_action_event(action, "a")
+
+
+def test_factual_change_stores_atoms_by_their_valuation_key():
+    change = factual_change_event({"track(A1, p11_2)": True, "A2 @ A1": "p", Atom("r"): False},
+                                  AGENTS)
+    assert dict(change.postconditions[0]) == {"track(A1,p11_2)": Top(), "A1@A2": p,
+                                             "r": Bottom()}
+
+
+def test_factual_change_makes_the_spelled_atom_true_where_formulas_look_for_it():
+    model = KripkeModel(AGENTS, ("w",), ("track(A1,p11_2)",), np.array([[False]]),
+                        {agent: Partition.total(1) for agent in AGENTS}, (0,))
+    after = product_update(model, factual_change_event({"track(A1, p11_2)": True}, AGENTS))
+    assert after.atoms == ("track(A1,p11_2)",) and after.check("track(A1,p11_2)")
+
+
+@pytest.mark.parametrize(
+    ("assignments", "message"),
+    [
+        ({"p &": True}, r"'p &' is not an atom: expected a formula after '&'"),
+        ({"true": True}, r"'true' is not an atom: expected an atom"),
+        ({"p": True, " p": False}, r"atom 'p' is assigned twice"),
+        ({"track(A1,p)": True, "track(A1, p)": False}, r"atom 'track\(A1,p\)' is assigned twice"),
+        ({3: True}, r"an atom is its text or an atom node, not int 3"),
+    ],
+)
+def test_factual_change_refuses_what_is_not_one_atom(assignments, message):
+    with pytest.raises(ModelError, match=r"^factual_change_event: " + message):
+        factual_change_event(assignments, AGENTS)
