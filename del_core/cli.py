@@ -392,6 +392,39 @@ def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: Tex
                 out.write(f"  {line}\n")
 
 
+def _unknown_atom_warnings(plan: Plan) -> list[str]:
+    """One warning per formula (announced or checked) that names an atom neither the model nor
+    any event model's postconditions mention: such an atom is false everywhere, and usually a
+    typo (``a_0`` for ``a0``)."""
+    from del_core.syntax.analysis import atom_keys
+
+    known = set(plan.model.atoms)
+    for event_model in plan.event_models.values():
+        known |= event_model.changed_atoms()
+    labelled: list[tuple[str, Formula]] = []
+    for label, kind, payload in plan.steps:
+        if kind is StepKind.UPDATE:
+            known |= payload[0].changed_atoms()  # type: ignore[index]
+        else:
+            labelled.append((label, payload))  # type: ignore[arg-type]
+    labelled += [(plan.formula_label(index), formula)
+                 for index, formula in enumerate(plan.formulas)]
+    warnings = []
+    for label, formula in labelled:
+        unknown = sorted(atom_keys(formula) - known)
+        if unknown:
+            named = ", ".join(map(repr, unknown))
+            verb = "does" if len(unknown) == 1 else "do"
+            warnings.append(f"{PROGRAM}: warning: {label}: {_plural('atom', unknown)} {named} "
+                            f"{verb} not occur in the model, so "
+                            f"{'it is' if len(unknown) == 1 else 'they are'} false everywhere")
+    return warnings
+
+
+def _plural(noun: str, items: Sequence[object]) -> str:
+    return noun if len(items) == 1 else noun + "s"
+
+
 def _mentions_distributed_knowledge(formulas: Sequence[Formula]) -> bool:
     from del_core.syntax.formula import DistributedKnowledge
 
@@ -437,6 +470,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         plan = _load_plan(args)
         if sys.stdout is None and (plan.formulas or args.json or args.save_model == "-"):
             raise UsageError("standard output is closed: there is nowhere to print the answers")
+        for warning in _unknown_atom_warnings(plan):
+            print(warning, file=sys.stderr)
         if args.minimize and plan.steps and _mentions_distributed_knowledge(plan.formulas):
             print(f"{PROGRAM}: warning: --minimize can change the answers of D_ formulas "
                   "(distributed knowledge is not invariant under bisimulation)", file=sys.stderr)

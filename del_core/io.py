@@ -474,6 +474,10 @@ def _read_event(reader: _Reader, value: object, path: str
 def _read_event_model(reader: _Reader, value: object, path: str,
                       model_agents: Sequence[str] | None = None) -> EventModel:
     data = reader.object(value, path, "an object (an event model)")
+    if not path and "worlds" in data and "events" not in data:
+        raise reader.error("", "this is a Kripke model, not an event model (it has 'worlds' "
+                           "and no 'events'): give it to del-check as MODEL, or read it with "
+                           "load_model")
     reader.keys(data, path, _EVENT_MODEL_KEYS, _EVENT_MODEL_REQUIRED)
     agents_path = _child(path, "agents")
     agents = _read_agents(reader, data["agents"], agents_path)
@@ -511,6 +515,10 @@ def _read_event_model(reader: _Reader, value: object, path: str,
 
 def _read_model_file(reader: _Reader, value: object) -> ModelFile:
     data = reader.object(value, "", "a JSON object (a Kripke model)")
+    if "events" in data and "worlds" not in data:
+        raise reader.error("", "this is an event model, not a Kripke model (it has 'events' "
+                           "and no 'worlds'): give it to del-check with --update, or read it "
+                           "with load_event_model")
     reader.keys(data, "", _MODEL_KEYS, _MODEL_REQUIRED)
     agents = _read_agents(reader, data["agents"], "agents")
     names, atoms, valuation = _read_worlds(reader, data["worlds"], "worlds")

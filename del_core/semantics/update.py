@@ -187,11 +187,23 @@ def announce(
     holds = checking.extension(model, announced, event_models)
     if not holds[list(model.designated)].any():
         raise UpdateError(f"cannot announce {announced}: it is false at every designated world "
-                          f"({_designated_names(model)})")
+                          f"({_designated_names(model)}){_unknown_atoms_note(model, announced)}")
     return model.restrict(holds)
 
 
 # -- helpers -------------------------------------------------------------------------------
+
+
+def _unknown_atoms_note(model: KripkeModel, formula: Formula) -> str:
+    """``; the model never mentions atom 'a_0'`` when the formula names atoms the model does
+    not have (false everywhere: usually a typo), else nothing."""
+    from del_core.syntax.analysis import atom_keys
+
+    unknown = sorted(atom_keys(formula) - set(model.atoms))
+    if not unknown:
+        return ""
+    return (f"; the model never mentions {'atom' if len(unknown) == 1 else 'atoms'} "
+            f"{', '.join(map(repr, unknown))}")
 
 
 def _check_same_agents(model: KripkeModel, event_model: EventModel) -> None:
