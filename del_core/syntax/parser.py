@@ -1,6 +1,8 @@
 """Parse formula text into formula nodes (the grammar is ``grammar/del.lark``).
 
-One LALR parser with the contextual lexer is built per process, on first use, and builds the
+One LALR parser with the contextual lexer is made per process, on first use, from the tables
+prebuilt from the grammar (:mod:`del_core.syntax.tables`; from the grammar itself when they do
+not fit the installed Lark), and builds the
 nodes while it parses (an inline transformer): no parse tree is kept and nothing recurses, so
 formulas nested thousands of levels deep and 100 kB chains parse as easily as short ones.
 Every failure is a :class:`~del_core.errors.FormulaSyntaxError` with a line, a column, a caret
@@ -56,6 +58,9 @@ from del_core.syntax.formula import (
 __all__ = ["build_parser", "grammar_text", "parse", "parse_atom"]
 
 _GRAMMAR_FILE = "del.lark"
+
+PARSER_OPTIONS = {"parser": "lalr", "lexer": "contextual", "maybe_placeholders": False}
+"""How the grammar is turned into a parser, for :func:`build_parser` and the prebuilt tables."""
 
 _AGENT_MODALITIES = {"K": Knows, "B": Believes, "Kw": KnowsWhether}
 _GROUP_MODALITIES = {
@@ -196,19 +201,27 @@ def build_parser(*, strict: bool = False) -> Lark:
     ``strict=True`` makes Lark reject any shift/reduce conflict or terminal collision (it needs
     the optional ``interegular`` package); :func:`parse` uses a cached non-strict build.
     """
-    return Lark(
-        grammar_text(),
-        parser="lalr",
-        lexer="contextual",
-        transformer=_FormulaBuilder(),
-        maybe_placeholders=False,
-        strict=strict,
-    )
+    return Lark(grammar_text(), transformer=_FormulaBuilder(), strict=strict, **PARSER_OPTIONS)
 
 
 @functools.cache
 def _parser() -> Lark:
-    return build_parser()
+    return _prebuilt_parser() or build_parser()
+
+
+def _prebuilt_parser() -> Lark | None:
+    """The parser loaded from the prebuilt tables (``del_core.syntax.tables``), or None when
+    they come from another Lark version or do not load (then the grammar is analysed anew)."""
+    import lark
+
+    from del_core.syntax import _parser_tables as tables
+
+    if lark.__version__ != tables.LARK_VERSION:
+        return None
+    try:
+        return Lark._load_from_dict(tables.DATA, tables.MEMO, transformer=_FormulaBuilder())
+    except Exception:  # a format this Lark does not read: the grammar gives the same parser
+        return None
 
 
 def parse(text: str) -> Formula:
