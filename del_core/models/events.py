@@ -21,11 +21,11 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from del_core.errors import ModelError, UnknownAgentError
+from del_core.errors import ModelError, UnknownAgentError, UpdateError
 from del_core.models.relations import Relation, as_relation
-from del_core.syntax.formula import Formula
+from del_core.syntax.formula import EventUpdate, EventUpdateDual, Formula
 
-__all__ = ["EventModel"]
+__all__ = ["EventModel", "event_model_cycle"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,6 +101,30 @@ class EventModel:
         """Every atom some postcondition assigns."""
         return {atom for post in self.postconditions for atom in post}
 
+    def event_models_used(self) -> frozenset[str]:
+        """The names of the event models that the pre- and postconditions use in ``[E:e]``
+        and ``<E:e>``."""
+        formulas = [*self.preconditions,
+                    *(formula for post in self.postconditions for formula in post.values())]
+        return frozenset(node.model for formula in formulas for node in formula.walk()
+                         if isinstance(node, (EventUpdate, EventUpdateDual)))
+
+    def check_agents(self, agents: Iterable[str]) -> None:
+        """Raise ``UpdateError`` unless the event model's agents are ``agents`` (a model's),
+        saying which are missing and which are foreign: the check before any product."""
+        wanted = tuple(agents)
+        if set(wanted) == set(self.agents):
+            return
+        missing = sorted(set(wanted) - set(self.agents))
+        unknown = sorted(set(self.agents) - set(wanted))
+        details = []
+        if missing:
+            details.append(f"missing agents {', '.join(map(repr, missing))}")
+        if unknown:
+            details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
+        raise UpdateError("the event model's agents must be the model's "
+                          f"({', '.join(wanted)}): {'; '.join(details)}")
+
     def knowledge_relation(self, agent: str) -> Relation:
         """The relation over events for ``K_agent``."""
         try:
@@ -138,3 +162,36 @@ class EventModel:
     def __repr__(self) -> str:
         return (f"EventModel(agents={list(self.agents)}, events={list(self.event_names)}, "
                 f"designated={[self.event_names[e] for e in self.designated]})")
+
+
+def event_model_cycle(name: str, event_models: Mapping[str, EventModel]) -> tuple[str, ...] | None:
+    """A chain ``name -> ... -> name`` of event models each using the next in a pre- or
+    postcondition, or None: the product with such an event model would need itself first.
+
+    >>> from del_core.models.relations import Partition
+    >>> from del_core.syntax.formula import Atom, EventUpdate, Top
+    >>> def uses(other):
+    ...     return EventModel(("a",), ("e",), (EventUpdate(other, "e", Atom("p")),), ({},),
+    ...                       {"a": Partition.total(1)}, (0,))
+    >>> event_model_cycle("E", {"E": uses("F"), "F": uses("E")})
+    ('E', 'F', 'E')
+    >>> event_model_cycle("E", {"E": uses("F")}) is None
+    True
+    """
+    parent: dict[str, str] = {}
+    stack = [name]
+    while stack:
+        current = stack.pop()
+        event_model = event_models.get(current)
+        if event_model is None:
+            continue
+        for used in sorted(event_model.event_models_used()):
+            if used == name:
+                chain = [current]
+                while chain[-1] != name:
+                    chain.append(parent[chain[-1]])
+                return (*reversed(chain), name)
+            if used not in parent:
+                parent[used] = current
+                stack.append(used)
+    return None

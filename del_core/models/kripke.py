@@ -19,6 +19,7 @@ True
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -106,15 +107,30 @@ class KripkeModel:
     def n_worlds(self) -> int:
         return len(self.world_names)
 
-    def world(self, name: str) -> int:
-        """The index of the world called ``name``."""
-        if self._world_index is None:
-            index = {w: k for k, w in enumerate(self.world_names)}
-            object.__setattr__(self, "_world_index", MappingProxyType(index))
-        try:
-            return self._world_index[name]
-        except KeyError:
-            raise ModelError(f"unknown world {name!r}") from None
+    def world(self, world: int | str) -> int:
+        """The index of a world given by name or by index (a ``ModelError`` if there is none).
+
+        >>> import numpy as np
+        >>> from del_core.models.relations import Partition
+        >>> model = KripkeModel(("a",), ("w0", "w1"), (), np.zeros((2, 0)),
+        ...                     {"a": Partition.total(2)}, designated=(0,))
+        >>> model.world("w1"), model.world(0)
+        (1, 0)
+        """
+        if isinstance(world, str):
+            if self._world_index is None:
+                index = {w: k for k, w in enumerate(self.world_names)}
+                object.__setattr__(self, "_world_index", MappingProxyType(index))
+            try:
+                return self._world_index[world]
+            except KeyError:
+                raise ModelError(f"unknown world {world!r}") from None
+        if isinstance(world, numbers.Integral) and not isinstance(world, bool):
+            if 0 <= int(world) < self.n_worlds:
+                return int(world)
+            raise ModelError(f"world index {int(world)} out of range: the model has "
+                             f"{self.n_worlds} worlds")
+        raise TypeError(f"a world is an index or a name, not {type(world).__name__}")
 
     def atom_extension(self, key: str) -> np.ndarray:
         """The worlds where the atom with valuation key ``key`` holds (false everywhere if the

@@ -38,7 +38,6 @@ import numpy as np
 from del_core.errors import ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
-from del_core.semantics.checker import world_index
 
 __all__ = ["bisimulation_classes", "contract", "bisimilar"]
 
@@ -308,7 +307,7 @@ def contract(model: KripkeModel) -> KripkeModel:
 def _world_of(model: KripkeModel, world: int | str, position: str) -> int:
     """The index of a world given by index or name, errors naming which model it was for."""
     try:
-        return world_index(model, world)
+        return model.world(world)
     except ModelError as error:
         raise ModelError(f"bisimilar: the {position} model: {error}") from None
 

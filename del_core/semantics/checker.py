@@ -24,7 +24,7 @@ over all worlds at once, never a Python loop over worlds or edges:
   through one auxiliary node per block, so their blocks cost linear, not quadratic, space.
 - ``[!φ]ψ`` restricts the model to the φ-worlds once per announced φ, evaluates ψ there (with its
   own memo) and maps the result back; ``[E:e]ψ`` and ``[E]ψ`` build the product M ⊗ E once per
-  event model (``del_core.semantics.update.product_with_origins``) and map ψ's extension back
+  event model (the kernel ``del_core.semantics.product.product_model``) and map ψ's extension back
   through each new world's origin.
 
 Atoms the model never mentions are false everywhere; an agent the model does not have raises
@@ -42,7 +42,6 @@ Atoms the model never mentions are false everywhere; an agent the model does not
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
@@ -52,9 +51,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from del_core.errors import DelError, FormulaTypeError, ModelError
+from del_core.errors import DelError, ModelError
+from del_core.models.events import EventModel, event_model_cycle
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
+from del_core.semantics.product import product_model
 from del_core.syntax.formula import (
     And,
     Announcement,
@@ -76,12 +77,11 @@ from del_core.syntax.formula import (
     Not,
     Or,
     Top,
+    as_formula,
 )
 
 if TYPE_CHECKING:
     import scipy.sparse as sp
-
-    from del_core.models.events import EventModel
 
 __all__ = [
     "KNOWLEDGE",
@@ -127,22 +127,6 @@ BELIEF = RelationKind.BELIEF
 def _readonly(array: np.ndarray) -> np.ndarray:
     array.setflags(write=False)
     return array
-
-
-def as_formula(formula: Formula | str) -> Formula:
-    """A formula node, parsing text with ``del_core.syntax.parser.parse``.
-
-    >>> from del_core.syntax.formula import Atom
-    >>> as_formula(Atom("p")) == Atom("p")
-    True
-    """
-    if isinstance(formula, Formula):
-        return formula
-    if isinstance(formula, str):
-        from del_core.syntax.parser import parse
-
-        return parse(formula)
-    raise FormulaTypeError(f"expected a Formula or its text, got {type(formula).__name__}")
 
 
 # -- the modal operators, one vectorised step each ----------------------------------------------
@@ -603,7 +587,7 @@ class Checker:
 
     def holds_at(self, world: int | str, formula: Formula | str) -> bool:
         """Whether the formula holds at one world, given by index or by name."""
-        return bool(self.extension(formula)[world_index(self._model, world)])
+        return bool(self.extension(formula)[self._model.world(world)])
 
     def worlds_where(self, formula: Formula | str) -> tuple[str, ...]:
         """The names of the worlds where the formula holds, in world order."""
@@ -671,6 +655,12 @@ class Checker:
             raise ModelError(f"unknown event model {name!r} (known event models: {known})"
                              ) from None
 
+    def preconditions(self, event_model: EventModel) -> np.ndarray:
+        """The matrix P[w, e]: M, w ⊨ pre(e), over this model's worlds and the events."""
+        return np.column_stack(
+            [self.extension(pre) for pre in event_model.preconditions]
+        ).reshape(self._model.n_worlds, event_model.n_events)
+
     def after_update(self, name: str) -> Product:
         """The full product of the model with the event model called ``name`` (built once per
         event model; ``[E:e]ψ`` evaluates ψ with its checker).
@@ -688,17 +678,16 @@ class Checker:
         (('w0.e', 'w1.e'), [0, 1])
         """
         if name not in self._products:
-            from del_core.semantics.update import product_with_origins
-
             event_model = self.event_model(name)
-            cycle = _cycle_through(name, self._event_models)
+            cycle = event_model_cycle(name, self._event_models)
             if cycle is not None:
                 raise ModelError(
                     f"event model {name!r} is defined in terms of itself "
                     f"({' -> '.join(cycle)}): the pre- and postconditions of an event model "
                     "cannot use [E:e] of that event model, directly or through others")
-            product, world_of, event_of = product_with_origins(
-                self._model, event_model, checker=self)
+            event_model.check_agents(self._model.agents)
+            product, world_of, event_of = product_model(
+                self._model, event_model, self.preconditions(event_model), self.extension)
             self._products[name] = Product(
                 Checker(product, self._event_models), event_model,
                 _readonly(np.asarray(world_of, dtype=np.int64)),
@@ -835,56 +824,10 @@ def _evaluate(checker: Checker, formula: Formula) -> np.ndarray:
     return checker._extensions[formula]
 
 
-def _event_models_used(event_model: EventModel) -> frozenset[str]:
-    """The names of the event models that the pre- and postconditions of ``event_model`` use
-    in ``[E:e]`` and ``<E:e>``."""
-    formulas = [*event_model.preconditions,
-                *(formula for post in event_model.postconditions for formula in post.values())]
-    return frozenset(node.model for formula in formulas for node in formula.walk()
-                     if isinstance(node, (EventUpdate, EventUpdateDual)))
-
-
-def _cycle_through(name: str, event_models: Mapping[str, EventModel]) -> tuple[str, ...] | None:
-    """A chain ``name -> ... -> name`` of event models each using the next in a pre- or
-    postcondition, or None: the product with such an event model would need itself first."""
-    parent: dict[str, str] = {}
-    stack = [name]
-    while stack:
-        current = stack.pop()
-        event_model = event_models.get(current)
-        if event_model is None:
-            continue
-        for used in sorted(_event_models_used(event_model)):
-            if used == name:
-                chain = [current]
-                while chain[-1] != name:
-                    chain.append(parent[chain[-1]])
-                return (*reversed(chain), name)
-            if used not in parent:
-                parent[used] = current
-                stack.append(used)
-    return None
-
-
 def world_index(model: KripkeModel, world: int | str) -> int:
-    """The index of a world given by index or by name (a ``ModelError`` if there is none).
-
-    >>> import numpy as np
-    >>> from del_core.models.kripke import KripkeModel
-    >>> from del_core.models.relations import Partition
-    >>> model = KripkeModel(("a",), ("w0", "w1"), (), np.zeros((2, 0)), {"a": Partition.total(2)},
-    ...                     designated=(0,))
-    >>> world_index(model, "w1"), world_index(model, 0)
-    (1, 0)
-    """
-    if isinstance(world, str):
-        return model.world(world)
-    if isinstance(world, numbers.Integral) and not isinstance(world, bool):
-        if 0 <= int(world) < model.n_worlds:
-            return int(world)
-        raise ModelError(f"world index {int(world)} out of range: the model has "
-                         f"{model.n_worlds} worlds")
-    raise TypeError(f"a world is an index or a name, not {type(world).__name__}")
+    """The index of a world given by index or by name: ``model.world(world)``, kept here for
+    the callers that import it from this module."""
+    return model.world(world)
 
 
 # -- one-shot facades ---------------------------------------------------------------------------

@@ -45,7 +45,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from del_core.models.kripke import KripkeModel
-from del_core.semantics.checker import BELIEF, KNOWLEDGE, Checker, as_formula, world_index
+from del_core.semantics.checker import BELIEF, KNOWLEDGE, Checker
 from del_core.syntax.formula import (
     And,
     Announcement,
@@ -67,6 +67,7 @@ from del_core.syntax.formula import (
     Not,
     Or,
     Top,
+    as_formula,
 )
 
 if TYPE_CHECKING:
@@ -186,7 +187,7 @@ def explain(model: KripkeModel, world: int | str, formula: Formula | str, *,
         checker = Checker(model, event_models)
     elif checker.model is not model:
         raise ValueError("the checker given to explain belongs to another model")
-    root = _Task(checker, world_index(model, world), as_formula(formula))
+    root = _Task(checker, model.world(world), as_formula(formula))
     return _build(root)
 
 

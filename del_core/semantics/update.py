@@ -42,9 +42,9 @@ from del_core.errors import UpdateError
 from del_core.models.event_builders import announcement_event
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
-from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.semantics import checker as checking
-from del_core.syntax.formula import Formula
+from del_core.semantics.product import product_model
+from del_core.syntax.formula import Formula, as_formula
 
 __all__ = ["product_with_origins", "product_update", "announce", "announcement_event"]
 
@@ -86,7 +86,7 @@ def product_with_origins(
     >>> product.knowledge["a"], product.knowledge["b"]
     (Partition(blocks=[[0], [1]]), Partition(blocks=[[0, 1]]))
     """
-    _check_same_agents(model, event_model)
+    event_model.check_agents(model.agents)
     if checker is None:
         before = checking.Checker(model, event_models)
     elif checker.model is not model or event_models is not None:
@@ -94,37 +94,8 @@ def product_with_origins(
                          "event models")
     else:
         before = checker
-    preconditions = np.column_stack(
-        [before.extension(pre) for pre in event_model.preconditions]
-    ).reshape(model.n_worlds, event_model.n_events)
-    world_of, event_of = np.nonzero(preconditions)
-
-    def multiply(world_relation: Relation, event_relation: Relation) -> Relation:
-        return _relation_product(world_relation, event_relation, world_of, event_of)
-
-    knowledge = {
-        agent: multiply(model.knowledge[agent], event_model.knowledge[agent])
-        for agent in model.agents
-    }
-    belief = {
-        agent: multiply(model.belief_relation(agent), event_model.belief_relation(agent))
-        for agent in model.agents
-        if agent in model.belief or agent in event_model.belief
-    }
-    atoms, valuation = _updated_valuation(event_model, before, world_of, event_of)
-    event_designated = np.zeros(event_model.n_events, dtype=bool)
-    event_designated[list(event_model.designated)] = True
-    designated = np.flatnonzero(model.designated_mask[world_of] & event_designated[event_of])
-    product = KripkeModel(
-        agents=model.agents,
-        world_names=_pair_names(model, event_model, world_of, event_of),
-        atoms=atoms,
-        valuation=valuation,
-        knowledge=knowledge,
-        designated=tuple(designated.tolist()),
-        belief=belief,
-    )
-    return product, world_of, event_of
+    return product_model(model, event_model, before.preconditions(event_model),
+                         before.extension)
 
 
 def product_update(
@@ -183,7 +154,7 @@ def announce(
     >>> announce(coin, "p").check("K_a p")
     True
     """
-    announced = checking.as_formula(formula)
+    announced = as_formula(formula)
     holds = checking.extension(model, announced, event_models)
     if not holds[list(model.designated)].any():
         raise UpdateError(f"cannot announce {announced}: it is false at every designated world "
@@ -206,89 +177,7 @@ def _unknown_atoms_note(model: KripkeModel, formula: Formula) -> str:
             f"{', '.join(map(repr, unknown))}")
 
 
-def _check_same_agents(model: KripkeModel, event_model: EventModel) -> None:
-    if set(model.agents) != set(event_model.agents):
-        missing = sorted(set(model.agents) - set(event_model.agents))
-        unknown = sorted(set(event_model.agents) - set(model.agents))
-        details = []
-        if missing:
-            details.append(f"missing agents {', '.join(map(repr, missing))}")
-        if unknown:
-            details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
-        raise UpdateError("the event model's agents must be the model's "
-                          f"({', '.join(model.agents)}): {'; '.join(details)}")
-
-
 def _designated_names(model: KripkeModel) -> str:
     names = [model.world_names[w] for w in model.designated[:_NAMES_SHOWN]]
     more = ", ..." if len(model.designated) > _NAMES_SHOWN else ""
     return (", ".join(names) + more) if names else "none"
-
-
-def _relation_product(
-    world_relation: Relation,
-    event_relation: Relation,
-    world_of: np.ndarray,
-    event_of: np.ndarray,
-) -> Relation:
-    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs.
-
-    Two partitions give the partition of (block of w, block of e) pairs. Otherwise the result is
-    the Kronecker product of the two relation matrices indexed by the surviving pairs: the world
-    relation restricted to ``world_of`` (a world once per surviving event), each of its entries
-    kept where the (small, dense) event relation relates the two entries' events."""
-    import scipy.sparse as sp
-
-    if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
-        # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
-        # np.unique(..., return_inverse=True), in order of their first world.
-        return Partition(world_relation.labels[world_of] * event_relation.n_blocks
-                         + event_relation.labels[event_of])
-    restricted = world_relation.restrict(world_of).to_csr()
-    rows = np.repeat(np.arange(len(world_of)), np.diff(restricted.indptr))
-    event_matrix = event_relation.to_csr().toarray()
-    kept = event_matrix[event_of[rows], event_of[restricted.indices]]
-    indptr = np.concatenate([[0], np.cumsum(np.bincount(rows[kept], minlength=len(world_of)))])
-    return SparseRelation(sp.csr_matrix(
-        (np.ones(int(kept.sum()), dtype=bool), restricted.indices[kept], indptr),
-        shape=restricted.shape))
-
-
-def _updated_valuation(
-    event_model: EventModel,
-    before: checking.Checker,
-    world_of: np.ndarray,
-    event_of: np.ndarray,
-) -> tuple[tuple[str, ...], np.ndarray]:
-    """The atoms and valuation matrix of the product: row k is world_of[k]'s row, each assigned
-    atom rewritten to its postcondition under event_of[k], evaluated before the update (by the
-    checker of the model before the update, which memoises shared sub-formulas)."""
-    model = before.model
-    changed = sorted(event_model.changed_atoms())
-    atoms = model.atoms + tuple(atom for atom in changed if atom not in model.atoms)
-    valuation = np.zeros((len(world_of), len(atoms)), dtype=bool)
-    valuation[:, : len(model.atoms)] = model.valuation[world_of]
-    column_of = {atom: column for column, atom in enumerate(atoms)}
-    for atom in changed:
-        after = np.empty((model.n_worlds, event_model.n_events), dtype=bool)
-        unchanged = model.atom_extension(atom)
-        for event, post in enumerate(event_model.postconditions):
-            assigned = post.get(atom)
-            after[:, event] = unchanged if assigned is None else before.extension(assigned)
-        valuation[:, column_of[atom]] = after[world_of, event_of]
-    return atoms, valuation
-
-
-def _pair_names(
-    model: KripkeModel, event_model: EventModel, world_of: np.ndarray, event_of: np.ndarray
-) -> tuple[str, ...]:
-    """The names ``w.e`` of the surviving pairs (an error if two pairs would share a name)."""
-    world_names = np.array(model.world_names, dtype=object)
-    suffixes = np.array(["." + name for name in event_model.event_names], dtype=object)
-    names = tuple((world_names[world_of] + suffixes[event_of]).tolist())
-    if len(set(names)) != len(names):
-        seen: set[str] = set()
-        duplicate = next(name for name in names if name in seen or seen.add(name))
-        raise UpdateError(f"the product names two worlds {duplicate!r}: world and event names "
-                          "containing '.' collide")
-    return names

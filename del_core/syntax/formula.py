@@ -28,6 +28,7 @@ from del_core.errors import FormulaError, FormulaTypeError
 __all__ = [
     "KEYWORDS",
     "NAME_PATTERN",
+    "as_formula",
     "Formula",
     "AtomicFormula",
     "Top",
@@ -71,6 +72,22 @@ def is_name(text: str) -> bool:
     (True, False, False, True)
     """
     return bool(_NAME.fullmatch(text)) and text not in KEYWORDS
+
+
+def as_formula(formula: Formula | str) -> Formula:
+    """A formula node, parsing text with ``del_core.syntax.parser.parse`` (a node is returned
+    as it is; the parser is imported on first use of text).
+
+    >>> as_formula(Atom("p")) == as_formula("p") == Atom("p")
+    True
+    """
+    if isinstance(formula, Formula):
+        return formula
+    if isinstance(formula, str):
+        from del_core.syntax.parser import parse
+
+        return parse(formula)
+    raise FormulaTypeError(f"expected a Formula or its text, got {type(formula).__name__}")
 
 
 def _check_name(kind: str, text: object) -> None:
