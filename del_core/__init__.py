@@ -29,6 +29,7 @@ _EXPORTS = {
     "FormulaSyntaxError": "del_core.errors",
     "FormulaTypeError": "del_core.errors",
     "ModelError": "del_core.errors",
+    "NotAnAtomError": "del_core.errors",
     "UnknownAgentError": "del_core.errors",
     "UpdateError": "del_core.errors",
     "ModelFile": "del_core.io",
@@ -143,6 +144,7 @@ __all__ = [
     "ModelError",
     "ModelFile",
     "Not",
+    "NotAnAtomError",
     "Observes",
     "Or",
     "Partition",
@@ -213,6 +215,7 @@ if TYPE_CHECKING:  # the same names, for type checkers and editors
         FormulaSyntaxError,
         FormulaTypeError,
         ModelError,
+        NotAnAtomError,
         UnknownAgentError,
         UpdateError,
     )

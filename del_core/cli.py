@@ -123,18 +123,6 @@ def _load_event_file(path: str) -> EventModel:
     return load_event_model(path)
 
 
-def _agent_difference(agents: Sequence[str], model_agents: Sequence[str]) -> str:
-    """How an event model's agents differ from the model's, in words ("" when they agree)."""
-    missing = [agent for agent in model_agents if agent not in agents]
-    unknown = [agent for agent in agents if agent not in model_agents]
-    details = []
-    if missing:
-        details.append(f"missing agents {', '.join(map(repr, missing))}")
-    if unknown:
-        details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
-    return "; ".join(details)
-
-
 @dataclass(frozen=True)
 class Plan:
     """Everything the command line asks for, loaded and parsed."""
@@ -164,10 +152,9 @@ def _load_plan(args: argparse.Namespace) -> Plan:
                              "[A-Za-z][A-Za-z0-9_]*, not a keyword, not beginning with a modal "
                              "prefix, as in formulas [NAME:e])")
         event_model = _load_event_file(path)
-        difference = _agent_difference(event_model.agents, loaded.model.agents)
+        difference = event_model.agents_difference(loaded.model.agents)
         if difference:
-            raise UsageError(f"--events {entry!r}: the event model's agents must be the "
-                             f"model's ({', '.join(loaded.model.agents)}): {difference}")
+            raise UsageError(f"--events {entry!r}: {difference}")
         event_models[name] = event_model
     steps: list[tuple[str, StepKind, object]] = []
     for index, step in enumerate(args.steps, start=1):

@@ -34,8 +34,7 @@ from del_core.errors import DelError, ModelError
 from del_core.models.frames import equivalence_partition
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Relation, SparseRelation
-from del_core.syntax.formula import is_name
-from del_core.syntax.parser import parse_atom
+from del_core.syntax.parser import atom_key
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -75,12 +74,10 @@ def to_networkx(model: KripkeModel) -> nx.MultiDiGraph:
 
 
 def _atom_key(text: object, node: Hashable) -> str:
-    if isinstance(text, str) and is_name(text):
-        return text
     if not isinstance(text, str):
         raise ModelError(f"node {node!r}: atom {text!r} is not a string")
     try:
-        return parse_atom(text).key
+        return atom_key(text)
     except DelError as error:
         raise ModelError(f"node {node!r}: {text!r} is not an atom: {error}") from None
 

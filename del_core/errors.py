@@ -8,6 +8,7 @@ __all__ = [
     "FormulaSyntaxError",
     "FormulaTypeError",
     "ModelError",
+    "NotAnAtomError",
     "UnknownAgentError",
     "UpdateError",
 ]
@@ -83,6 +84,11 @@ def _caret_context(text: str, line: int, column: int) -> str:
         index = index - start + len(head)
     padding = "".join("\t" if character == "\t" else " " for character in shown[:index])
     return f"{shown}\n{padding}{' ' * (index - len(padding))}^"
+
+
+class NotAnAtomError(FormulaSyntaxError):
+    """Text that parses, but to a formula that is not one atom, where an atom is needed (a
+    valuation key, a postcondition's atom)."""
 
 
 class ModelError(DelError, ValueError):

@@ -42,13 +42,13 @@ from typing import IO, Any
 
 import numpy as np
 
-from del_core.errors import DelError, ModelError
+from del_core.errors import DelError, ModelError, NotAnAtomError
 from del_core.files import write_atomically
-from del_core.models.events import EventModel
+from del_core.models.events import EventModel, agents_difference
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
-from del_core.syntax.formula import AtomicFormula, Formula, Top, is_name
-from del_core.syntax.parser import parse
+from del_core.syntax.formula import Formula, Top, is_name
+from del_core.syntax.parser import atom_key, parse
 
 __all__ = [
     "ModelFile",
@@ -200,15 +200,12 @@ class _Reader:
 
     def atom_key(self, text: str, path: str, what: str = "atom") -> str:
         """The valuation key of an atom's text (``A2 @ A1`` -> ``A1@A2``)."""
-        if is_name(text):
-            return text
         try:
-            formula = parse(text)
-        except (DelError, ValueError) as error:
+            return atom_key(text)
+        except NotAnAtomError:
+            raise self.error(path, f"{text!r} is not an atom ({_ATOM_FORMS})") from None
+        except DelError as error:
             raise self.syntax_error(path, what, text, error) from None
-        if not isinstance(formula, AtomicFormula):
-            raise self.error(path, f"{text!r} is not an atom ({_ATOM_FORMS})")
-        return formula.key
 
     def formula(self, value: object, path: str) -> Formula:
         text = self.string(value, path, "a string (a formula)")
@@ -481,9 +478,9 @@ def _read_event_model(reader: _Reader, value: object, path: str,
     reader.keys(data, path, _EVENT_MODEL_KEYS, _EVENT_MODEL_REQUIRED)
     agents_path = _child(path, "agents")
     agents = _read_agents(reader, data["agents"], agents_path)
-    if model_agents is not None and set(agents) != set(model_agents):
-        raise reader.error(agents_path, f"the event model's agents ({', '.join(agents)}) "
-                           f"differ from the model's ({', '.join(model_agents)})")
+    difference = "" if model_agents is None else agents_difference(agents, model_agents)
+    if difference:
+        raise reader.error(agents_path, difference)
     events_path = _child(path, "events")
     events = reader.object(data["events"], events_path, "an object (event name -> event)")
     if not events:
@@ -681,13 +678,11 @@ def _check_names(agents: Sequence[str], names: Sequence[str], kind: str,
 
 def _check_atom_keys(keys: Iterable[str]) -> None:
     for key in keys:
-        if is_name(key):
-            continue
         try:
-            formula = parse(key)
-        except (DelError, ValueError):
-            formula = None
-        if not isinstance(formula, AtomicFormula) or formula.key != key:
+            canonical = atom_key(key)
+        except DelError:
+            canonical = None
+        if canonical != key:
             raise ModelError(f"cannot save: {key!r} is not the valuation key of an atom "
                              f"({_ATOM_FORMS})")
 
@@ -709,10 +704,9 @@ def _check_model(model: KripkeModel, event_models: Mapping[str, EventModel] | No
     for label, event_model in (event_models or {}).items():
         if not is_name(label):
             raise ModelError(f"cannot save: invalid event model name {label!r}")
-        if set(event_model.agents) != set(model.agents):
-            raise ModelError(f"cannot save: the agents of event model {label!r} "
-                             f"({', '.join(event_model.agents)}) differ from the model's "
-                             f"({', '.join(model.agents)})")
+        difference = event_model.agents_difference(model.agents)
+        if difference:
+            raise ModelError(f"cannot save: event model {label!r}: {difference}")
         _check_event_model(event_model)
 
 

@@ -32,7 +32,7 @@ from del_core.models.frames import equivalence_partition
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.syntax.formula import is_name
-from del_core.syntax.parser import parse_atom
+from del_core.syntax.parser import atom_key
 
 __all__ = ["from_observations", "from_indistinguishability", "MAX_OBSERVATION_ATOMS"]
 
@@ -42,13 +42,11 @@ MAX_OBSERVATION_ATOMS = 26
 
 
 def _atom_key(text: str, where: str) -> str:
-    """The valuation key of an atom's text (``A2 @ A1`` -> ``A1@A2``)."""
-    if isinstance(text, str) and is_name(text):
-        return text
+    """The valuation key of an atom's text (``A2 @ A1`` -> ``A1@A2``), errors naming ``where``."""
     if not isinstance(text, str):
         raise ModelError(f"{where}: expected an atom (a string), got {text!r}")
     try:
-        return parse_atom(text).key
+        return atom_key(text)
     except DelError as error:
         raise ModelError(f"{where}: {text!r} is not an atom: {error}") from None
 

@@ -28,8 +28,8 @@ import numpy as np
 from del_core.errors import FormulaSyntaxError, ModelError
 from del_core.models.events import EventModel
 from del_core.models.relations import Partition, Relation, SparseRelation
-from del_core.syntax.formula import AtomicFormula, Bottom, Formula, Not, Top, is_name
-from del_core.syntax.parser import parse, parse_atom
+from del_core.syntax.formula import AtomicFormula, Bottom, Formula, Not, Top
+from del_core.syntax.parser import atom_key, parse
 
 __all__ = [
     "announcement_event",
@@ -55,10 +55,8 @@ def _atom_key(atom: str | AtomicFormula, where: str) -> str:
     if not isinstance(atom, str):
         raise ModelError(f"{where}: an atom is its text or an atom node, not "
                          f"{type(atom).__name__} {atom!r}")
-    if is_name(atom):
-        return atom
     try:
-        return parse_atom(atom).key
+        return atom_key(atom)
     except FormulaSyntaxError as error:
         raise ModelError(f"{where}: {atom!r} is not an atom: {error.reason}") from None
 

@@ -25,7 +25,7 @@ from del_core.errors import ModelError, UnknownAgentError, UpdateError
 from del_core.models.relations import Relation, as_relation
 from del_core.syntax.formula import EventUpdate, EventUpdateDual, Formula
 
-__all__ = ["EventModel", "event_model_cycle"]
+__all__ = ["EventModel", "agents_difference", "event_model_cycle"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,21 +109,17 @@ class EventModel:
         return frozenset(node.model for formula in formulas for node in formula.walk()
                          if isinstance(node, (EventUpdate, EventUpdateDual)))
 
+    def agents_difference(self, agents: Iterable[str]) -> str:
+        """How the event model's agents differ from ``agents`` (a model's), in words ("" when
+        they agree): :func:`agents_difference`."""
+        return agents_difference(self.agents, agents)
+
     def check_agents(self, agents: Iterable[str]) -> None:
-        """Raise ``UpdateError`` unless the event model's agents are ``agents`` (a model's),
-        saying which are missing and which are foreign: the check before any product."""
-        wanted = tuple(agents)
-        if set(wanted) == set(self.agents):
-            return
-        missing = sorted(set(wanted) - set(self.agents))
-        unknown = sorted(set(self.agents) - set(wanted))
-        details = []
-        if missing:
-            details.append(f"missing agents {', '.join(map(repr, missing))}")
-        if unknown:
-            details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
-        raise UpdateError("the event model's agents must be the model's "
-                          f"({', '.join(wanted)}): {'; '.join(details)}")
+        """Raise ``UpdateError`` unless the event model's agents are ``agents`` (a model's):
+        the check before any product."""
+        difference = self.agents_difference(agents)
+        if difference:
+            raise UpdateError(difference)
 
     def knowledge_relation(self, agent: str) -> Relation:
         """The relation over events for ``K_agent``."""
@@ -195,3 +191,29 @@ def event_model_cycle(name: str, event_models: Mapping[str, EventModel]) -> tupl
                 parent[used] = current
                 stack.append(used)
     return None
+
+
+def agents_difference(event_agents: Iterable[str], model_agents: Iterable[str]) -> str:
+    """How an event model's agents differ from a model's, in words: the one message every check
+    of the agents gives (updates, ``[E:e]``, model files, ``--events``), "" when they agree.
+
+    >>> difference = agents_difference(("a", "c"), ("a", "b"))
+    >>> difference.startswith("the event model's agents must be the model's (a, b): ")
+    True
+    >>> difference.split(": ", 1)[1]
+    "missing agents 'b'; agents not in the model 'c'"
+    >>> agents_difference(("b", "a"), ("a", "b"))
+    ''
+    """
+    theirs, wanted = tuple(event_agents), tuple(model_agents)
+    if set(wanted) == set(theirs):
+        return ""
+    missing = [agent for agent in wanted if agent not in theirs]
+    unknown = [agent for agent in theirs if agent not in wanted]
+    details = []
+    if missing:
+        details.append(f"missing agents {', '.join(map(repr, missing))}")
+    if unknown:
+        details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
+    return (f"the event model's agents must be the model's ({', '.join(wanted)}): "
+            f"{'; '.join(details)}")

@@ -27,7 +27,7 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from lark.lexer import BasicLexer, LexerThread
 
-from del_core.errors import FormulaSyntaxError, FormulaTypeError
+from del_core.errors import FormulaSyntaxError, FormulaTypeError, NotAnAtomError
 from del_core.syntax.formula import (
     KEYWORDS,
     And,
@@ -53,9 +53,10 @@ from del_core.syntax.formula import (
     Or,
     Predicate,
     Top,
+    is_name,
 )
 
-__all__ = ["build_parser", "grammar_text", "parse", "parse_atom"]
+__all__ = ["atom_key", "build_parser", "grammar_text", "parse", "parse_atom"]
 
 _GRAMMAR_FILE = "del.lark"
 
@@ -265,12 +266,31 @@ def parse_atom(text: str) -> AtomicFormula:
     """
     formula = parse(text)
     if not isinstance(formula, AtomicFormula):
-        raise FormulaSyntaxError.at_offset(
+        raise NotAnAtomError.at_offset(
             f"expected an atom (p, track(A1, p11_2) or A1 @ A2), found the formula '{formula}'",
             text,
             len(text) - len(text.lstrip()),
         )
     return formula
+
+
+def atom_key(text: str) -> str:
+    """The valuation key of the atom written in ``text``: the one way del_core turns an atom's
+    text into the key of its valuation column.
+
+    A plain name is its own key (without parsing); ``"track(A1, p11_2)"`` is
+    ``track(A1,p11_2)`` and ``"A2 @ A1"`` is ``A1@A2``. Raises ``FormulaTypeError`` for what is not
+    text, ``FormulaSyntaxError`` for text that does not parse and its subclass
+    ``NotAnAtomError`` for a formula that is not one atom.
+
+    >>> atom_key("p"), atom_key("track(A1, p11_2)"), atom_key("A2 @ A1")
+    ('p', 'track(A1,p11_2)', 'A1@A2')
+    """
+    if not isinstance(text, str):
+        raise FormulaTypeError(f"an atom is written as text, not {type(text).__name__} {text!r}")
+    if is_name(text):
+        return text
+    return parse_atom(text).key
 
 
 # -- explaining what went wrong ------------------------------------------------------------------

@@ -219,7 +219,8 @@ def test_saving_event_models_with_other_agents_is_refused():
     model = model_from_dict(SPEC_MODEL)
     other = event_model_from_dict({**SPEC_EVENT_MODEL, "agents": ["a"],
                                    "relations": {"a": {"partition": [["e0", "e1"]]}}})
-    with pytest.raises(ModelError, match=r"agents of event model 'E' .* differ"):
+    with pytest.raises(ModelError, match=r"event model 'E': the event model's agents must be "
+                       r"the model's \(a, b\): missing agents 'b'"):
         dumps_model(model, event_models={"E": other})
 
 

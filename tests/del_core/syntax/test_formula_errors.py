@@ -47,3 +47,18 @@ def test_what_is_not_a_formula_raises_a_formula_type_error():
         with pytest.raises(FormulaTypeError) as caught:
             build()
         assert isinstance(caught.value, DelError) and isinstance(caught.value, TypeError)
+
+
+def test_one_atom_key_for_every_reader_of_atoms():
+    from del_core.errors import FormulaSyntaxError, NotAnAtomError
+    from del_core.syntax.parser import atom_key
+
+    assert [atom_key(text) for text in ("p", "track(A1, p11_2)", "A2 @ A1", " q ")] == [
+        "p", "track(A1,p11_2)", "A1@A2", "q"]
+    with pytest.raises(NotAnAtomError, match="found the formula 'p & q'"):
+        atom_key("p & q")
+    with pytest.raises(FormulaSyntaxError) as caught:
+        atom_key("p &")
+    assert not isinstance(caught.value, NotAnAtomError)
+    with pytest.raises(FormulaTypeError):
+        atom_key(3)
