@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from del_core.errors import ModelError, UnknownAgentError, UpdateError
-from del_core.models.relations import Relation, as_relation
+from del_core.models.relations import Relation, as_relation, check_relations
 from del_core.syntax.formula import EventUpdate, EventUpdateDual, Formula
 
 __all__ = ["EventModel", "agents_difference", "event_model_cycle"]
@@ -61,16 +61,7 @@ class EventModel:
             raise ModelError("duplicate agent names")
         if len(pre) != m or len(post) != m:
             raise ModelError("one precondition and one postcondition map are needed per event")
-        if set(knowledge) != set(agents):
-            raise ModelError("every agent needs exactly one knowledge relation over events")
-        if not set(belief) <= set(agents):
-            unknown = sorted(set(belief) - set(agents))
-            raise ModelError(f"belief relations for unknown agents {unknown}")
-        for relations in (knowledge, belief):
-            for agent, relation in relations.items():
-                if relation.n_worlds != m:
-                    raise ModelError(f"relation of {agent!r} has {relation.n_worlds} events, "
-                                     f"the event model has {m}")
+        check_relations(agents, knowledge, belief, m, "events")
         if not designated:
             raise ModelError("an event model needs at least one designated event")
         if any(not 0 <= e < m for e in designated):

@@ -27,7 +27,7 @@ from types import MappingProxyType
 import numpy as np
 
 from del_core.errors import ModelError, UnknownAgentError
-from del_core.models.relations import Relation, as_relation
+from del_core.models.relations import Relation, as_relation, check_relations, readonly
 
 __all__ = ["KripkeModel"]
 
@@ -64,8 +64,8 @@ class KripkeModel:
         agents = tuple(self.agents)
         names = tuple(self.world_names)
         atoms = tuple(self.atoms)
-        valuation = np.array(self.valuation, dtype=bool, copy=True).reshape(len(names), len(atoms))
-        valuation.setflags(write=False)
+        valuation = readonly(
+            np.array(self.valuation, dtype=bool, copy=True).reshape(len(names), len(atoms)))
         knowledge = _frozen_mapping(self.knowledge)
         belief = _frozen_mapping(self.belief)
         designated = tuple(int(w) for w in self.designated)
@@ -76,18 +76,7 @@ class KripkeModel:
             raise ModelError("duplicate world names")
         if len(set(atoms)) != len(atoms):
             raise ModelError("duplicate atoms")
-        if set(knowledge) != set(agents):
-            missing = sorted(set(agents) - set(knowledge))
-            extra = sorted(set(knowledge) - set(agents))
-            raise ModelError(f"knowledge relations: missing for {missing}, unknown agents {extra}")
-        if not set(belief) <= set(agents):
-            unknown = sorted(set(belief) - set(agents))
-            raise ModelError(f"belief relations for unknown agents {unknown}")
-        for kind, relations in (("knowledge", knowledge), ("belief", belief)):
-            for agent, relation in relations.items():
-                if relation.n_worlds != n:
-                    raise ModelError(f"{kind} relation of {agent!r} has "
-                                     f"{relation.n_worlds} worlds, the model has {n}")
+        check_relations(agents, knowledge, belief, n, "worlds")
         if any(not 0 <= w < n for w in designated):
             raise ModelError("designated world out of range")
         object.__setattr__(self, "agents", agents)

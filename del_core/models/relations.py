@@ -15,7 +15,7 @@ worlds, and conversion to a scipy CSR matrix.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -24,12 +24,21 @@ import numpy as np
 if TYPE_CHECKING:
     import scipy.sparse as sp
 
-__all__ = ["Partition", "SparseRelation", "Relation", "as_relation"]
+__all__ = ["Partition", "SparseRelation", "Relation", "as_relation", "check_relations",
+           "readonly"]
 
 
-def _readonly(array: np.ndarray) -> np.ndarray:
+def readonly(array: np.ndarray) -> np.ndarray:
+    """``array`` itself, made read-only: the one contract for every array del_core hands out
+    (labels, valuations, extensions, origins). Pass an array no caller can still write: a new
+    one or a private copy; it is not copied here.
+
+    >>> readonly(np.zeros(2)).flags.writeable
+    False
+    """
     array.setflags(write=False)
     return array
+
 
 
 def _canonical_labels(labels: np.ndarray) -> np.ndarray:
@@ -66,7 +75,7 @@ class Partition:
         labels = np.asarray(self.labels, dtype=np.int64)
         if labels.ndim != 1:
             raise ValueError("partition labels must be one-dimensional")
-        object.__setattr__(self, "labels", _readonly(_canonical_labels(labels)))
+        object.__setattr__(self, "labels", readonly(_canonical_labels(labels)))
 
     @classmethod
     def from_blocks(cls, blocks: Iterable[Iterable[int]], n_worlds: int) -> Partition:
@@ -168,9 +177,8 @@ class SparseRelation:
         matrix.eliminate_zeros()
         matrix.sum_duplicates()
         matrix.sort_indices()
-        matrix.data.setflags(write=False)
-        matrix.indices.setflags(write=False)
-        matrix.indptr.setflags(write=False)
+        for part in (matrix.data, matrix.indices, matrix.indptr):
+            readonly(part)
         object.__setattr__(self, "matrix", matrix)
 
     @classmethod
@@ -240,3 +248,27 @@ def as_relation(value: Relation | sp.spmatrix | np.ndarray) -> Relation:
     import scipy.sparse as sp
 
     return SparseRelation(sp.csr_matrix(value))
+
+
+def check_relations(agents: tuple[str, ...], knowledge: Mapping[str, Relation],
+                    belief: Mapping[str, Relation], size: int, unit: str) -> None:
+    """The relation checks Kripke models and event models share (``unit``: "worlds" or
+    "events", ``size`` of them): exactly one knowledge relation per agent, belief relations
+    only for agents, every relation over all ``size`` worlds or events. ``ModelError`` if not.
+    """
+    from del_core.errors import ModelError
+
+    owner = "the model" if unit == "worlds" else "the event model"
+    if set(knowledge) != set(agents):
+        missing = [agent for agent in agents if agent not in knowledge]
+        extra = sorted(set(knowledge) - set(agents))
+        raise ModelError(f"every agent needs exactly one knowledge relation over {unit}: "
+                         f"missing for {missing}, unknown agents {extra}")
+    if not set(belief) <= set(agents):
+        unknown = sorted(set(belief) - set(agents))
+        raise ModelError(f"belief relations for unknown agents {unknown}")
+    for kind, relations in (("knowledge", knowledge), ("belief", belief)):
+        for agent, relation in relations.items():
+            if relation.n_worlds != size:
+                raise ModelError(f"{kind} relation of {agent!r} has {relation.n_worlds} "
+                                 f"{unit}, {owner} has {size}")

@@ -54,7 +54,7 @@ import numpy as np
 from del_core.errors import DelError, ModelError
 from del_core.models.events import EventModel, event_model_cycle
 from del_core.models.kripke import KripkeModel
-from del_core.models.relations import Partition, Relation, SparseRelation
+from del_core.models.relations import Partition, Relation, SparseRelation, readonly
 from del_core.semantics.product import product_model
 from del_core.syntax.formula import (
     And,
@@ -124,9 +124,6 @@ KNOWLEDGE = RelationKind.KNOWLEDGE
 BELIEF = RelationKind.BELIEF
 
 
-def _readonly(array: np.ndarray) -> np.ndarray:
-    array.setflags(write=False)
-    return array
 
 
 # -- the modal operators, one vectorised step each ----------------------------------------------
@@ -643,7 +640,7 @@ class Checker:
             kept = np.flatnonzero(self.extension(announced))
             restricted = self._model.restrict(kept)
             self._restrictions[announced] = Restriction(
-                Checker(restricted, self._event_models), _readonly(kept))
+                Checker(restricted, self._event_models), readonly(kept))
         return self._restrictions[announced]
 
     def event_model(self, name: str) -> EventModel:
@@ -690,8 +687,8 @@ class Checker:
                 self._model, event_model, self.preconditions(event_model), self.extension)
             self._products[name] = Product(
                 Checker(product, self._event_models), event_model,
-                _readonly(np.asarray(world_of, dtype=np.int64)),
-                _readonly(np.asarray(event_of, dtype=np.int64)))
+                readonly(np.asarray(world_of, dtype=np.int64)),
+                readonly(np.asarray(event_of, dtype=np.int64)))
         return self._products[name]
 
     def chosen_events(self, node: EventUpdate | EventUpdateDual) -> np.ndarray:
@@ -819,7 +816,7 @@ def _evaluate(checker: Checker, formula: Formula) -> np.ndarray:
             stack.append((context, node, True))
             stack.append((inner, node.operand, False))  # type: ignore[attr-defined]
             continue
-        memo[node] = _readonly(context._compute(node, inner))
+        memo[node] = readonly(context._compute(node, inner))
         context._computed += 1
     return checker._extensions[formula]
 
