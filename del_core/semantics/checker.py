@@ -27,6 +27,10 @@ over all worlds at once, never a Python loop over worlds or edges:
   event model (the kernel ``del_core.semantics.product.product_model``) and map ψ's extension back
   through each new world's origin.
 
+The operators are the functions of :mod:`del_core.semantics.operators`, the closure of ``C_G``
+:mod:`del_core.semantics.closure` and the product :mod:`del_core.semantics.product`; their names
+are importable from here as well.
+
 Atoms the model never mentions are false everywhere; an agent the model does not have raises
 ``UnknownAgentError``; an event model or event that is not known raises ``ModelError``.
 
@@ -45,16 +49,27 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
-from functools import cached_property
 from types import MappingProxyType
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from del_core.errors import DelError, ModelError
 from del_core.models.events import EventModel, event_model_cycle
 from del_core.models.kripke import KripkeModel
-from del_core.models.relations import Partition, Relation, SparseRelation, readonly
+from del_core.models.relations import Relation, readonly
+from del_core.semantics.closure import TransitiveClosure
+from del_core.semantics.operators import (
+    box_after_announcement,
+    box_after_events,
+    common_knowledge,
+    diamond_after_announcement,
+    diamond_after_events,
+    distributed_knowledge,
+    everybody_knows,
+    intersect_relations,
+    knows,
+    knows_whether,
+)
 from del_core.semantics.product import product_model
 from del_core.syntax.formula import (
     And,
@@ -79,9 +94,6 @@ from del_core.syntax.formula import (
     Top,
     as_formula,
 )
-
-if TYPE_CHECKING:
-    import scipy.sparse as sp
 
 __all__ = [
     "KNOWLEDGE",
@@ -122,367 +134,6 @@ class RelationKind(str, Enum):
 KNOWLEDGE = RelationKind.KNOWLEDGE
 #: The belief relations (``B``, ``CB``).
 BELIEF = RelationKind.BELIEF
-
-
-
-
-# -- the modal operators, one vectorised step each ----------------------------------------------
-
-
-def knows(relation: Relation, operand: np.ndarray) -> np.ndarray:
-    """``K_a φ`` (and ``B_a φ`` over the belief relation): true at w iff φ holds at every v with
-    w R_a v (vacuously at a world with no successor).
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition
-    >>> knows(Partition.from_blocks([[0, 1], [2]], 3), np.array([True, False, True])).tolist()
-    [False, False, True]
-    """
-    return relation.box(operand)
-
-
-def knows_whether(relation: Relation, operand: np.ndarray) -> np.ndarray:
-    """``Kw_a φ``: true at w iff ``K_a φ | K_a !φ`` holds at w.
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition
-    >>> blocks = Partition.from_blocks([[0, 1], [2, 3]], 4)
-    >>> knows_whether(blocks, np.array([True, True, True, False])).tolist()
-    [True, True, False, False]
-    """
-    return relation.box(operand) | relation.box(~operand)
-
-
-def everybody_knows(relations: Sequence[Relation], operand: np.ndarray) -> np.ndarray:
-    """``E_G φ``: true at w iff ``K_a φ`` holds at w for every agent a of the group G.
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition
-    >>> a, b = Partition.from_blocks([[0, 1], [2]], 3), Partition.from_blocks([[0], [1, 2]], 3)
-    >>> everybody_knows([a, b], np.array([True, True, False])).tolist()
-    [True, False, False]
-    """
-    result = np.ones(operand.shape[0], dtype=bool)
-    for relation in relations:
-        result &= relation.box(operand)
-    return result
-
-
-def intersect_relations(relations: Sequence[Relation]) -> Relation:
-    """The intersection of relations over the same worlds: w R v iff w R_a v for every one.
-
-    Partitions meet into the partition of their combined block labels (``np.unique`` over label
-    pairs, one relation at a time); sparse relations multiply elementwise; in a mixed list the
-    sparse pairs are kept where both worlds share every partition's block.
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition
-    >>> a = Partition.from_blocks([[0, 1, 2], [3]], 4)
-    >>> b = Partition.from_blocks([[0, 1], [2, 3]], 4)
-    >>> intersect_relations([a, b])
-    Partition(blocks=[[0, 1], [2], [3]])
-    """
-    import scipy.sparse as sp
-
-    if not relations:
-        raise ValueError("cannot intersect an empty list of relations")
-    if len(relations) == 1:
-        return relations[0]
-    partitions = [r for r in relations if isinstance(r, Partition)]
-    matrices = [r.matrix for r in relations if isinstance(r, SparseRelation)]
-    if not matrices:
-        labels = partitions[0].labels
-        for partition in partitions[1:]:
-            combined = labels * max(partition.n_blocks, 1) + partition.labels
-            labels = np.unique(combined, return_inverse=True)[1].reshape(-1)
-        return Partition(labels)
-    matrix = matrices[0]
-    for other in matrices[1:]:
-        matrix = sp.csr_matrix(matrix.multiply(other), dtype=bool)
-    if partitions:
-        pairs = matrix.tocoo()
-        kept = np.ones(pairs.nnz, dtype=bool)
-        for partition in partitions:
-            kept &= partition.labels[pairs.row] == partition.labels[pairs.col]
-        matrix = sp.csr_matrix((np.ones(int(kept.sum()), dtype=bool),
-                                (pairs.row[kept], pairs.col[kept])), shape=matrix.shape)
-    return SparseRelation(matrix)
-
-
-def distributed_knowledge(relations: Sequence[Relation], operand: np.ndarray) -> np.ndarray:
-    """``D_G φ``: true at w iff φ holds at every v that every agent of G considers possible
-    from w (the box of the intersection of the group's relations).
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition
-    >>> a, b = Partition.from_blocks([[0, 1, 2]], 3), Partition.from_blocks([[0, 1], [2]], 3)
-    >>> distributed_knowledge([a, b], np.array([True, True, False])).tolist()
-    [True, True, False]
-    """
-    return intersect_relations(relations).box(operand)
-
-
-@dataclass(frozen=True, eq=False)
-class TransitiveClosure:
-    """The transitive closure R⁺ of the union R of some agents' relations: w R⁺ v iff a path of
-    one step or more, each step in some agent's relation, leads from w to v.
-
-    It is never built as a matrix. For partitions only, w R⁺ v iff w and v lie in the same
-    connected component of the union (every block relation is reflexive). Otherwise it is
-    represented by a graph over the worlds plus one auxiliary node per partition block (world →
-    block node → world) in which w R⁺ v iff a non-empty path leads from w to v.
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition, SparseRelation
-    >>> a = Partition.from_blocks([[0, 1], [2], [3]], 4)
-    >>> b = Partition.from_blocks([[0], [1, 2], [3]], 4)
-    >>> TransitiveClosure(("a", "b"), (a, b)).components
-    Partition(blocks=[[0, 1, 2], [3]])
-    >>> chain = SparseRelation.from_edges([(0, 1), (1, 2)], 3)
-    >>> TransitiveClosure(("a",), (chain,)).box(np.array([True, True, False])).tolist()
-    [False, False, True]
-    """
-
-    agents: tuple[str, ...]
-    relations: tuple[Relation, ...]
-
-    def __post_init__(self) -> None:
-        if not self.relations or len(self.agents) != len(self.relations):
-            raise ValueError("a transitive closure needs one relation per agent, at least one")
-        if len({r.n_worlds for r in self.relations}) != 1:
-            raise ValueError("the relations of a transitive closure must share their worlds")
-
-    @property
-    def n_worlds(self) -> int:
-        return self.relations[0].n_worlds
-
-    @cached_property
-    def components(self) -> Partition | None:
-        """For partitions only, the connected components of the union (None otherwise)."""
-        import scipy.sparse as sp
-
-        if not all(isinstance(r, Partition) for r in self.relations):
-            return None
-        if len(self.relations) == 1:
-            return self.relations[0]
-        # One edge from each world to its block node in each partition, built directly in CSR
-        # form (row w lists its k block nodes): nothing to sort.
-        n, k = self.n_worlds, len(self.relations)
-        offsets = np.cumsum([n] + [r.n_blocks for r in self.relations])
-        block_nodes = np.column_stack([offset + r.labels for offset, r in
-                                       zip(offsets[:-1], self.relations, strict=True)])
-        count = int(offsets[-1])
-        indptr = np.concatenate([np.arange(0, n * k + 1, k), np.full(count - n, n * k)])
-        graph = sp.csr_matrix((np.ones(n * k, dtype=np.int8), block_nodes.reshape(-1), indptr),
-                              shape=(count, count))
-        labels = _csgraph().connected_components(graph, directed=False)[1]
-        return Partition(labels[:n])
-
-    @cached_property
-    def _block_node_agents(self) -> np.ndarray:
-        """The index (into ``agents``) of the partition each auxiliary block node belongs to."""
-        owners = [np.full(r.n_blocks, index, dtype=np.int64)
-                  for index, r in enumerate(self.relations) if isinstance(r, Partition)]
-        return np.concatenate(owners) if owners else np.zeros(0, dtype=np.int64)
-
-    @cached_property
-    def _graph(self) -> sp.csr_matrix:
-        """Worlds 0..n-1 then the block nodes: every sparse pair as an edge, and for each
-        partition block an edge from each member to the block node and back."""
-        import scipy.sparse as sp
-
-        n = self.n_worlds
-        sources, targets = [], []
-        offset = n
-        for relation in self.relations:
-            if isinstance(relation, Partition):
-                worlds = np.arange(n, dtype=np.int64)
-                block_nodes = offset + relation.labels
-                sources += [worlds, block_nodes]
-                targets += [block_nodes, worlds]
-                offset += relation.n_blocks
-            else:
-                pairs = relation.matrix.tocoo()
-                sources.append(pairs.row.astype(np.int64))
-                targets.append(pairs.col.astype(np.int64))
-        rows = np.concatenate(sources) if sources else np.zeros(0, dtype=np.int64)
-        columns = np.concatenate(targets) if targets else np.zeros(0, dtype=np.int64)
-        graph = sp.csr_matrix((np.ones(len(rows), dtype=np.int32), (rows, columns)),
-                              shape=(offset, offset))
-        graph.sum_duplicates()
-        graph.data[:] = 1
-        return graph
-
-    @cached_property
-    def _reverse_graph(self) -> sp.csr_matrix:
-        return self._graph.T.tocsr()
-
-    def box(self, operand: np.ndarray) -> np.ndarray:
-        """``box(ext)[w]``: ext holds at every v with w R⁺ v (paths of one step or more)."""
-        if self.components is not None:
-            return self.components.box(operand)
-        graph = self._graph
-        failing = np.zeros(graph.shape[0], dtype=np.int32)
-        failing[: self.n_worlds] = ~operand
-        into_failing = np.flatnonzero(graph @ failing)
-        if into_failing.size == 0:
-            return np.ones(self.n_worlds, dtype=bool)
-        # Backwards from the nodes with an edge into a failing world: whatever reaches them (in
-        # zero steps or more) reaches a failing world in one step or more.
-        reached = _reached_from(self._reverse_graph, into_failing)
-        return ~reached[: self.n_worlds]
-
-    def path_to(self, world: int, targets: np.ndarray) -> tuple[tuple[str, int], ...] | None:
-        """A path of one step or more from ``world`` to a world marked in ``targets``, found by
-        breadth-first search, as (agent, next world) steps; None when no target is reachable.
-
-        The path is a shortest one when the relations are all partitions or all sparse.
-
-        >>> import numpy as np
-        >>> from del_core.models.relations import Partition
-        >>> a, b = Partition.from_blocks([[0, 1], [2]], 3), Partition.from_blocks([[0], [1, 2]], 3)
-        >>> TransitiveClosure(("a", "b"), (a, b)).path_to(0, np.array([False, False, True]))
-        (('a', 1), ('b', 2))
-        """
-        graph = self._graph
-        n = self.n_worlds
-        first = graph.indices[graph.indptr[world]: graph.indptr[world + 1]]
-        if first.size == 0:
-            return None
-        start = graph.shape[0]
-        extended = _with_source(graph, first)
-        order, predecessors = _csgraph().breadth_first_order(extended, start, directed=True,
-                                                             return_predecessors=True)
-        worlds_in_order = order[order < n]
-        hits = worlds_in_order[np.asarray(targets, dtype=bool)[worlds_in_order]]
-        if hits.size == 0:
-            return None
-        nodes = [int(hits[0])]
-        while predecessors[nodes[-1]] != start:
-            nodes.append(int(predecessors[nodes[-1]]))
-        nodes.append(world)
-        nodes.reverse()
-        steps: list[tuple[str, int]] = []
-        for index in range(1, len(nodes)):
-            here, previous = nodes[index], nodes[index - 1]
-            if here >= n:
-                continue
-            if previous >= n:
-                agent = self.agents[int(self._block_node_agents[previous - n])]
-            else:
-                agent = self._agent_with_pair(previous, here)
-            steps.append((agent, here))
-        return tuple(steps)
-
-    def _agent_with_pair(self, source: int, target: int) -> str:
-        for agent, relation in zip(self.agents, self.relations, strict=True):
-            if isinstance(relation, SparseRelation) and relation.matrix[source, target]:
-                return agent
-        raise AssertionError("a graph edge between worlds comes from a sparse relation")
-
-
-def _csgraph():
-    """``scipy.sparse.csgraph``, imported on first use (it adds a tenth of a second to the
-    start of every program that imports the checker, and most formulas never need it)."""
-    from scipy.sparse import csgraph
-
-    return csgraph
-
-
-def _with_source(graph: sp.csr_matrix, first: np.ndarray) -> sp.csr_matrix:
-    """The graph with one more node, numbered last, whose edges go to the nodes ``first``."""
-    import scipy.sparse as sp
-
-    count = graph.shape[0]
-    indptr = np.concatenate([graph.indptr, [graph.indptr[-1] + len(first)]])
-    indices = np.concatenate([graph.indices, first])
-    data = np.ones(len(indices), dtype=np.int32)
-    return sp.csr_matrix((data, indices, indptr), shape=(count + 1, count + 1))
-
-
-def _reached_from(graph: sp.csr_matrix, starts: np.ndarray) -> np.ndarray:
-    """A boolean mask over the graph's nodes: reachable from ``starts`` in zero steps or more."""
-    extended = _with_source(graph, starts)
-    order = _csgraph().breadth_first_order(extended, graph.shape[0], directed=True,
-                                           return_predecessors=False)
-    reached = np.zeros(graph.shape[0] + 1, dtype=bool)
-    reached[order] = True
-    return reached[:-1]
-
-
-def common_knowledge(closure: TransitiveClosure, operand: np.ndarray) -> np.ndarray:
-    """``C_G φ`` (and ``CB_G φ`` over belief relations): true at w iff φ holds at every v at the
-    end of a path of one step or more from w, each step in the relation of some agent of G.
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition, SparseRelation
-    >>> a = Partition.from_blocks([[0, 1], [2], [3]], 4)
-    >>> b = Partition.from_blocks([[0], [1, 2], [3]], 4)
-    >>> common_knowledge(TransitiveClosure(("a", "b"), (a, b)),
-    ...                  np.array([True, True, False, True])).tolist()
-    [False, False, False, True]
-    >>> dead_end = SparseRelation.from_edges([(0, 1)], 2)
-    >>> common_knowledge(TransitiveClosure(("a",), (dead_end,)), np.array([True, False])).tolist()
-    [False, True]
-    """
-    return closure.box(operand)
-
-
-def box_after_announcement(announced: np.ndarray, operand_after: np.ndarray) -> np.ndarray:
-    """``[!φ]ψ``: true at w iff φ is false at w, or ψ holds at w in the model restricted to the
-    φ-worlds. ``operand_after`` is ψ's extension over the restricted model, in world order.
-
-    >>> import numpy as np
-    >>> box_after_announcement(np.array([True, False, True]), np.array([False, True])).tolist()
-    [False, True, True]
-    """
-    result = ~announced
-    result[announced] = operand_after
-    return result
-
-
-def diamond_after_announcement(announced: np.ndarray, operand_after: np.ndarray) -> np.ndarray:
-    """``<!φ>ψ``: true at w iff φ holds at w and ψ holds at w after announcing φ.
-
-    >>> import numpy as np
-    >>> diamond_after_announcement(np.array([True, False, True]), np.array([False, True])).tolist()
-    [False, False, True]
-    """
-    result = np.zeros(announced.shape[0], dtype=bool)
-    result[announced] = operand_after
-    return result
-
-
-def box_after_events(n_worlds: int, world_of: np.ndarray, chosen: np.ndarray,
-                     operand_after: np.ndarray) -> np.ndarray:
-    """``[E:e]ψ`` and ``[E]ψ``: true at w iff ψ holds at every pair (w, e) of the product whose
-    event is among the ``chosen`` ones (e alone, or E's designated events); a pair exists iff
-    pre(e) holds at w. Arrays over the product's worlds: ``world_of`` (origin world), ``chosen``,
-    ``operand_after`` (ψ's extension).
-
-    >>> import numpy as np
-    >>> box_after_events(3, np.array([0, 0, 1]), np.array([True, True, True]),
-    ...                  np.array([True, False, True])).tolist()
-    [False, True, True]
-    """
-    result = np.ones(n_worlds, dtype=bool)
-    result[world_of[chosen & ~operand_after]] = False
-    return result
-
-
-def diamond_after_events(n_worlds: int, world_of: np.ndarray, chosen: np.ndarray,
-                         operand_after: np.ndarray) -> np.ndarray:
-    """``<E:e>ψ`` and ``<E>ψ``: true at w iff some chosen event e is executable at w (pre(e)
-    holds, so (w, e) is in the product) and ψ holds at (w, e).
-
-    >>> import numpy as np
-    >>> diamond_after_events(3, np.array([0, 0, 1]), np.array([True, True, True]),
-    ...                      np.array([True, False, False])).tolist()
-    [True, False, False]
-    """
-    result = np.zeros(n_worlds, dtype=bool)
-    result[world_of[chosen & operand_after]] = True
-    return result
 
 
 # -- the checker ------------------------------------------------------------------------------

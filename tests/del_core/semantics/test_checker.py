@@ -6,7 +6,10 @@ import numpy as np
 import pytest
 
 import del_core.semantics.checker as checker_module
+import del_core.semantics.closure as closure_module
 import del_core.semantics.explain as explain_module
+import del_core.semantics.operators as operators_module
+import del_core.semantics.product as product_module
 import del_core.testing.models as testing_models
 from del_core.errors import FormulaSyntaxError, ModelError, UnknownAgentError
 from del_core.models.kripke import KripkeModel
@@ -304,7 +307,8 @@ def test_large_partition_model_matches_the_definition():
     assert (extension(model, Knows("a", p)) == expected).all()
 
 
-@pytest.mark.parametrize("module", [checker_module, explain_module, testing_models])
+@pytest.mark.parametrize("module", [checker_module, operators_module, closure_module,
+                                    product_module, explain_module, testing_models])
 def test_docstring_examples(module):
     failures, tried = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
     assert tried > 0 and failures == 0
