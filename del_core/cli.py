@@ -8,7 +8,6 @@ never leaves partial results: the output is all the answers or one message on st
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from collections.abc import Callable, Mapping, Sequence
@@ -311,48 +310,6 @@ def _write_outputs(model: KripkeModel, event_models: Mapping[str, EventModel],
         sys.stdout.write(model_text)
 
 
-class _Encoded(str):
-    """JSON text already encoded (a piece of punctuation or a key), as opposed to a value."""
-
-
-def _json_text(value: object) -> str:
-    """``json.dumps(value, indent=1, ensure_ascii=False)``, without recursion: the explanation
-    of a formula nested thousands of levels deep nests twice as deep in JSON.
-
-    >>> print(_json_text({"holds": False, "worlds": ["w0"], "path": []}))
-    {
-     "holds": false,
-     "worlds": [
-      "w0"
-     ],
-     "path": []
-    }
-    """
-    pieces: list[str] = []
-    stack: list[tuple[object, int]] = [(value, 0)]
-    while stack:
-        item, depth = stack.pop()
-        if isinstance(item, _Encoded):
-            pieces.append(item)
-            continue
-        if isinstance(item, (dict, list)) and item:
-            opening, closing = ("{", "}") if isinstance(item, dict) else ("[", "]")
-            indent = "\n" + " " * (depth + 1)
-            members = item.items() if isinstance(item, dict) else ((None, v) for v in item)
-            parts: list[tuple[object, int]] = []
-            for index, (key, member) in enumerate(members):
-                prefix = ("," if index else "") + indent
-                if key is not None:
-                    prefix += json.dumps(key, ensure_ascii=False) + ": "
-                parts += [(_Encoded(prefix), depth), (member, depth + 1)]
-            parts.append((_Encoded("\n" + " " * depth + closing), depth))
-            pieces.append(opening)
-            stack.extend(reversed(parts))
-            continue
-        pieces.append(json.dumps(item, ensure_ascii=False))
-    return "".join(pieces)
-
-
 def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: TextIO) -> None:
     if args.json:
         records = []
@@ -367,7 +324,9 @@ def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: Tex
                     answer.explanation.to_dict() if answer.explanation is not None else None
                 )
             records.append(record)
-        out.write(_json_text(records) + "\n")
+        from del_core.io.writing import json_text
+
+        out.write(json_text(records) + "\n")
         return
     for answer in answers:
         if args.worlds:

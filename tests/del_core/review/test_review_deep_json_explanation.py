@@ -7,7 +7,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from del_core.cli import _json_text, main
+from del_core.cli import main
+from del_core.io.writing import json_text as _json_text
 
 MUDDY = str(Path(__file__).resolve().parents[3] / "examples" / "muddy3.json")
 
