@@ -1,6 +1,7 @@
-"""Pictures of Kripke models: Graphviz DOT text, and SVG/PNG files.
+"""Pictures of Kripke models and event models: Graphviz DOT text, and SVG/PNG files.
 
-Worlds are drawn with their name and true atoms, designated worlds with a double border, one
+Worlds are drawn with their name and true atoms (events with their name, precondition and
+assignments), designated ones with a double border, one
 colour per agent; knowledge edges are solid, belief edges dashed. For partitions (S5) the
 reflexive loops are left implicit and each block is drawn as undirected edges between its
 members. SVG and PNG go through Graphviz's ``dot`` program when it is installed, otherwise
@@ -21,6 +22,8 @@ import json
 import os
 import shutil
 import subprocess
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -28,10 +31,11 @@ import numpy as np
 from del_core.errors import DelError
 from del_core.extras import require
 from del_core.files import write_atomically
+from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation
 
-__all__ = ["to_dot", "picture", "render", "RenderError"]
+__all__ = ["to_dot", "picture", "render", "svg", "RenderError"]
 
 PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
            "#17becf", "#7f7f7f", "#bcbd22")
@@ -47,6 +51,36 @@ def _quote(text: str) -> str:
     return json.dumps(text, ensure_ascii=False)
 
 
+@dataclass(frozen=True)
+class _Drawing:
+    """What a picture shows of a Kripke model or an event model: one node per world or event
+    (its label, whether designated) and each agent's knowledge and belief relations."""
+
+    kind: str  # "worlds" or "events"
+    labels: tuple[str, ...]
+    designated: frozenset[int]
+    agents: tuple[str, ...]
+    knowledge: Mapping[str, Relation]
+    belief: Mapping[str, Relation]
+
+    @property
+    def size(self) -> int:
+        return len(self.labels)
+
+
+def _drawing(model: KripkeModel | EventModel) -> _Drawing:
+    if isinstance(model, EventModel):
+        labels = tuple(_event_label(model, event) for event in range(model.n_events))
+        return _Drawing("events", labels, frozenset(model.designated), model.agents,
+                        model.knowledge, model.belief)
+    if isinstance(model, KripkeModel):
+        labels = tuple(_world_label(model, world) for world in range(model.n_worlds))
+        return _Drawing("worlds", labels, frozenset(model.designated), model.agents,
+                        model.knowledge, model.belief)
+    raise RenderError(f"cannot draw {type(model).__name__}: expected a KripkeModel or an "
+                      "EventModel")
+
+
 def _edges(relation: Relation) -> tuple[np.ndarray, bool]:
     """The edges to draw and whether they are undirected (partition blocks, no loops)."""
     if isinstance(relation, Partition):
@@ -57,14 +91,14 @@ def _edges(relation: Relation) -> tuple[np.ndarray, bool]:
     return np.column_stack([matrix.row, matrix.col]), False
 
 
-def _labelled_edges(model: KripkeModel) -> list[tuple[int, int, str, str, bool, bool]]:
+def _labelled_edges(drawing: _Drawing) -> list[tuple[int, int, str, str, bool, bool]]:
     """(source, target, agent, colour, undirected, is_belief) for every drawn edge."""
     out = []
-    for index, agent in enumerate(model.agents):
+    for index, agent in enumerate(drawing.agents):
         colour = PALETTE[index % len(PALETTE)]
-        kinds = [(model.knowledge[agent], False)]
-        if agent in model.belief:
-            kinds.append((model.belief[agent], True))
+        kinds = [(drawing.knowledge[agent], False)]
+        if agent in drawing.belief:
+            kinds.append((drawing.belief[agent], True))
         for relation, is_belief in kinds:
             pairs, undirected = _edges(relation)
             out.extend((int(s), int(t), agent, colour, undirected, is_belief) for s, t in pairs)
@@ -78,71 +112,208 @@ def _world_label(model: KripkeModel, world: int) -> str:
     return "\n".join([model.world_names[world], *lines])
 
 
-def to_dot(model: KripkeModel) -> str:
-    """The model as Graphviz DOT text."""
-    designated = set(model.designated)
-    lines = ["digraph model {", "  node [shape=ellipse, fontname=Helvetica];",
+def _event_label(event_model: EventModel, event: int) -> str:
+    """The event's name, its precondition and its assignments, one a line."""
+    lines = [event_model.event_names[event], f"pre: {event_model.preconditions[event]}"]
+    lines += [f"{atom} := {formula}"
+              for atom, formula in sorted(event_model.postconditions[event].items())]
+    return "\n".join(lines)
+
+
+def _edge_label(agent: str, is_belief: bool) -> str:
+    return ("B " if is_belief else "") + agent
+
+
+def to_dot(model: KripkeModel | EventModel) -> str:
+    """The model (a Kripke model or an event model) as Graphviz DOT text."""
+    drawing = _drawing(model)
+    lines = [f"digraph {'model' if drawing.kind == 'worlds' else 'event_model'} {{",
+             "  node [shape=ellipse, fontname=Helvetica];",
              "  edge [fontname=Helvetica, fontsize=10];"]
-    for world in range(model.n_worlds):
-        shape = ", peripheries=2" if world in designated else ""
-        lines.append(f"  w{world} [label={_quote(_world_label(model, world))}{shape}];")
-    for source, target, agent, colour, undirected, is_belief in _labelled_edges(model):
-        style = ["dashed"] if is_belief else []
-        attributes = [f"label={_quote(('B ' if is_belief else '') + agent)}",
+    for node, label in enumerate(drawing.labels):
+        shape = ", peripheries=2" if node in drawing.designated else ""
+        lines.append(f"  w{node} [label={_quote(label)}{shape}];")
+    for source, target, agent, colour, undirected, is_belief in _labelled_edges(drawing):
+        attributes = [f"label={_quote(_edge_label(agent, is_belief))}",
                       f"color={_quote(colour)}", f"fontcolor={_quote(colour)}"]
         if undirected:
             attributes.append("dir=none")
-        if style:
-            attributes.append(f"style={style[0]}")
+        if is_belief:
+            attributes.append("style=dashed")
         lines.append(f"  w{source} -> w{target} [{', '.join(attributes)}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
 
 
-def _draw_with_matplotlib(model: KripkeModel, fmt: str) -> bytes:
+_FONT_SIZE = 9
+_RING_PIXELS = 3.0  # how far the double ring of a designated node stands outside its box
+_LOOP_PIXELS = 7.0  # the radius of a loop on screen: loops stay small beside their node
+
+
+def _figure(drawing: _Drawing):
+    """The matplotlib figure of a drawing, and its artists by role (for tests): ``nodes`` (the
+    boxed label of each node), ``rings`` (the outer box of each designated node), ``edge_labels``
+    and ``legend``.
+
+    Nodes are boxes that fit their labels; designated nodes get a second, outer box (the
+    double ring); every edge carries its agent (``B a`` for a belief edge) in the agent's colour,
+    beside the curve; loops are small circles at the box's corner; the legend stands outside
+    the drawing, right of it.
+    """
+    import matplotlib.pyplot as plt
+    import networkx as nx
+    from matplotlib.patches import Ellipse, FancyBboxPatch
+
+    graph = nx.Graph()
+    graph.add_nodes_from(range(drawing.size))
+    edges = _labelled_edges(drawing)
+    graph.add_edges_from((s, t) for s, t, *_ in edges if s != t)
+    positions = (nx.spring_layout(graph, seed=0, k=2.0 / np.sqrt(drawing.size))
+                 if drawing.size > 1 else {0: np.zeros(2)})
+    # Room for the labels: a grid of about sqrt(n) boxes a side, each as wide as the widest
+    # label and as tall as the tallest, with as much space again between them.
+    lines = [label.split("\n") for label in drawing.labels]
+    widest = max(len(line) for label in lines for line in label)
+    tallest = max(len(label) for label in lines)
+    across = np.sqrt(drawing.size)
+    width = min(24.0, max(4.0, across * 2.0 * (0.075 * widest + 0.3)))
+    height = min(24.0, max(4.0, across * 2.0 * (0.17 * tallest + 0.3)))
+    figure, axes = plt.subplots(figsize=(width, height))
+    points = np.array([positions[node] for node in range(drawing.size)], dtype=float)
+    low, high = points.min(axis=0), points.max(axis=0)
+    span = float(max(high - low)) or 1.0
+    margin = 0.25 * span
+    axes.set_xlim(low[0] - margin, high[0] + margin)
+    axes.set_ylim(low[1] - margin, high[1] + margin)
+    axes.set_axis_off()
+    nodes = {}
+    for node, label in enumerate(drawing.labels):
+        x, y = points[node]
+        nodes[node] = axes.text(x, y, label, ha="center", va="center", fontsize=_FONT_SIZE,
+                                zorder=4, bbox={"boxstyle": "round,pad=0.4", "fc": "white",
+                                                "ec": "black", "lw": 1.0})
+    _fit_boxes(figure, axes, list(nodes.values()), margin=0.08 * span)
+    to_data = axes.transData.inverted()
+    # The double ring of a designated node: a second box, a few pixels outside the first.
+    rings = {}
+    for node in sorted(drawing.designated):
+        inner = nodes[node].get_bbox_patch().get_window_extent()
+        (x0, y0), (x1, y1) = to_data.transform(
+            [(inner.x0 - _RING_PIXELS, inner.y0 - _RING_PIXELS),
+             (inner.x1 + _RING_PIXELS, inner.y1 + _RING_PIXELS)])
+        rings[node] = axes.add_patch(FancyBboxPatch(
+            (x0, y0), x1 - x0, y1 - y0, boxstyle="round,pad=0,rounding_size=0.01",
+            mutation_aspect=(y1 - y0) / max(x1 - x0, 1e-12), fc="white", ec="black", lw=1.0,
+            zorder=3))
+
+    def outer_box(node: int):
+        if node in rings:
+            return rings[node].get_window_extent()
+        return nodes[node].get_bbox_patch().get_window_extent()
+
+    def corner(node: int) -> np.ndarray:
+        box = outer_box(node)
+        return to_data.transform((box.x1, box.y1))
+
+    def border(node: int, towards: np.ndarray) -> np.ndarray:
+        """Where the line from the node's centre to ``towards`` leaves its (outer) box."""
+        box = to_data.transform(outer_box(node))
+        half = np.abs(box[1] - box[0]) / 2
+        direction = towards - points[node]
+        scale = min((half[k] / abs(direction[k]) for k in (0, 1) if direction[k] != 0),
+                    default=0.0)
+        return points[node] + min(scale, 1.0) * direction
+
+    edge_labels = []
+    pair_count: dict[tuple[int, int], int] = {}
+    for source, target, agent, colour, undirected, is_belief in edges:
+        style = "--" if is_belief else "-"
+        text = _edge_label(agent, is_belief)
+        if source == target:
+            seen = pair_count.get((source, source), 0)
+            pair_count[(source, source)] = seen + 1
+            # A small circle (round on screen: its radius in data units per axis) at the box's
+            # top right corner, the next loop of the node beside it.
+            rx, ry = np.abs(to_data.transform((_LOOP_PIXELS, _LOOP_PIXELS))
+                            - to_data.transform((0.0, 0.0)))
+            centre = corner(source) + np.array([rx * (0.6 + 2.4 * seen), 0.0])
+            axes.add_patch(Ellipse(tuple(centre), 2 * rx, 2 * ry, fill=False, ec=colour,
+                                   ls=style, lw=1.0, zorder=2))
+            edge_labels.append(axes.text(centre[0] + 1.2 * rx, centre[1] + ry, text,
+                                         color=colour, fontsize=_FONT_SIZE - 1, zorder=5))
+            continue
+        key = (min(source, target), max(source, target))
+        seen = pair_count.get(key, 0)
+        pair_count[key] = seen + 1
+        # Parallel edges of one pair bend apart: +r, -r, +2r, ... (sides fixed by the pair).
+        rad = 0.18 * (1 + seen // 2) * (1 if seen % 2 == 0 else -1)
+        rad = rad if source < target else -rad
+        start = border(source, points[target])
+        end = border(target, points[source])
+        curve = {"shrinkA": 0, "shrinkB": 0, "connectionstyle": f"arc3,rad={rad}"}
+        axes.annotate("", xy=end, xytext=start, zorder=1,
+                      arrowprops={**curve, "arrowstyle": "-", "linestyle": style, "lw": 1.2,
+                                  "color": colour})
+        if not undirected:  # a solid head (a dashed one would hardly show)
+            axes.annotate("", xy=end, xytext=start, zorder=1,
+                          arrowprops={**curve, "arrowstyle": "-|>", "lw": 0.0, "ec": "none",
+                                      "fc": colour, "mutation_scale": 14})
+        # The middle of the quadratic curve lies half of rad beside the chord's middle.
+        offset = 0.5 * rad * np.array([end[1] - start[1], start[0] - end[0]])
+        where = (start + end) / 2 + offset
+        edge_labels.append(axes.text(where[0], where[1], text, color=colour, ha="center",
+                                     va="center", fontsize=_FONT_SIZE - 1, zorder=5,
+                                     bbox={"boxstyle": "round,pad=0.1", "fc": "white",
+                                           "ec": "none", "alpha": 0.8}))
+    handles = [plt.Line2D([], [], color=PALETTE[i % len(PALETTE)], label=agent)
+               for i, agent in enumerate(drawing.agents)]
+    if any(agent in drawing.belief for agent in drawing.agents):
+        handles.append(plt.Line2D([], [], color="black", ls="--", label="belief (B)"))
+    legend = axes.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                         borderaxespad=0.0, fontsize=_FONT_SIZE, frameon=False)
+    return figure, {"nodes": nodes, "rings": rings, "edge_labels": edge_labels,
+                    "legend": legend}
+
+
+def _fit_boxes(figure, axes, texts, margin: float) -> None:
+    """Widen the axes until every boxed label lies inside them (boxes have a size in points,
+    so they shrink in data units as the limits grow): what is outside, the legend, stays off
+    the nodes."""
+    for _ in range(3):
+        figure.canvas.draw()
+        to_data = axes.transData.inverted()
+        corners = np.array([to_data.transform(text.get_bbox_patch().get_window_extent())
+                            for text in texts]).reshape(-1, 2)
+        (x0, x1), (y0, y1) = axes.get_xlim(), axes.get_ylim()
+        low = corners.min(axis=0) - margin
+        high = corners.max(axis=0) + margin
+        if low[0] >= x0 and low[1] >= y0 and high[0] <= x1 and high[1] <= y1:
+            return
+        axes.set_xlim(min(x0, low[0]), max(x1, high[0]))
+        axes.set_ylim(min(y0, low[1]), max(y1, high[1]))
+    figure.canvas.draw()
+
+
+def _draw_with_matplotlib(drawing: _Drawing, fmt: str) -> bytes:
     import io
 
     matplotlib = require("matplotlib", "render",
                          "drawing a model without Graphviz's dot program")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import networkx as nx
 
-    graph = nx.MultiDiGraph()
-    graph.add_nodes_from(range(model.n_worlds))
-    edges = _labelled_edges(model)
-    for source, target, *_ in edges:
-        graph.add_edge(source, target)
-    positions = nx.spring_layout(nx.Graph(graph), seed=0) if model.n_worlds > 1 else {0: (0, 0)}
-    size = max(4.0, min(16.0, 1.5 * np.sqrt(model.n_worlds) + 3))
-    figure, axes = plt.subplots(figsize=(size, size))
-    for source, target, _agent, colour, undirected, is_belief in edges:
-        nx.draw_networkx_edges(
-            graph, positions, edgelist=[(source, target)], edge_color=colour, ax=axes,
-            style="dashed" if is_belief else "solid", arrows=True,
-            arrowstyle="-" if undirected else "-|>", connectionstyle="arc3,rad=0.08",
-            node_size=1800,
-        )
-    designated = set(model.designated)
-    nx.draw_networkx_nodes(graph, positions, node_color="white", edgecolors="black",
-                           linewidths=[3.0 if w in designated else 1.0 for w in graph.nodes],
-                           node_size=1800, ax=axes)
-    nx.draw_networkx_labels(graph, positions, {w: _world_label(model, w) for w in graph.nodes},
-                            font_size=8, ax=axes)
-    handles = [plt.Line2D([], [], color=PALETTE[i % len(PALETTE)], label=agent)
-               for i, agent in enumerate(model.agents)]
-    axes.legend(handles=handles, loc="upper right", fontsize=8)
-    axes.set_axis_off()
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format=fmt, bbox_inches="tight")
-    plt.close(figure)
+    with matplotlib.rc_context({"svg.fonttype": "none"}):  # SVG text stays text
+        figure, _ = _figure(drawing)
+        buffer = io.BytesIO()
+        figure.savefig(buffer, format=fmt, bbox_inches="tight")
+        plt.close(figure)
     return buffer.getvalue()
 
 
-def picture(model: KripkeModel, path: str | os.PathLike[str]) -> bytes:
+def picture(model: KripkeModel | EventModel, path: str | os.PathLike[str]) -> bytes:
     """The bytes ``render`` writes to ``path``: DOT text for ``.dot``, an SVG or PNG image for
-    ``.svg`` and ``.png``. Raises ``RenderError`` for any other suffix, or a model too large to
-    draw as an image, before anything is drawn.
+    ``.svg`` and ``.png``, of a Kripke model or an event model. Raises ``RenderError`` for any
+    other suffix, or a model too large to draw as an image, before anything is drawn.
 
     >>> import numpy as np
     >>> from del_core.models.relations import Partition
@@ -156,9 +327,10 @@ def picture(model: KripkeModel, path: str | os.PathLike[str]) -> bytes:
     if suffix not in (".dot", ".svg", ".png"):
         raise RenderError(f"{target}: cannot render to {suffix or 'a file without suffix'!r}; "
                           "use .dot, .svg or .png")
-    if suffix != ".dot" and model.n_worlds > MAX_RENDERED_WORLDS:
-        raise RenderError(f"{target}: the model has {model.n_worlds} worlds, too many to draw "
-                          f"(at most {MAX_RENDERED_WORLDS}); render to .dot instead")
+    drawing = _drawing(model)
+    if suffix != ".dot" and drawing.size > MAX_RENDERED_WORLDS:
+        raise RenderError(f"{target}: the model has {drawing.size} {drawing.kind}, too many to "
+                          f"draw (at most {MAX_RENDERED_WORLDS}); render to .dot instead")
     dot_text = to_dot(model)
     if suffix == ".dot":
         return dot_text.encode()
@@ -168,10 +340,10 @@ def picture(model: KripkeModel, path: str | os.PathLike[str]) -> bytes:
         if completed.returncode != 0:
             raise RenderError(f"{target}: Graphviz failed: {completed.stderr.decode().strip()}")
         return completed.stdout
-    return _draw_with_matplotlib(model, suffix[1:])
+    return _draw_with_matplotlib(drawing, suffix[1:])
 
 
-def render(model: KripkeModel, path: str | os.PathLike[str]) -> Path:
+def render(model: KripkeModel | EventModel, path: str | os.PathLike[str]) -> Path:
     """Draw the model to ``path``: ``.dot`` (always), ``.svg`` or ``.png``; returns the path.
 
     The file is written whole or not at all."""
@@ -182,3 +354,12 @@ def render(model: KripkeModel, path: str | os.PathLike[str]) -> Path:
     except OSError as error:
         raise RenderError(f"{target}: cannot write the file: {error.strerror or error}") from None
     return target
+
+
+def svg(model: KripkeModel | EventModel) -> str | None:
+    """The model as SVG text, for notebooks (``_repr_svg_``), or None when it cannot be drawn
+    here: too large, or neither Graphviz nor matplotlib is installed."""
+    try:
+        return picture(model, "model.svg").decode("utf-8")
+    except DelError:
+        return None

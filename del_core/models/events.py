@@ -150,6 +150,22 @@ class EventModel:
         return (f"EventModel(agents={list(self.agents)}, events={list(self.event_names)}, "
                 f"designated={[self.event_names[e] for e in self.designated]})")
 
+    def _repr_svg_(self) -> str | None:
+        """The picture a notebook shows (``del_core.render.svg``; None when it cannot be
+        drawn here, and the notebook shows the text instead)."""
+        from del_core.render import svg
+
+        return svg(self)
+
+    def _repr_mimebundle_(self, include: object = None, exclude: object = None
+                          ) -> dict[str, str]:
+        """The picture and the text, for notebooks and other rich displays."""
+        bundle = {"text/plain": repr(self)}
+        picture = self._repr_svg_()
+        if picture is not None:
+            bundle["image/svg+xml"] = picture
+        return bundle
+
 
 def event_model_cycle(name: str, event_models: Mapping[str, EventModel]) -> tuple[str, ...] | None:
     """A chain ``name -> ... -> name`` of event models each using the next in a pre- or

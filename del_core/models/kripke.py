@@ -230,3 +230,19 @@ class KripkeModel:
         pointed = [self.world_names[w] for w in self.designated]
         return (f"KripkeModel(agents={list(self.agents)}, worlds={self.n_worlds}, "
                 f"atoms={len(self.atoms)}, designated={pointed})")
+
+    def _repr_svg_(self) -> str | None:
+        """The picture a notebook shows (``del_core.render.svg``; None when it cannot be
+        drawn here, and the notebook shows the text instead)."""
+        from del_core.render import svg
+
+        return svg(self)
+
+    def _repr_mimebundle_(self, include: object = None, exclude: object = None
+                          ) -> dict[str, str]:
+        """The picture and the text, for notebooks and other rich displays."""
+        bundle = {"text/plain": repr(self)}
+        picture = self._repr_svg_()
+        if picture is not None:
+            bundle["image/svg+xml"] = picture
+        return bundle

@@ -77,3 +77,94 @@ def test_render_writes_the_file_and_reports_unwritable_folders(tmp_path):
     assert target.read_bytes().startswith(b"digraph")
     with pytest.raises(RenderError, match="cannot write"):
         render(small_model(), tmp_path / "missing" / "m.dot")
+
+
+# -- event models, notebooks, and the matplotlib picture ------------------------------------------
+
+
+def small_event_model():
+    from del_core.models.event_builders import factual_change_event, observed_action_event
+
+    return observed_action_event(factual_change_event({"p": "!p"}, ("a", "b")), "a")
+
+
+def test_dot_of_an_event_model_shows_preconditions_and_assignments():
+    dot = to_dot(small_event_model())
+    assert dot.startswith("digraph event_model {")
+    assert 'w0 [label="e\\npre: true\\np := !p", peripheries=2];' in dot
+    assert 'w1 [label="skip\\npre: true"];' in dot
+    assert 'w0 -> w1 [label="B b"' in dot and "style=dashed" in dot
+
+
+@pytest.mark.parametrize("suffix", [".png", ".svg"])
+def test_an_event_model_is_drawn_without_graphviz_too(monkeypatch, suffix):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    data = picture(small_event_model(), f"event{suffix}")
+    assert data.startswith(b"\x89PNG") if suffix == ".png" else b"<svg" in data
+
+
+@pytest.mark.parametrize("build", [small_model, small_event_model], ids=["kripke", "event"])
+def test_notebooks_show_models_as_pictures(build):
+    model = build()
+    assert "<svg" in model._repr_svg_()
+    bundle = model._repr_mimebundle_()
+    assert bundle["text/plain"] == repr(model) and "<svg" in bundle["image/svg+xml"]
+
+
+def test_a_model_that_cannot_be_drawn_shows_its_text(monkeypatch):
+    big = KripkeModel(("a",), tuple(f"w{i}" for i in range(MAX_RENDERED_WORLDS + 1)), (),
+                      np.zeros((MAX_RENDERED_WORLDS + 1, 0)),
+                      {"a": Partition.total(MAX_RENDERED_WORLDS + 1)}, (0,))
+    assert big._repr_svg_() is None and list(big._repr_mimebundle_()) == ["text/plain"]
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    assert small_model()._repr_mimebundle_() == {"text/plain": repr(small_model())}
+
+
+def _figure_of(model):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from del_core import render
+
+    return render._figure(render._drawing(model))
+
+
+def test_the_matplotlib_picture_reads():
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Ellipse
+
+    from del_core.render import _LOOP_PIXELS
+
+    model = small_model()
+    figure, artists = _figure_of(model)
+    try:
+        figure.canvas.draw()
+        # Designated worlds get the double ring, and only they.
+        assert set(artists["rings"]) == set(model.designated) == {0}
+        # Each edge carries its agent, "B a" on belief edges.
+        labels = sorted(text.get_text() for text in artists["edge_labels"])
+        assert labels == sorted(["a", "b", "b", "b", "B a", "B a", "B a"])
+        # Names fit in their boxes, and the legend stays off every box.
+        legend = artists["legend"].get_window_extent()
+        for world, text in artists["nodes"].items():
+            box = text.get_bbox_patch().get_window_extent()
+            assert box.contains(*text.get_window_extent().p0)
+            assert box.contains(*text.get_window_extent().p1)
+            assert not box.overlaps(legend), model.world_names[world]
+        # Loops are small circles beside their node.
+        loops = [patch for patch in figure.axes[0].patches if isinstance(patch, Ellipse)]
+        assert len(loops) == 4  # b at w1 and w2, B a at w1 and w2
+        for loop in loops:
+            extent = loop.get_window_extent()
+            assert extent.width == pytest.approx(2 * _LOOP_PIXELS, abs=1.5)
+            assert extent.height == pytest.approx(2 * _LOOP_PIXELS, abs=1.5)
+    finally:
+        plt.close(figure)
+
+
+def test_svg_text_stays_text(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    svg = picture(small_model(), "model.svg").decode()
+    assert ">w0<" in svg.replace("\n", "") or "w0</text>" in svg
+    assert svg.count("<text") >= 3
