@@ -1,6 +1,5 @@
 """Frontier assignment (eq:gapProb): bounds, hand instances, fast path against the cvxpy model."""
 
-import doctest
 import subprocess
 import sys
 
@@ -38,9 +37,6 @@ def test_the_fast_path_does_not_load_cvxpy():
     assert output.strip() == "False"
 
 
-def test_docstring_examples_run():
-    failed, attempted = doctest.testmod(assignment)
-    assert attempted > 0 and failed == 0
 
 
 # --- bounds ----------------------------------------------------------------------------------

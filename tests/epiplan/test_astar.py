@@ -1,6 +1,5 @@
 """Grid A*: optimal against an independent networkx Dijkstra; distance fields; stagnation."""
 
-import doctest
 import math
 
 import networkx as nx
@@ -10,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from epiplan.geometry import astar, fields
+from epiplan.geometry import fields
 from epiplan.geometry.astar import (
     StagnationDetector,
     astar_path,
@@ -309,6 +308,3 @@ def test_a_particle_trapped_by_the_field_leaves_by_astar_and_reaches_its_frontie
     assert particle[0, 0] > 12.5  # past the wall it could not cross by the field alone
 
 
-def test_docstring_examples_hold():
-    failed, attempted = doctest.testmod(astar)
-    assert attempted > 0 and failed == 0

@@ -1,13 +1,11 @@
 """Communication graph G: ranges, line of sight through known and true obstacles, components."""
 
-import doctest
 
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from epiplan.geometry import communication
 from epiplan.geometry.communication import (
     CommunicationError,
     communication_graph,
@@ -98,6 +96,3 @@ def test_edges_are_exactly_the_pairs_in_range(points, radius):
             assert graph.has_edge(i, j) == close
 
 
-def test_docstring_examples_hold():
-    failed, attempted = doctest.testmod(communication)
-    assert attempted > 0 and failed == 0

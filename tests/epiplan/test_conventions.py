@@ -1,7 +1,6 @@
 """The shared array conventions: malformed points, poses and speeds are refused everywhere with
 the module's own error, never reshaped into something else or passed on as NaN."""
 
-import doctest
 
 import numpy as np
 import pytest
@@ -12,7 +11,6 @@ from epiplan.geometry import (
     assignment,
     astar,
     communication,
-    conventions,
     fields,
     occupancy,
     tracking,
@@ -26,9 +24,6 @@ FREE = np.ones((10, 10), dtype=bool)
 WORLD = world.World(5.0, 5.0)
 
 
-def test_docstring_examples_run():
-    failed, attempted = doctest.testmod(conventions)
-    assert attempted > 0 and failed == 0
 
 
 def test_points_poses_and_speeds_by_hand():

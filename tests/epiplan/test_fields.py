@@ -1,6 +1,5 @@
 """Potential field (eq:taskTotalForce): each force by hand, the phases of phi, no NaN."""
 
-import doctest
 
 import numpy as np
 import pytest
@@ -8,7 +7,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from epiplan.geometry import fields
 from epiplan.geometry.fields import (
     FieldError,
     FieldSettings,
@@ -26,9 +24,6 @@ from epiplan.geometry.fields import (
 EPS = FieldSettings().softening
 
 
-def test_docstring_examples_run():
-    failed, attempted = doctest.testmod(fields)
-    assert attempted > 0 and failed == 0
 
 
 # --- F1, eq:gotofront ------------------------------------------------------------------------

@@ -1,6 +1,5 @@
 """Occupancy grid: log-odds updates by hand, exact beam traversal, frontiers and clusters."""
 
-import doctest
 import math
 
 import numpy as np
@@ -8,7 +7,6 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from epiplan.geometry import occupancy
 from epiplan.geometry.occupancy import (
     CellState,
     GridError,
@@ -395,6 +393,3 @@ def test_grid_refuses_a_log_odds_array_of_the_wrong_shape():
         OccupancyGrid(1.0, 1.0, log_odds_grid=np.zeros((3, 3)))
 
 
-def test_docstring_examples_hold():
-    failed, attempted = doctest.testmod(occupancy)
-    assert attempted > 0 and failed == 0

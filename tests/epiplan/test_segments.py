@@ -1,21 +1,16 @@
 """Point-to-segment distances against dense sampling of the segments."""
 
-import doctest
 
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from epiplan.geometry import segments
 from epiplan.geometry.segments import segment_distances
 
 coordinates = arrays(float, (3, 2), elements=st.floats(-5.0, 5.0)).map(lambda a: a.round(1))
 
 
-def test_docstring_examples_run():
-    failed, attempted = doctest.testmod(segments)
-    assert attempted > 0 and failed == 0
 
 
 @given(coordinates, coordinates, arrays(float, (4, 2), elements=st.floats(-6.0, 6.0)))

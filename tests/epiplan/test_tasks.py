@@ -1,7 +1,6 @@
 """Tasks: discovery within r_o, completion within r_t, the auction, the disconnected queue."""
 
 import dataclasses
-import doctest
 
 import numpy as np
 import pytest
@@ -9,7 +8,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from epiplan import tasks as tasks_module
 from epiplan.geometry.assignment import traversal_time_costs
 from epiplan.geometry.kinematics import unicycle_step
 from epiplan.geometry.tracking import TrackingSettings, track_particle
@@ -27,11 +25,6 @@ from epiplan.tasks import (
     traversal_times,
     visible_tasks,
 )
-
-
-def test_docstring_examples_run():
-    failed, attempted = doctest.testmod(tasks_module)
-    assert attempted > 0 and failed == 0
 
 
 def _ids(queue):

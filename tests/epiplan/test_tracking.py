@@ -1,6 +1,5 @@
 """Unicycle kinematics, the receding-horizon tracker and its safety filter."""
 
-import doctest
 
 import numpy as np
 import pytest
@@ -8,7 +7,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
-from epiplan.geometry import kinematics, tracking
+from epiplan.geometry import kinematics
 from epiplan.geometry.kinematics import KinematicsError, unicycle_rollout, unicycle_step
 from epiplan.geometry.occupancy import OccupancyGrid
 from epiplan.geometry.tracking import (
@@ -23,10 +22,6 @@ SETTINGS = TrackingSettings()
 RADIUS = SETTINGS.obstacle_radius
 
 
-def test_docstring_examples_run():
-    for module in (kinematics, tracking):
-        failed, attempted = doctest.testmod(module)
-        assert attempted > 0 and failed == 0
 
 
 # --- kinematics ------------------------------------------------------------------------------

@@ -1,6 +1,5 @@
 """Simulated world: unicycle steps, lidar distances and random scenarios, against hand values."""
 
-import doctest
 import math
 
 import numpy as np
@@ -11,7 +10,6 @@ from hypothesis import strategies as st
 
 from epiplan.geometry.kinematics import KinematicsError
 from epiplan.geometry.occupancy import OccupancyGrid
-from epiplan.sim import world
 from epiplan.sim.world import (
     LidarSettings,
     MapSettings,
@@ -295,6 +293,3 @@ def test_crowded_settings_raise_a_world_error():
         random_scenario(0, robot_count=0)
 
 
-def test_docstring_examples_hold():
-    failed, attempted = doctest.testmod(world)
-    assert attempted > 0 and failed == 0

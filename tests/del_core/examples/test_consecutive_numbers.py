@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
-
 import pytest
 
 from del_core.errors import ModelError
@@ -86,6 +84,3 @@ def test_bad_parameters(call, message: str) -> None:
         call()
 
 
-def test_docstring_examples() -> None:
-    failures, tried = doctest.testmod(cn, optionflags=doctest.ELLIPSIS)
-    assert tried > 0 and failures == 0

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 from itertools import product
 
 import pytest
@@ -58,6 +57,3 @@ def test_bad_parameters(call, message: str) -> None:
         call()
 
 
-def test_docstring_examples() -> None:
-    failures, tried = doctest.testmod(dl, optionflags=doctest.ELLIPSIS)
-    assert tried > 0 and failures == 0

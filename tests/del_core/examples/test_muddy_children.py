@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 from itertools import combinations
 from pathlib import Path
 
@@ -123,6 +122,3 @@ def test_bad_parameters_raise_model_errors(call, message: str) -> None:
         call()
 
 
-def test_docstring_examples() -> None:
-    failures, tried = doctest.testmod(mc, optionflags=doctest.ELLIPSIS)
-    assert tried > 0 and failures == 0

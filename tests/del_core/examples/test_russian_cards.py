@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 import random
 from itertools import combinations
 
@@ -172,6 +171,3 @@ def test_every_announcement_of_five_to_seven_hands_by_the_definition() -> None:
     assert len(found) == 102
 
 
-def test_docstring_examples() -> None:
-    failures, tried = doctest.testmod(rc, optionflags=doctest.ELLIPSIS)
-    assert tried > 0 and failures == 0

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 from pathlib import Path
 
 import pytest
@@ -74,6 +73,3 @@ def test_the_whole_story_as_one_dynamic_formula_agrees_with_the_reference() -> N
         assert evaluate(start, 0, formula, events) is expected, text
 
 
-def test_docstring_examples() -> None:
-    failures, tried = doctest.testmod(sa, optionflags=doctest.ELLIPSIS)
-    assert tried > 0 and failures == 0

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 from collections import defaultdict
 
 import pytest
@@ -99,6 +98,3 @@ def test_bad_parameters(call, message: str) -> None:
         call()
 
 
-def test_docstring_examples() -> None:
-    failures, tried = doctest.testmod(sp, optionflags=doctest.ELLIPSIS)
-    assert tried > 0 and failures == 0

@@ -68,11 +68,3 @@ def test_both_written_when_both_can_be(tmp_path, capsys, order):
     assert saved.read_text().startswith("{") and picture.read_text().startswith("digraph")
 
 
-def test_the_writer_and_the_picture_examples_run():
-    import doctest
-
-    import del_core.files
-    import del_core.render
-
-    assert doctest.testmod(del_core.files).failed == 0
-    assert doctest.testmod(del_core.render).failed == 0

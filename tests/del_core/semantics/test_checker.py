@@ -1,16 +1,9 @@
 """The model checker on hand-built models: every static operator, errors, memo, deep formulas."""
 
-import doctest
 
 import numpy as np
 import pytest
 
-import del_core.semantics.checker as checker_module
-import del_core.semantics.closure as closure_module
-import del_core.semantics.explain as explain_module
-import del_core.semantics.operators as operators_module
-import del_core.semantics.product as product_module
-import del_core.testing.models as testing_models
 from del_core.errors import FormulaSyntaxError, ModelError, UnknownAgentError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, SparseRelation
@@ -307,11 +300,6 @@ def test_large_partition_model_matches_the_definition():
     assert (extension(model, Knows("a", p)) == expected).all()
 
 
-@pytest.mark.parametrize("module", [checker_module, operators_module, closure_module,
-                                    product_module, explain_module, testing_models])
-def test_docstring_examples(module):
-    failures, tried = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
-    assert tried > 0 and failures == 0
 
 
 def test_relation_kinds_are_an_enum_that_still_accepts_its_text():

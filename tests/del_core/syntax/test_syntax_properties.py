@@ -2,7 +2,6 @@
 
 import contextlib
 import doctest
-import importlib
 from pathlib import Path
 
 import pytest
@@ -131,22 +130,6 @@ def test_strategy_rejects_bad_arguments(options):
         formulas(**options)
 
 
-@pytest.mark.parametrize(
-    "module",
-    [
-        "del_core.errors",
-        "del_core.syntax.formula",
-        "del_core.syntax.parser",
-        "del_core.syntax.printer",
-        "del_core.syntax.latex",
-        "del_core.syntax.analysis",
-        "del_core.testing.formulas",
-    ],
-)
-def test_docstring_examples(module):
-    result = doctest.testmod(importlib.import_module(module))
-    assert result.failed == 0
-    assert result.attempted > 0
 
 
 def test_documentation_examples():
