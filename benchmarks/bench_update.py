@@ -81,7 +81,7 @@ def by_product(model: KripkeModel, formula: Formula) -> KripkeModel:
 
 
 def by_reference(model: KripkeModel, formula: Formula) -> KripkeModel:
-    from reference_update import kripke_model, plain_model, reference_product_update
+    from reference_semantics import kripke_model, plain_model, reference_product_update
 
     return kripke_model(reference_product_update(plain_model(model),
                                                  announcement_event(formula, model.agents)))

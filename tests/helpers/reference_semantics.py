@@ -4,8 +4,12 @@ Worlds are plain hashable values, relations are dictionaries from a world to the
 successors, and every operator is one function written straight from its truth condition with
 loops, sets and recursion. It is slow on purpose: the fast checker is tested against it.
 
-The product update M ⊗ E of models.md has its own section at the end (``reference_product``);
-the dynamic operators call it and nothing else of the library's update code.
+The product update M ⊗ E of models.md has its own section (``reference_product``, the one
+reference product update); the dynamic operators call it and nothing else of the library's
+update code. ``PlainModel`` writes a model with names everywhere (``plain_model``,
+``kripke_model``) and ``reference_product_update`` is the same product in that form. The example
+model and event model of the model-file specification close the module (``SPEC_MODEL``,
+``SPEC_EVENT_MODEL``).
 
 Usage (tests/helpers is on pytest's pythonpath)::
 
@@ -18,8 +22,11 @@ from __future__ import annotations
 from collections.abc import Hashable, Mapping
 from dataclasses import dataclass
 
+import numpy as np
+
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
+from del_core.models.relations import Relation, SparseRelation
 from del_core.syntax.formula import (
     And,
     Announcement,
@@ -316,3 +323,131 @@ def reference_product(model: KripkeModel | ReferenceModel, event_model: EventMod
                           _event_successors(event_model.belief_relation(a), n_events))
               for a in base.belief}
     return ReferenceModel(pairs, valuation, knowledge, belief)
+
+
+# -- plain models: names everywhere, relations as sets of name pairs ------------------------------
+
+
+Pairs = frozenset[tuple[str, str]]
+
+
+@dataclass(frozen=True)
+class PlainModel:
+    """A Kripke model as plain Python values (names everywhere, no arrays)."""
+
+    agents: tuple[str, ...]
+    worlds: tuple[str, ...]
+    true_atoms: dict[str, frozenset[str]]
+    knowledge: dict[str, Pairs]
+    belief: dict[str, Pairs]
+    designated: frozenset[str]
+
+    def belief_or_knowledge(self, agent: str) -> Pairs:
+        return self.belief.get(agent, self.knowledge[agent])
+
+
+def _pairs(relation: Relation, names: tuple[str, ...]) -> Pairs:
+    return frozenset(
+        (names[w], names[int(v)]) for w in range(len(names)) for v in relation.successors(w)
+    )
+
+
+def plain_model(model: KripkeModel) -> PlainModel:
+    """The KripkeModel as plain values."""
+    names = model.world_names
+    return PlainModel(
+        agents=model.agents,
+        worlds=names,
+        true_atoms={names[w]: frozenset(model.true_atoms(w)) for w in range(len(names))},
+        knowledge={a: _pairs(model.knowledge[a], names) for a in model.agents},
+        belief={a: _pairs(model.belief[a], names) for a in model.belief},
+        designated=frozenset(names[w] for w in model.designated),
+    )
+
+
+def kripke_model(plain: PlainModel) -> KripkeModel:
+    """The plain model as a KripkeModel (every relation sparse)."""
+    index = {name: k for k, name in enumerate(plain.worlds)}
+    atoms = tuple(sorted({atom for atoms in plain.true_atoms.values() for atom in atoms}))
+    valuation = np.array([[atom in plain.true_atoms[w] for atom in atoms] for w in plain.worlds],
+                         dtype=bool).reshape(len(plain.worlds), len(atoms))
+
+    def relation(pairs: Pairs) -> SparseRelation:
+        return SparseRelation.from_edges([(index[w], index[v]) for w, v in pairs],
+                                         len(plain.worlds))
+
+    return KripkeModel(
+        agents=plain.agents,
+        world_names=plain.worlds,
+        atoms=atoms,
+        valuation=valuation,
+        knowledge={a: relation(plain.knowledge[a]) for a in plain.agents},
+        designated=tuple(index[w] for w in plain.designated),
+        belief={a: relation(pairs) for a, pairs in plain.belief.items()},
+    )
+
+
+def reference_model(plain: PlainModel) -> ReferenceModel:
+    """The plain model in the reference evaluator's form (worlds are the names)."""
+
+    def successors(pairs: Pairs) -> dict[str, frozenset[str]]:
+        found: dict[str, set[str]] = {w: set() for w in plain.worlds}
+        for w, v in pairs:
+            found[w].add(v)
+        return {w: frozenset(targets) for w, targets in found.items()}
+
+    return ReferenceModel(
+        worlds=plain.worlds,
+        valuation=plain.true_atoms,
+        knowledge={a: successors(plain.knowledge[a]) for a in plain.agents},
+        belief={a: successors(plain.belief_or_knowledge(a)) for a in plain.agents},
+    )
+
+
+def reference_product_update(plain: PlainModel, event_model: EventModel) -> PlainModel:
+    """M ⊗ E as plain values: :func:`reference_product` (the one reference product update) on
+    the plain model, its pairs (w, e) named ``w.e`` in the order of w, then e; an agent has a
+    belief relation in the product when it has one in M or in E; designated: the pairs of
+    designated worlds and designated events."""
+    product = reference_product(reference_model(plain), event_model)
+    events = event_model.event_names
+
+    def name(pair: tuple[str, int]) -> str:
+        return f"{pair[0]}.{events[pair[1]]}"
+
+    def pairs(successors: Successors) -> Pairs:
+        return frozenset((name(w), name(v)) for w, targets in successors.items() for v in targets)
+
+    order = {w: k for k, w in enumerate(plain.worlds)}
+    worlds = sorted(product.worlds, key=lambda pair: (order[pair[0]], pair[1]))
+    designated_events = set(event_model.designated)
+    return PlainModel(
+        agents=plain.agents,
+        worlds=tuple(name(pair) for pair in worlds),
+        true_atoms={name(pair): product.valuation[pair] for pair in worlds},
+        knowledge={a: pairs(product.knowledge[a]) for a in plain.agents},
+        belief={a: pairs(product.belief[a]) for a in plain.agents
+                if a in plain.belief or a in event_model.belief},
+        designated=frozenset(name((w, e)) for w, e in worlds
+                             if w in plain.designated and e in designated_events),
+    )
+
+
+# -- the example model and event model of the model-file specification, as Python dicts ---------
+
+SPEC_MODEL = {
+    "agents": ["a", "b"],
+    "worlds": {"w0": ["p", "track(A1,p11_1)"], "w1": ["p"], "w2": []},
+    "relations": {
+        "a": {"partition": [["w0", "w1"], ["w2"]]},
+        "b": {"edges": [["w0", "w0"], ["w0", "w2"], ["w1", "w1"], ["w2", "w2"]]},
+    },
+    "beliefs": {"a": {"edges": [["w0", "w1"], ["w1", "w1"], ["w2", "w2"]]}},
+    "designated": ["w0"],
+}
+SPEC_EVENT_MODEL = {
+    "agents": ["a", "b"],
+    "events": {"e0": {"pre": "p", "post": {"q": "false"}}, "e1": {"pre": "true"}},
+    "relations": {"a": {"partition": [["e0", "e1"]]}, "b": {"partition": [["e0"], ["e1"]]}},
+    "designated": ["e0"],
+}

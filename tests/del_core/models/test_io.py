@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from spec_models import SPEC_EVENT_MODEL, SPEC_MODEL
+from reference_semantics import SPEC_EVENT_MODEL, SPEC_MODEL
 
 from del_core.errors import ModelError
 from del_core.io import (

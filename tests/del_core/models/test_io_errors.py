@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 
 import pytest
-from spec_models import SPEC_EVENT_MODEL, SPEC_MODEL
+from reference_semantics import SPEC_EVENT_MODEL, SPEC_MODEL
 
 from del_core.errors import DelError, FormulaSyntaxError, ModelError
 from del_core.io import (

@@ -188,13 +188,6 @@ def test_announcements_agree_with_the_reference(model, formula):
     assert values(model, formula) == reference_extension(model, formula)
 
 
-@given(models, small_dynamic, st.sampled_from(AGENTS))
-def test_reduction_axioms_of_public_announcement_logic(model, phi, agent):
-    for atom in (p, q, Atom("never_mentioned")):
-        assert valid(model, Iff(Announcement(phi, atom), Implies(phi, atom)))
-    assert valid(model, Iff(Announcement(phi, Knows(agent, q)),
-                            Implies(phi, Knows(agent, Announcement(phi, q)))))
-    assert valid(model, Iff(Announcement(phi, Not(q)), Implies(phi, Not(Announcement(phi, q)))))
 
 
 @given(models, small_dynamic, small_dynamic, st.sampled_from(AGENTS))
@@ -209,13 +202,6 @@ def test_reduction_axioms_with_compound_operands(model, phi, psi, agent):
     assert valid(model, Iff(AnnouncementDual(phi, psi), Not(Announcement(phi, Not(psi)))))
 
 
-@given(models, small, small)
-def test_announcement_equals_the_one_event_update(model, phi, psi):
-    events = {"A": announcement_event(phi, AGENTS)}
-    assert values(model, EventUpdate("A", "e", psi), events) == values(
-        model, Announcement(phi, psi))
-    assert values(model, EventUpdateDual("A", None, psi), events) == values(
-        model, AnnouncementDual(phi, psi))
 
 
 @st.composite

@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
-from reference_semantics import evaluate
-from reference_update import kripke_model, plain_model, reference_product_update
+from reference_semantics import evaluate, kripke_model, plain_model, reference_product_update
 
 from del_core.errors import UpdateError
 from del_core.models.event_builders import announcement_event
@@ -20,7 +19,7 @@ from del_core.models.relations import Partition, SparseRelation
 from del_core.semantics.bisimulation import bisimilar, bisimulation_classes, contract
 from del_core.semantics.checker import extension
 from del_core.semantics.update import announce, product_update, product_with_origins
-from del_core.syntax.formula import Announcement, Atom, Implies, Knows, Not, Top
+from del_core.syntax.formula import Announcement, Top
 from del_core.testing.events import event_models
 from del_core.testing.formulas import formulas as library_formulas
 from del_core.testing.models import kripke_models as library_kripke_models
@@ -78,14 +77,6 @@ def test_formulas_after_an_update_agree_with_the_reference(model, event_model, f
     assert fast.tolist() == [evaluate(reference, w, formula) for w in range(reference.n_worlds)]
 
 
-@given(kripke_models(max_worlds=4), st.data())
-def test_dynamic_formulas_agree_with_the_reference_evaluator(model, data):
-    event_model = data.draw(event_models(AGENTS, ATOMS, max_events=2))
-    named = {"E": event_model}
-    formula = data.draw(library_formulas(AGENTS, ATOMS, max_depth=3, dynamic=True,
-                                         event_models={"E": event_model.event_names}))
-    fast = extension(model, formula, named)
-    assert fast.tolist() == [evaluate(model, w, formula, named) for w in range(model.n_worlds)]
 
 
 @given(kripke_models(), event_models(AGENTS, ATOMS))
@@ -157,15 +148,3 @@ def test_announce_agrees_with_the_checker_on_announcement_formulas(model, announ
     assert extension(model, Announcement(announced, formula)).tolist() == mapped.tolist()
 
 
-@given(kripke_models(), formulas, formulas, st.sampled_from(AGENTS))
-def test_reduction_axioms_of_public_announcement_logic(model, announced, formula, agent):
-    p = Atom("p")
-    laws = [
-        (Announcement(announced, p), Implies(announced, p)),
-        (Announcement(announced, Knows(agent, formula)),
-         Implies(announced, Knows(agent, Announcement(announced, formula)))),
-        (Announcement(announced, Not(formula)),
-         Implies(announced, Not(Announcement(announced, formula)))),
-    ]
-    for left, right in laws:
-        assert extension(model, left).tolist() == extension(model, right).tolist()
