@@ -6,7 +6,6 @@ import json
 import shutil
 import subprocess
 import sys
-import sysconfig
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,38 +45,6 @@ def _copy_source(tmp_path: Path) -> Path:
     return source
 
 
-def test_fresh_non_editable_install_finds_its_grammar(tmp_path):
-    source = _copy_source(tmp_path)
-    venv = tmp_path / "venv"
-    created = _run([sys.executable, "-m", "venv", str(venv)], tmp_path)
-    assert created.returncode == 0, created.stderr
-    python = venv / "bin" / "python"
-    # The new environment borrows the running interpreter's dependencies (numpy, lark, ...)
-    # through a .pth file, whether or not the suite itself runs inside a virtual environment.
-    purelib = _run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-                   tmp_path).stdout.strip()
-    borrowed = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
-    (Path(purelib) / "borrowed_dependencies.pth").write_text("\n".join(sorted(borrowed)) + "\n")
-    installed = _run([str(python), "-m", "pip", "install", "--quiet", "--no-deps",
-                      "--ignore-installed", str(source)], tmp_path)
-    assert installed.returncode == 0, installed.stderr
-    shutil.rmtree(source)  # nothing may be read from the source tree any more
-    empty = tmp_path / "empty"
-    empty.mkdir()
-    where = _run([str(python), "-c", "import del_core, importlib.resources as r; "
-                  "print(del_core.__file__); "
-                  "print(r.files('del_core.grammar').joinpath('del.lark').is_file()); "
-                  "print(all(r.files(p).joinpath('py.typed').is_file() "
-                  "for p in ('del_core', 'epiplan')))"], empty)
-    assert where.returncode == 0, where.stderr
-    module_file, grammar_found, typed = where.stdout.split()
-    assert Path(module_file).is_relative_to(venv) and grammar_found == typed == "True"
-    result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "K_c0 m0 | !K_c0 m0",
-                   "K_c0 ("], empty)
-    assert result.returncode == 2 and result.stdout == ""
-    assert "line 1, column" in result.stderr
-    result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "K_c0 m0 | !K_c0 m0"], empty)
-    assert (result.returncode, result.stdout) == (0, "true\n")
 
 
 BASE = {"epiplan", "lark", "numpy", "scipy", "networkx"}
@@ -87,8 +54,9 @@ INSTALLER = {"pip", "setuptools", "wheel"}
 
 
 def test_the_base_install_alone_runs_del_check(tmp_path):
-    """``pip install .`` with its dependencies, into a fresh environment that borrows nothing:
-    it must hold only the base distributions, and del-check must run there."""
+    """``pip install .`` (not editable) with its dependencies, into a fresh environment that
+    borrows nothing: it holds only the base distributions, the package finds its grammar and
+    its type marks in the wheel, not in the (deleted) source tree, and del-check runs there."""
     source = _copy_source(tmp_path)
     venv = tmp_path / "venv"
     created = _run([sys.executable, "-m", "venv", str(venv)], tmp_path)
@@ -103,6 +71,18 @@ def test_the_base_install_alone_runs_del_check(tmp_path):
     assert set(json.loads(listed.stdout)) - INSTALLER == BASE
     empty = tmp_path / "empty"
     empty.mkdir()
+    where = _run([python, "-c", "import del_core, importlib.resources as r; "
+                  "print(del_core.__file__); "
+                  "print(r.files('del_core.grammar').joinpath('del.lark').is_file()); "
+                  "print(all(r.files(p).joinpath('py.typed').is_file() "
+                  "for p in ('del_core', 'epiplan')))"], empty)
+    assert where.returncode == 0, where.stderr
+    module_file, grammar_found, typed = where.stdout.split()
+    assert Path(module_file).is_relative_to(venv) and grammar_found == typed == "True"
+    result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "K_c0 m0 | !K_c0 m0",
+                   "K_c0 ("], empty)
+    assert result.returncode == 2 and result.stdout == ""
+    assert "line 1, column" in result.stderr
     result = _run([str(venv / "bin" / "del-check"), str(MUDDY), "--announce", "m0 | m1 | m2",
                    "K_c2 m2", "--worlds"], empty)
     assert (result.returncode, result.stdout, result.stderr) == (1, "K_c2 m2\tw001\n", "")
