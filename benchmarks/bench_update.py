@@ -4,7 +4,8 @@
    "at least one of you is muddy", then n-1 rounds of "nobody knows whether they are muddy"
    (after which every child knows), for n = 10, 14, 16, 18; the same protocol by product
    update with the one-event announcement model, and for n = 10 once by the naive reference
-   update of the tests (tests/helpers/reference_update.py) for the ratio.
+   update of the tests (``reference_product_update`` in tests/helpers/reference_semantics.py)
+   for the ratio.
 2. Chains of 1,000 product updates on a 64-world model (six atoms, three agents each seeing
    two of them): size-preserving peeks and public flips, without and with the bisimulation
    contraction after each update; with private announcements added; with privately observed

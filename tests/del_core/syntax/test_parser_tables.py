@@ -92,3 +92,18 @@ def test_tables_of_another_lark_or_that_do_not_load_fall_back_to_the_grammar(mon
 def test_a_changed_grammar_makes_the_tables_stale(monkeypatch):
     monkeypatch.setattr(_parser_tables, "GRAMMAR_SHA256", "0" * 64)
     assert tables.stale_reasons() == ["the grammar changed since they were made"]
+
+
+def test_the_command_checks_and_writes_the_tables(tmp_path, monkeypatch, capsys):
+    assert tables.main(["--check"]) == 0
+    assert capsys.readouterr().out.endswith(": current\n")
+    target = tmp_path / "_parser_tables.py"
+    monkeypatch.setattr(tables, "TABLES_FILE", target)
+    assert tables.main([]) == 0
+    namespace: dict[str, object] = {}
+    exec(compile(target.read_text(), str(target), "exec"), namespace)
+    assert namespace["GRAMMAR_SHA256"] == _parser_tables.GRAMMAR_SHA256
+    assert namespace["LARK_VERSION"] == _parser_tables.LARK_VERSION
+    monkeypatch.setattr(_parser_tables, "GRAMMAR_SHA256", "0" * 64)
+    assert tables.main(["--check"]) == 1
+    assert "the grammar changed" in capsys.readouterr().out
