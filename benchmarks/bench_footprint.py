@@ -23,8 +23,6 @@ import sys
 import time
 from pathlib import Path
 
-from packaging.requirements import Requirement
-
 ROOT = Path(__file__).resolve().parents[1]
 PROJECT = "epiplan"
 EXTRAS = ("render", "planner", "symbolic", "testing", "cluster", "test")
@@ -34,8 +32,10 @@ def _key(name: str) -> str:
     return re.sub(r"[-_.]+", "-", name).lower()
 
 
-def _requirements(distribution: str, extras: frozenset[str]) -> list[Requirement]:
+def _requirements(distribution: str, extras: frozenset[str]) -> list:
     """The requirements of ``distribution`` that apply with ``extras`` on this interpreter."""
+    from packaging.requirements import Requirement  # only for sizes: the base has no packaging
+
     found = []
     try:
         texts = metadata.requires(distribution) or ()

@@ -13,13 +13,15 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from del_core._version import __version__
 from del_core.errors import DelError, FormulaSyntaxError
-from del_core.models.events import EventModel
-from del_core.models.kripke import KripkeModel
 from del_core.syntax.formula import Formula, is_name
+
+if TYPE_CHECKING:  # the models (and numpy with them) load when a model file is read
+    from del_core.models.events import EventModel
+    from del_core.models.kripke import KripkeModel
 
 __all__ = ["main", "build_parser"]
 
@@ -184,10 +186,12 @@ def _apply_steps(plan: Plan, minimize: bool, world: str | None = None
                  ) -> tuple[KripkeModel, str | None]:
     """The model after every announcement and update, in order, and, when the world ``world``
     is in the first model but not in the final one, what made it go (for the error message)."""
+    model = plan.model
+    if not plan.steps:
+        return model, None
     from del_core.semantics.bisimulation import contract
     from del_core.semantics.update import announce, product_update
 
-    model = plan.model
     gone: str | None = None
     for label, kind, payload in plan.steps:
         before = model

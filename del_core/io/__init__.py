@@ -19,6 +19,7 @@ decoded as JSON), ``validation`` (places in the file, errors naming them) and ``
 (models from decoded JSON); ``writing`` writes model files and the JSON the command line prints.
 
 >>> import json
+>>> from del_core.io import model_from_dict
 >>> text = '''{"agents": ["a"], "worlds": {"w0": ["p"], "w1": []},
 ...            "relations": {"a": {"partition": [["w0", "w1"]]}}, "designated": ["w0"]}'''
 >>> model = model_from_dict(json.loads(text))
@@ -32,24 +33,47 @@ del_core.errors.ModelError: demo.json: designated[0]: unknown world 'w7'
 
 from __future__ import annotations
 
-from del_core.io.reading import (
-    ModelFile,
-    event_model_from_dict,
-    load_event_model,
-    load_model,
-    load_model_file,
-    model_file_from_dict,
-    model_from_dict,
-)
-from del_core.io.sources import Source
-from del_core.io.writing import (
-    dumps_event_model,
-    dumps_model,
-    event_model_to_dict,
-    model_to_dict,
-    save_event_model,
-    save_model,
-)
+import importlib
+from typing import TYPE_CHECKING
+
+# Each public name and the module of the package that defines it (loaded on first use, so that
+# reading a model does not load the writers).
+_EXPORTS = {
+    "ModelFile": "reading",
+    "event_model_from_dict": "reading",
+    "load_event_model": "reading",
+    "load_model": "reading",
+    "load_model_file": "reading",
+    "model_file_from_dict": "reading",
+    "model_from_dict": "reading",
+    "Source": "sources",
+    "dumps_event_model": "writing",
+    "dumps_model": "writing",
+    "event_model_to_dict": "writing",
+    "model_to_dict": "writing",
+    "save_event_model": "writing",
+    "save_model": "writing",
+}
+
+if TYPE_CHECKING:
+    from del_core.io.reading import (
+        ModelFile,
+        event_model_from_dict,
+        load_event_model,
+        load_model,
+        load_model_file,
+        model_file_from_dict,
+        model_from_dict,
+    )
+    from del_core.io.sources import Source
+    from del_core.io.writing import (
+        dumps_event_model,
+        dumps_model,
+        event_model_to_dict,
+        model_to_dict,
+        save_event_model,
+        save_model,
+    )
 
 __all__ = [
     "ModelFile",
@@ -67,3 +91,17 @@ __all__ = [
     "save_model",
     "save_event_model",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """Import a public name from its module on first use (PEP 562)."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

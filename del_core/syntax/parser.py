@@ -220,9 +220,21 @@ def _prebuilt_parser() -> Lark | None:
     if lark.__version__ != tables.LARK_VERSION:
         return None
     try:
-        return Lark._load_from_dict(tables.DATA, tables.MEMO, transformer=_FormulaBuilder())
+        data, memo = _decode_tables(tables.TABLES)
+        return Lark._load_from_dict(data, memo, transformer=_FormulaBuilder())
     except Exception:  # a format this Lark does not read: the grammar gives the same parser
         return None
+
+
+def _decode_tables(text: str) -> tuple[dict, dict]:
+    """``del_core.syntax.tables.decode``, without importing that module (it imports this one)."""
+    import json
+
+    def integer_keys(pairs: list[tuple[str, object]]) -> dict[object, object]:
+        return {int(key) if key.isdigit() else key: value for key, value in pairs}
+
+    tables = json.loads(text, object_pairs_hook=integer_keys)
+    return tables["data"], tables["memo"]
 
 
 def parse(text: str) -> Formula:

@@ -85,12 +85,12 @@ def test_del_check_on_partitions_loads_no_scipy_sparse():
     assert "scipy" not in loaded and "scipy.sparse" not in loaded
 
 
-def test_help_loads_neither_lark_nor_scipy():
+def test_help_loads_neither_lark_nor_numpy_nor_scipy():
     code = ("from del_core.cli import main\n"
             "import contextlib, io\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n"
             "    assert main(['--help']) == 0")
-    assert not {"lark", "scipy"} & _loaded_after(code)
+    assert not {"lark", "numpy", "scipy"} & _loaded_after(code)
 
 
 def test_a_sparse_relation_loads_scipy_when_it_is_built():
@@ -98,3 +98,8 @@ def test_a_sparse_relation_loads_scipy_when_it_is_built():
             "import sys\nassert 'scipy.sparse' not in sys.modules\n"
             "SparseRelation.from_edges([(0, 1)], 2)")
     assert "scipy.sparse" in _loaded_after(code)
+
+
+def test_reading_a_model_loads_no_writer():
+    code = (f"from del_core.io import load_model\nload_model({str(MUDDY)!r})")
+    assert "del_core.io.writing" not in _loaded_after(code)

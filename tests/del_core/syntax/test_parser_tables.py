@@ -84,7 +84,7 @@ def test_tables_of_another_lark_or_that_do_not_load_fall_back_to_the_grammar(mon
     assert tables.stale_reasons() == [f"made by Lark 0.0, Lark {tables.lark.__version__} is "
                                       "installed"]
     monkeypatch.undo()
-    monkeypatch.setattr(_parser_tables, "DATA", {})
+    monkeypatch.setattr(_parser_tables, "TABLES", "{}")
     assert parser_module._prebuilt_parser() is None
     assert "this Lark cannot load them" in tables.stale_reasons()
 
@@ -92,6 +92,11 @@ def test_tables_of_another_lark_or_that_do_not_load_fall_back_to_the_grammar(mon
 def test_a_changed_grammar_makes_the_tables_stale(monkeypatch):
     monkeypatch.setattr(_parser_tables, "GRAMMAR_SHA256", "0" * 64)
     assert tables.stale_reasons() == ["the grammar changed since they were made"]
+
+
+def test_the_tables_decode_to_what_lark_serialised():
+    data, memo = tables.decode(_parser_tables.TABLES)
+    assert set(data) >= {"parser", "rules", "options"} and all(isinstance(k, int) for k in memo)
 
 
 def test_the_command_checks_and_writes_the_tables(tmp_path, monkeypatch, capsys):
