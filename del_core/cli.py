@@ -8,17 +8,20 @@ never leaves partial results: the output is all the answers or one message on st
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TextIO
+from enum import Enum
+from typing import TYPE_CHECKING, TextIO
 
+from del_core._version import __version__
 from del_core.errors import DelError, FormulaSyntaxError
-from del_core.models.events import EventModel
-from del_core.models.kripke import KripkeModel
 from del_core.syntax.formula import Formula, is_name
+
+if TYPE_CHECKING:  # the models (and numpy with them) load when a model file is read
+    from del_core.models.events import EventModel
+    from del_core.models.kripke import KripkeModel
 
 __all__ = ["main", "build_parser"]
 
@@ -29,11 +32,18 @@ class UsageError(DelError):
     """A command-line argument is wrong (unknown world, malformed option value, ...)."""
 
 
+class StepKind(Enum):
+    """What a step of the command line does to the model."""
+
+    ANNOUNCE = "announce"
+    UPDATE = "update"
+
+
 @dataclass(frozen=True)
 class Step:
     """One announcement or update, in command-line order."""
 
-    kind: str  # "announce" or "update"
+    kind: StepKind
     text: str
 
 
@@ -66,10 +76,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "designated worlds")
     parser.add_argument("--worlds", action="store_true", help="print, per formula, every "
                         "world where it holds")
-    parser.add_argument("--announce", metavar="F", action=_OrderedStep, const="announce",
+    parser.add_argument("--announce", metavar="F", action=_OrderedStep, const=StepKind.ANNOUNCE,
                         dest="steps", help="publicly announce F before checking (repeatable)")
     parser.add_argument("--update", metavar="FILE[:EVENT]", action=_OrderedStep,
-                        const="update", dest="steps",
+                        const=StepKind.UPDATE, dest="steps",
                         help="product-update with the event model in FILE (repeatable)")
     parser.add_argument("--events", metavar="NAME=FILE", action="append", default=[],
                         help="make an event model available to formulas as [NAME:e]")
@@ -78,6 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--json", action="store_true", help="print one JSON array")
     parser.add_argument("--explain", action="store_true", help="print a witness for each "
                         "false formula")
+    parser.add_argument("--version", action="version", version=f"{PROGRAM} {__version__}")
     parser.add_argument("--save-model", metavar="OUT.json", help="write the final model")
     parser.add_argument("--render", metavar="OUT", help="draw the final model (.dot, .svg, "
                         ".png)")
@@ -113,25 +124,13 @@ def _load_event_file(path: str) -> EventModel:
     return load_event_model(path)
 
 
-def _agent_difference(agents: Sequence[str], model_agents: Sequence[str]) -> str:
-    """How an event model's agents differ from the model's, in words ("" when they agree)."""
-    missing = [agent for agent in model_agents if agent not in agents]
-    unknown = [agent for agent in agents if agent not in model_agents]
-    details = []
-    if missing:
-        details.append(f"missing agents {', '.join(map(repr, missing))}")
-    if unknown:
-        details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
-    return "; ".join(details)
-
-
 @dataclass(frozen=True)
 class Plan:
     """Everything the command line asks for, loaded and parsed."""
 
     model: KripkeModel
     event_models: Mapping[str, EventModel]
-    steps: tuple[tuple[str, str, object], ...]  # (label, kind, payload)
+    steps: tuple[tuple[str, StepKind, object], ...]  # (label, kind, payload)
     formulas: tuple[Formula, ...]
     texts: tuple[str, ...]
 
@@ -154,16 +153,15 @@ def _load_plan(args: argparse.Namespace) -> Plan:
                              "[A-Za-z][A-Za-z0-9_]*, not a keyword, not beginning with a modal "
                              "prefix, as in formulas [NAME:e])")
         event_model = _load_event_file(path)
-        difference = _agent_difference(event_model.agents, loaded.model.agents)
+        difference = event_model.agents_difference(loaded.model.agents)
         if difference:
-            raise UsageError(f"--events {entry!r}: the event model's agents must be the "
-                             f"model's ({', '.join(loaded.model.agents)}): {difference}")
+            raise UsageError(f"--events {entry!r}: {difference}")
         event_models[name] = event_model
-    steps: list[tuple[str, str, object]] = []
+    steps: list[tuple[str, StepKind, object]] = []
     for index, step in enumerate(args.steps, start=1):
-        if step.kind == "announce":
+        if step.kind is StepKind.ANNOUNCE:
             label = f"--announce {step.text!r} (step {index})"
-            steps.append((label, "announce", _parse_formula(step.text, label)))
+            steps.append((label, StepKind.ANNOUNCE, _parse_formula(step.text, label)))
         else:
             label = f"--update {step.text} (step {index})"
             path, event = _split_update(step.text, label)
@@ -173,7 +171,7 @@ def _load_plan(args: argparse.Namespace) -> Plan:
                     event_model.event(event)
                 except DelError as error:
                     raise UsageError(f"{label}: {error}") from None
-            steps.append((label, "update", (event_model, event)))
+            steps.append((label, StepKind.UPDATE, (event_model, event)))
     formulas = tuple(
         _parse_formula(text, f"formula {index} ({text!r})")
         for index, text in enumerate(args.formulas, start=1)
@@ -188,15 +186,17 @@ def _apply_steps(plan: Plan, minimize: bool, world: str | None = None
                  ) -> tuple[KripkeModel, str | None]:
     """The model after every announcement and update, in order, and, when the world ``world``
     is in the first model but not in the final one, what made it go (for the error message)."""
+    model = plan.model
+    if not plan.steps:
+        return model, None
     from del_core.semantics.bisimulation import contract
     from del_core.semantics.update import announce, product_update
 
-    model = plan.model
     gone: str | None = None
     for label, kind, payload in plan.steps:
         before = model
         try:
-            if kind == "announce":
+            if kind is StepKind.ANNOUNCE:
                 assert isinstance(payload, Formula)
                 model = announce(model, payload, event_models=plan.event_models)
             else:
@@ -217,7 +217,7 @@ def _apply_steps(plan: Plan, minimize: bool, world: str | None = None
 _NAMES_SHOWN = 3
 
 
-def _how_world_went(world: str, label: str, kind: str, after_step: KripkeModel,
+def _how_world_went(world: str, label: str, kind: StepKind, after_step: KripkeModel,
                     model: KripkeModel) -> str | None:
     """Why ``world`` of the model before a step is not in ``model`` after it (None if it is):
     the step removed it, renamed it (a product update names its copies ``world.event``), or
@@ -227,7 +227,7 @@ def _how_world_went(world: str, label: str, kind: str, after_step: KripkeModel,
     if world in after_step.world_names:
         return f"--minimize after {label} merged it with a bisimilar world"
     copies = [name for name in model.world_names if name.rpartition(".")[0] == world]
-    if kind == "update" and copies:
+    if kind is StepKind.UPDATE and copies:
         shown = ", ".join(map(repr, copies[:_NAMES_SHOWN])) + (
             ", ..." if len(copies) > _NAMES_SHOWN else "")
         return f"{label} renamed it: its copies are {shown}"
@@ -314,48 +314,6 @@ def _write_outputs(model: KripkeModel, event_models: Mapping[str, EventModel],
         sys.stdout.write(model_text)
 
 
-class _Encoded(str):
-    """JSON text already encoded (a piece of punctuation or a key), as opposed to a value."""
-
-
-def _json_text(value: object) -> str:
-    """``json.dumps(value, indent=1, ensure_ascii=False)``, without recursion: the explanation
-    of a formula nested thousands of levels deep nests twice as deep in JSON.
-
-    >>> print(_json_text({"holds": False, "worlds": ["w0"], "path": []}))
-    {
-     "holds": false,
-     "worlds": [
-      "w0"
-     ],
-     "path": []
-    }
-    """
-    pieces: list[str] = []
-    stack: list[tuple[object, int]] = [(value, 0)]
-    while stack:
-        item, depth = stack.pop()
-        if isinstance(item, _Encoded):
-            pieces.append(item)
-            continue
-        if isinstance(item, (dict, list)) and item:
-            opening, closing = ("{", "}") if isinstance(item, dict) else ("[", "]")
-            indent = "\n" + " " * (depth + 1)
-            members = item.items() if isinstance(item, dict) else ((None, v) for v in item)
-            parts: list[tuple[object, int]] = []
-            for index, (key, member) in enumerate(members):
-                prefix = ("," if index else "") + indent
-                if key is not None:
-                    prefix += json.dumps(key, ensure_ascii=False) + ": "
-                parts += [(_Encoded(prefix), depth), (member, depth + 1)]
-            parts.append((_Encoded("\n" + " " * depth + closing), depth))
-            pieces.append(opening)
-            stack.extend(reversed(parts))
-            continue
-        pieces.append(json.dumps(item, ensure_ascii=False))
-    return "".join(pieces)
-
-
 def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: TextIO) -> None:
     if args.json:
         records = []
@@ -370,7 +328,9 @@ def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: Tex
                     answer.explanation.to_dict() if answer.explanation is not None else None
                 )
             records.append(record)
-        out.write(_json_text(records) + "\n")
+        from del_core.io.writing import json_text
+
+        out.write(json_text(records) + "\n")
         return
     for answer in answers:
         if args.worlds:
@@ -380,6 +340,39 @@ def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: Tex
         if answer.explanation is not None:
             for line in str(answer.explanation).splitlines():
                 out.write(f"  {line}\n")
+
+
+def _unknown_atom_warnings(plan: Plan) -> list[str]:
+    """One warning per formula (announced or checked) that names an atom neither the model nor
+    any event model's postconditions mention: such an atom is false everywhere, and usually a
+    typo (``a_0`` for ``a0``)."""
+    from del_core.syntax.analysis import atom_keys
+
+    known = set(plan.model.atoms)
+    for event_model in plan.event_models.values():
+        known |= event_model.changed_atoms()
+    labelled: list[tuple[str, Formula]] = []
+    for label, kind, payload in plan.steps:
+        if kind is StepKind.UPDATE:
+            known |= payload[0].changed_atoms()  # type: ignore[index]
+        else:
+            labelled.append((label, payload))  # type: ignore[arg-type]
+    labelled += [(plan.formula_label(index), formula)
+                 for index, formula in enumerate(plan.formulas)]
+    warnings = []
+    for label, formula in labelled:
+        unknown = sorted(atom_keys(formula) - known)
+        if unknown:
+            named = ", ".join(map(repr, unknown))
+            verb = "does" if len(unknown) == 1 else "do"
+            warnings.append(f"{PROGRAM}: warning: {label}: {_plural('atom', unknown)} {named} "
+                            f"{verb} not occur in the model, so "
+                            f"{'it is' if len(unknown) == 1 else 'they are'} false everywhere")
+    return warnings
+
+
+def _plural(noun: str, items: Sequence[object]) -> str:
+    return noun if len(items) == 1 else noun + "s"
 
 
 def _mentions_distributed_knowledge(formulas: Sequence[Formula]) -> bool:
@@ -427,6 +420,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         plan = _load_plan(args)
         if sys.stdout is None and (plan.formulas or args.json or args.save_model == "-"):
             raise UsageError("standard output is closed: there is nowhere to print the answers")
+        for warning in _unknown_atom_warnings(plan):
+            print(warning, file=sys.stderr)
         if args.minimize and plan.steps and _mentions_distributed_knowledge(plan.formulas):
             print(f"{PROGRAM}: warning: --minimize can change the answers of D_ formulas "
                   "(distributed knowledge is not invariant under bisimulation)", file=sys.stderr)

@@ -29,14 +29,12 @@ from collections.abc import Hashable, Iterable
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import DelError, ModelError
 from del_core.models.frames import equivalence_partition
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Relation, SparseRelation
-from del_core.syntax.formula import is_name
-from del_core.syntax.parser import parse_atom
+from del_core.syntax.parser import atom_key
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -76,12 +74,10 @@ def to_networkx(model: KripkeModel) -> nx.MultiDiGraph:
 
 
 def _atom_key(text: object, node: Hashable) -> str:
-    if isinstance(text, str) and is_name(text):
-        return text
     if not isinstance(text, str):
         raise ModelError(f"node {node!r}: atom {text!r} is not a string")
     try:
-        return parse_atom(text).key
+        return atom_key(text)
     except DelError as error:
         raise ModelError(f"node {node!r}: {text!r} is not an atom: {error}") from None
 
@@ -115,6 +111,8 @@ def from_networkx(graph: nx.Graph, agents: Iterable[str] | None = None,
     >>> model.knowledge["a"], model.world_names[model.designated[0]]
     (Partition(blocks=[[0, 1]]), 'sun')
     """
+    import scipy.sparse as sp
+
     nodes = list(graph.nodes)
     names = tuple(str(node) for node in nodes)
     if len(set(names)) != len(names):

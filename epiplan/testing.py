@@ -1,6 +1,7 @@
 """Property-based verification of consensus strategies: Hypothesis strategies for teams and
 event timelines, and the properties the paper's strategy must satisfy, as functions that return
-what they found wrong (an empty list when nothing is).
+what they found wrong (an empty list when nothing is). They need the ``testing`` extra
+(``pip install 'epiplan[testing]'``, which installs Hypothesis).
 
 A timeline is drawn one event at a time while a team runs it, so every drawn event can happen
 where it stands (separations while connected, meetings and communications while apart), and it
@@ -19,7 +20,9 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-from hypothesis import strategies as st
+from epiplan.extras import require
+
+st = require("hypothesis.strategies", "testing", "epiplan.testing")
 
 from del_core import CommonKnowledge, Knows, bisimilar_models, is_kd45, is_s5
 from epiplan.epistemic.names import PAPER_SPEEDS
@@ -34,6 +37,11 @@ from epiplan.epistemic.team import (
     Team,
     TimelineEvent,
 )
+from epiplan.extras import require
+
+require("hypothesis", "testing", "epiplan.testing")
+
+from hypothesis import strategies as st  # noqa: E402
 
 __all__ = [
     "Run", "runs", "speed_lists",

@@ -21,11 +21,11 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from del_core.errors import ModelError, UnknownAgentError
-from del_core.models.relations import Relation, as_relation
-from del_core.syntax.formula import Formula
+from del_core.errors import ModelError, UnknownAgentError, UpdateError
+from del_core.models.relations import Relation, as_relation, check_relations
+from del_core.syntax.formula import EventUpdate, EventUpdateDual, Formula
 
-__all__ = ["EventModel"]
+__all__ = ["EventModel", "agents_difference", "event_model_cycle"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,16 +61,7 @@ class EventModel:
             raise ModelError("duplicate agent names")
         if len(pre) != m or len(post) != m:
             raise ModelError("one precondition and one postcondition map are needed per event")
-        if set(knowledge) != set(agents):
-            raise ModelError("every agent needs exactly one knowledge relation over events")
-        if not set(belief) <= set(agents):
-            unknown = sorted(set(belief) - set(agents))
-            raise ModelError(f"belief relations for unknown agents {unknown}")
-        for relations in (knowledge, belief):
-            for agent, relation in relations.items():
-                if relation.n_worlds != m:
-                    raise ModelError(f"relation of {agent!r} has {relation.n_worlds} events, "
-                                     f"the event model has {m}")
+        check_relations(agents, knowledge, belief, m, "events")
         if not designated:
             raise ModelError("an event model needs at least one designated event")
         if any(not 0 <= e < m for e in designated):
@@ -100,6 +91,26 @@ class EventModel:
     def changed_atoms(self) -> set[str]:
         """Every atom some postcondition assigns."""
         return {atom for post in self.postconditions for atom in post}
+
+    def event_models_used(self) -> frozenset[str]:
+        """The names of the event models that the pre- and postconditions use in ``[E:e]``
+        and ``<E:e>``."""
+        formulas = [*self.preconditions,
+                    *(formula for post in self.postconditions for formula in post.values())]
+        return frozenset(node.model for formula in formulas for node in formula.walk()
+                         if isinstance(node, (EventUpdate, EventUpdateDual)))
+
+    def agents_difference(self, agents: Iterable[str]) -> str:
+        """How the event model's agents differ from ``agents`` (a model's), in words ("" when
+        they agree): :func:`agents_difference`."""
+        return agents_difference(self.agents, agents)
+
+    def check_agents(self, agents: Iterable[str]) -> None:
+        """Raise ``UpdateError`` unless the event model's agents are ``agents`` (a model's):
+        the check before any product."""
+        difference = self.agents_difference(agents)
+        if difference:
+            raise UpdateError(difference)
 
     def knowledge_relation(self, agent: str) -> Relation:
         """The relation over events for ``K_agent``."""
@@ -138,3 +149,78 @@ class EventModel:
     def __repr__(self) -> str:
         return (f"EventModel(agents={list(self.agents)}, events={list(self.event_names)}, "
                 f"designated={[self.event_names[e] for e in self.designated]})")
+
+    def _repr_svg_(self) -> str | None:
+        """The picture a notebook shows (``del_core.render.svg``; None when it cannot be
+        drawn here, and the notebook shows the text instead)."""
+        from del_core.render import svg
+
+        return svg(self)
+
+    def _repr_mimebundle_(self, include: object = None, exclude: object = None
+                          ) -> dict[str, str]:
+        """The picture and the text, for notebooks and other rich displays."""
+        bundle = {"text/plain": repr(self)}
+        picture = self._repr_svg_()
+        if picture is not None:
+            bundle["image/svg+xml"] = picture
+        return bundle
+
+
+def event_model_cycle(name: str, event_models: Mapping[str, EventModel]) -> tuple[str, ...] | None:
+    """A chain ``name -> ... -> name`` of event models each using the next in a pre- or
+    postcondition, or None: the product with such an event model would need itself first.
+
+    >>> from del_core.models.relations import Partition
+    >>> from del_core.syntax.formula import Atom, EventUpdate, Top
+    >>> def uses(other):
+    ...     return EventModel(("a",), ("e",), (EventUpdate(other, "e", Atom("p")),), ({},),
+    ...                       {"a": Partition.total(1)}, (0,))
+    >>> event_model_cycle("E", {"E": uses("F"), "F": uses("E")})
+    ('E', 'F', 'E')
+    >>> event_model_cycle("E", {"E": uses("F")}) is None
+    True
+    """
+    parent: dict[str, str] = {}
+    stack = [name]
+    while stack:
+        current = stack.pop()
+        event_model = event_models.get(current)
+        if event_model is None:
+            continue
+        for used in sorted(event_model.event_models_used()):
+            if used == name:
+                chain = [current]
+                while chain[-1] != name:
+                    chain.append(parent[chain[-1]])
+                return (*reversed(chain), name)
+            if used not in parent:
+                parent[used] = current
+                stack.append(used)
+    return None
+
+
+def agents_difference(event_agents: Iterable[str], model_agents: Iterable[str]) -> str:
+    """How an event model's agents differ from a model's, in words: the one message every check
+    of the agents gives (updates, ``[E:e]``, model files, ``--events``), "" when they agree.
+
+    >>> difference = agents_difference(("a", "c"), ("a", "b"))
+    >>> difference.startswith("the event model's agents must be the model's (a, b): ")
+    True
+    >>> difference.split(": ", 1)[1]
+    "missing agents 'b'; agents not in the model 'c'"
+    >>> agents_difference(("b", "a"), ("a", "b"))
+    ''
+    """
+    theirs, wanted = tuple(event_agents), tuple(model_agents)
+    if set(wanted) == set(theirs):
+        return ""
+    missing = [agent for agent in wanted if agent not in theirs]
+    unknown = [agent for agent in theirs if agent not in wanted]
+    details = []
+    if missing:
+        details.append(f"missing agents {', '.join(map(repr, missing))}")
+    if unknown:
+        details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
+    return (f"the event model's agents must be the model's ({', '.join(wanted)}): "
+            f"{'; '.join(details)}")

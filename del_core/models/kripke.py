@@ -19,6 +19,7 @@ True
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -26,7 +27,7 @@ from types import MappingProxyType
 import numpy as np
 
 from del_core.errors import ModelError, UnknownAgentError
-from del_core.models.relations import Relation, as_relation
+from del_core.models.relations import Relation, as_relation, check_relations, readonly
 
 __all__ = ["KripkeModel"]
 
@@ -63,8 +64,8 @@ class KripkeModel:
         agents = tuple(self.agents)
         names = tuple(self.world_names)
         atoms = tuple(self.atoms)
-        valuation = np.array(self.valuation, dtype=bool, copy=True).reshape(len(names), len(atoms))
-        valuation.setflags(write=False)
+        valuation = readonly(
+            np.array(self.valuation, dtype=bool, copy=True).reshape(len(names), len(atoms)))
         knowledge = _frozen_mapping(self.knowledge)
         belief = _frozen_mapping(self.belief)
         designated = tuple(int(w) for w in self.designated)
@@ -75,18 +76,7 @@ class KripkeModel:
             raise ModelError("duplicate world names")
         if len(set(atoms)) != len(atoms):
             raise ModelError("duplicate atoms")
-        if set(knowledge) != set(agents):
-            missing = sorted(set(agents) - set(knowledge))
-            extra = sorted(set(knowledge) - set(agents))
-            raise ModelError(f"knowledge relations: missing for {missing}, unknown agents {extra}")
-        if not set(belief) <= set(agents):
-            unknown = sorted(set(belief) - set(agents))
-            raise ModelError(f"belief relations for unknown agents {unknown}")
-        for kind, relations in (("knowledge", knowledge), ("belief", belief)):
-            for agent, relation in relations.items():
-                if relation.n_worlds != n:
-                    raise ModelError(f"{kind} relation of {agent!r} has "
-                                     f"{relation.n_worlds} worlds, the model has {n}")
+        check_relations(agents, knowledge, belief, n, "worlds")
         if any(not 0 <= w < n for w in designated):
             raise ModelError("designated world out of range")
         object.__setattr__(self, "agents", agents)
@@ -106,15 +96,30 @@ class KripkeModel:
     def n_worlds(self) -> int:
         return len(self.world_names)
 
-    def world(self, name: str) -> int:
-        """The index of the world called ``name``."""
-        if self._world_index is None:
-            index = {w: k for k, w in enumerate(self.world_names)}
-            object.__setattr__(self, "_world_index", MappingProxyType(index))
-        try:
-            return self._world_index[name]
-        except KeyError:
-            raise ModelError(f"unknown world {name!r}") from None
+    def world(self, world: int | str) -> int:
+        """The index of a world given by name or by index (a ``ModelError`` if there is none).
+
+        >>> import numpy as np
+        >>> from del_core.models.relations import Partition
+        >>> model = KripkeModel(("a",), ("w0", "w1"), (), np.zeros((2, 0)),
+        ...                     {"a": Partition.total(2)}, designated=(0,))
+        >>> model.world("w1"), model.world(0)
+        (1, 0)
+        """
+        if isinstance(world, str):
+            if self._world_index is None:
+                index = {w: k for k, w in enumerate(self.world_names)}
+                object.__setattr__(self, "_world_index", MappingProxyType(index))
+            try:
+                return self._world_index[world]
+            except KeyError:
+                raise ModelError(f"unknown world {world!r}") from None
+        if isinstance(world, numbers.Integral) and not isinstance(world, bool):
+            if 0 <= int(world) < self.n_worlds:
+                return int(world)
+            raise ModelError(f"world index {int(world)} out of range: the model has "
+                             f"{self.n_worlds} worlds")
+        raise TypeError(f"a world is an index or a name, not {type(world).__name__}")
 
     def atom_extension(self, key: str) -> np.ndarray:
         """The worlds where the atom with valuation key ``key`` holds (false everywhere if the
@@ -225,3 +230,19 @@ class KripkeModel:
         pointed = [self.world_names[w] for w in self.designated]
         return (f"KripkeModel(agents={list(self.agents)}, worlds={self.n_worlds}, "
                 f"atoms={len(self.atoms)}, designated={pointed})")
+
+    def _repr_svg_(self) -> str | None:
+        """The picture a notebook shows (``del_core.render.svg``; None when it cannot be
+        drawn here, and the notebook shows the text instead)."""
+        from del_core.render import svg
+
+        return svg(self)
+
+    def _repr_mimebundle_(self, include: object = None, exclude: object = None
+                          ) -> dict[str, str]:
+        """The picture and the text, for notebooks and other rich displays."""
+        bundle = {"text/plain": repr(self)}
+        picture = self._repr_svg_()
+        if picture is not None:
+            bundle["image/svg+xml"] = picture
+        return bundle

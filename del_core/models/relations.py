@@ -15,18 +15,30 @@ worlds, and conversion to a scipy CSR matrix.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 
-__all__ = ["Partition", "SparseRelation", "Relation", "as_relation"]
+if TYPE_CHECKING:
+    import scipy.sparse as sp
+
+__all__ = ["Partition", "SparseRelation", "Relation", "as_relation", "check_relations",
+           "readonly"]
 
 
-def _readonly(array: np.ndarray) -> np.ndarray:
+def readonly(array: np.ndarray) -> np.ndarray:
+    """``array`` itself, made read-only: the one contract for every array del_core hands out
+    (labels, valuations, extensions, origins). Pass an array no caller can still write: a new
+    one or a private copy; it is not copied here.
+
+    >>> readonly(np.zeros(2)).flags.writeable
+    False
+    """
     array.setflags(write=False)
     return array
+
 
 
 def _canonical_labels(labels: np.ndarray) -> np.ndarray:
@@ -63,7 +75,7 @@ class Partition:
         labels = np.asarray(self.labels, dtype=np.int64)
         if labels.ndim != 1:
             raise ValueError("partition labels must be one-dimensional")
-        object.__setattr__(self, "labels", _readonly(_canonical_labels(labels)))
+        object.__setattr__(self, "labels", readonly(_canonical_labels(labels)))
 
     @classmethod
     def from_blocks(cls, blocks: Iterable[Iterable[int]], n_worlds: int) -> Partition:
@@ -123,6 +135,8 @@ class Partition:
 
     def to_csr(self) -> sp.csr_matrix:
         """The relation as a boolean n x n CSR matrix."""
+        import scipy.sparse as sp
+
         n = self.n_worlds
         membership = sp.csr_matrix(
             (np.ones(n, dtype=bool), (np.arange(n), self.labels)), shape=(n, self.n_blocks)
@@ -155,20 +169,23 @@ class SparseRelation:
     matrix: sp.csr_matrix
 
     def __post_init__(self) -> None:
+        import scipy.sparse as sp
+
         matrix = sp.csr_matrix(self.matrix, dtype=bool)
         if matrix.shape[0] != matrix.shape[1]:
             raise ValueError("a relation matrix must be square")
         matrix.eliminate_zeros()
         matrix.sum_duplicates()
         matrix.sort_indices()
-        matrix.data.setflags(write=False)
-        matrix.indices.setflags(write=False)
-        matrix.indptr.setflags(write=False)
+        for part in (matrix.data, matrix.indices, matrix.indptr):
+            readonly(part)
         object.__setattr__(self, "matrix", matrix)
 
     @classmethod
     def from_edges(cls, edges: Iterable[tuple[int, int]], n_worlds: int) -> SparseRelation:
         """The relation holding exactly the given pairs (w, v)."""
+        import scipy.sparse as sp
+
         pairs = np.array(list(edges), dtype=np.int64).reshape(-1, 2)
         data = np.ones(len(pairs), dtype=bool)
         return cls(sp.csr_matrix((data, (pairs[:, 0], pairs[:, 1])), shape=(n_worlds, n_worlds)))
@@ -228,4 +245,30 @@ def as_relation(value: Relation | sp.spmatrix | np.ndarray) -> Relation:
     """Accept a relation, a scipy sparse matrix or a dense boolean matrix."""
     if isinstance(value, (Partition, SparseRelation)):
         return value
+    import scipy.sparse as sp
+
     return SparseRelation(sp.csr_matrix(value))
+
+
+def check_relations(agents: tuple[str, ...], knowledge: Mapping[str, Relation],
+                    belief: Mapping[str, Relation], size: int, unit: str) -> None:
+    """The relation checks Kripke models and event models share (``unit``: "worlds" or
+    "events", ``size`` of them): exactly one knowledge relation per agent, belief relations
+    only for agents, every relation over all ``size`` worlds or events. ``ModelError`` if not.
+    """
+    from del_core.errors import ModelError
+
+    owner = "the model" if unit == "worlds" else "the event model"
+    if set(knowledge) != set(agents):
+        missing = [agent for agent in agents if agent not in knowledge]
+        extra = sorted(set(knowledge) - set(agents))
+        raise ModelError(f"every agent needs exactly one knowledge relation over {unit}: "
+                         f"missing for {missing}, unknown agents {extra}")
+    if not set(belief) <= set(agents):
+        unknown = sorted(set(belief) - set(agents))
+        raise ModelError(f"belief relations for unknown agents {unknown}")
+    for kind, relations in (("knowledge", knowledge), ("belief", belief)):
+        for agent, relation in relations.items():
+            if relation.n_worlds != size:
+                raise ModelError(f"{kind} relation of {agent!r} has {relation.n_worlds} "
+                                 f"{unit}, {owner} has {size}")

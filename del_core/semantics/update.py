@@ -37,15 +37,14 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.errors import UpdateError
 from del_core.models.event_builders import announcement_event
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
-from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.semantics import checker as checking
-from del_core.syntax.formula import Bottom, Formula, Top
+from del_core.semantics.product import product_model
+from del_core.syntax.formula import Formula, as_formula
 
 __all__ = ["product_with_origins", "product_update", "announce", "announcement_event"]
 
@@ -87,7 +86,7 @@ def product_with_origins(
     >>> product.knowledge["a"], product.knowledge["b"]
     (Partition(blocks=[[0], [1]]), Partition(blocks=[[0, 1]]))
     """
-    _check_same_agents(model, event_model)
+    event_model.check_agents(model.agents)
     if checker is None:
         before = checking.Checker(model, event_models)
     elif checker.model is not model or event_models is not None:
@@ -95,37 +94,8 @@ def product_with_origins(
                          "event models")
     else:
         before = checker
-    preconditions = np.column_stack(
-        [before.extension(pre) for pre in event_model.preconditions]
-    ).reshape(model.n_worlds, event_model.n_events)
-    world_of, event_of = np.nonzero(preconditions)
-
-    def multiply(world_relation: Relation, event_relation: Relation) -> Relation:
-        return _relation_product(world_relation, event_relation, world_of, event_of)
-
-    knowledge = {
-        agent: multiply(model.knowledge[agent], event_model.knowledge[agent])
-        for agent in model.agents
-    }
-    belief = {
-        agent: multiply(model.belief_relation(agent), event_model.belief_relation(agent))
-        for agent in model.agents
-        if agent in model.belief or agent in event_model.belief
-    }
-    atoms, valuation = _updated_valuation(event_model, before, world_of, event_of)
-    event_designated = np.zeros(event_model.n_events, dtype=bool)
-    event_designated[list(event_model.designated)] = True
-    designated = np.flatnonzero(model.designated_mask[world_of] & event_designated[event_of])
-    product = KripkeModel(
-        agents=model.agents,
-        world_names=_pair_names(model, event_model, world_of, event_of),
-        atoms=atoms,
-        valuation=valuation,
-        knowledge=knowledge,
-        designated=tuple(designated.tolist()),
-        belief=belief,
-    )
-    return product, world_of, event_of
+    return product_model(model, event_model, before.preconditions(event_model),
+                         before.extension)
 
 
 def product_update(
@@ -184,140 +154,30 @@ def announce(
     >>> announce(coin, "p").check("K_a p")
     True
     """
-    announced = checking.as_formula(formula)
+    announced = as_formula(formula)
     holds = checking.extension(model, announced, event_models)
     if not holds[list(model.designated)].any():
         raise UpdateError(f"cannot announce {announced}: it is false at every designated world "
-                          f"({_designated_names(model)})")
+                          f"({_designated_names(model)}){_unknown_atoms_note(model, announced)}")
     return model.restrict(holds)
 
 
 # -- helpers -------------------------------------------------------------------------------
 
 
-def _check_same_agents(model: KripkeModel, event_model: EventModel) -> None:
-    if set(model.agents) != set(event_model.agents):
-        missing = sorted(set(model.agents) - set(event_model.agents))
-        unknown = sorted(set(event_model.agents) - set(model.agents))
-        details = []
-        if missing:
-            details.append(f"missing agents {', '.join(map(repr, missing))}")
-        if unknown:
-            details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
-        raise UpdateError("the event model's agents must be the model's "
-                          f"({', '.join(model.agents)}): {'; '.join(details)}")
+def _unknown_atoms_note(model: KripkeModel, formula: Formula) -> str:
+    """``; the model never mentions atom 'a_0'`` when the formula names atoms the model does
+    not have (false everywhere: usually a typo), else nothing."""
+    from del_core.syntax.analysis import atom_keys
+
+    unknown = sorted(atom_keys(formula) - set(model.atoms))
+    if not unknown:
+        return ""
+    return (f"; the model never mentions {'atom' if len(unknown) == 1 else 'atoms'} "
+            f"{', '.join(map(repr, unknown))}")
 
 
 def _designated_names(model: KripkeModel) -> str:
     names = [model.world_names[w] for w in model.designated[:_NAMES_SHOWN]]
     more = ", ..." if len(model.designated) > _NAMES_SHOWN else ""
     return (", ".join(names) + more) if names else "none"
-
-
-def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
-    """The concatenation of ``arange(start, start + count)`` for each pair, without a loop."""
-    total = int(counts.sum())
-    if total == 0:
-        return np.zeros(0, dtype=np.int64)
-    offsets = np.repeat(np.cumsum(counts) - counts, counts)
-    return np.repeat(starts, counts) + (np.arange(total) - offsets)
-
-
-def _relation_product(
-    world_relation: Relation,
-    event_relation: Relation,
-    world_of: np.ndarray,
-    event_of: np.ndarray,
-) -> Relation:
-    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs.
-
-    Two partitions give the partition of (block of w, block of e) pairs. Otherwise each new
-    world k = (w, e) takes every successor v of w, every new world l = (v, f) (the new worlds
-    of one old world are contiguous, since the pairs are ordered by world), and keeps l where
-    the (small, dense) event relation relates e to f: a few array operations over the edges,
-    rows and columns coming out sorted."""
-    if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
-        # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
-        # np.unique(..., return_inverse=True), in order of their first world.
-        return Partition(world_relation.labels[world_of] * event_relation.n_blocks
-                         + event_relation.labels[event_of])
-    matrix = world_relation.to_csr()
-    n_new = len(world_of)
-    first = np.searchsorted(world_of, np.arange(matrix.shape[0] + 1))
-    starts = matrix.indptr[world_of].astype(np.int64)
-    counts = matrix.indptr[world_of + 1].astype(np.int64) - starts
-    sources = np.repeat(np.arange(n_new), counts)
-    successors = matrix.indices[_ranges(starts, counts)].astype(np.int64)
-    spans = first[successors + 1] - first[successors]
-    rows = np.repeat(sources, spans)
-    columns = _ranges(first[successors], spans)
-    kept = event_relation.to_csr().toarray()[event_of[rows], event_of[columns]]
-    rows, columns = rows[kept], columns[kept]
-    indptr = np.zeros(n_new + 1, dtype=np.int64)
-    np.cumsum(np.bincount(rows, minlength=n_new), out=indptr[1:])
-    return SparseRelation(sp.csr_matrix((np.ones(rows.size, dtype=bool), columns, indptr),
-                                        shape=(n_new, n_new)))
-
-
-def _updated_valuation(
-    event_model: EventModel,
-    before: checking.Checker,
-    world_of: np.ndarray,
-    event_of: np.ndarray,
-) -> tuple[tuple[str, ...], np.ndarray]:
-    """The atoms and valuation matrix of the product: row k is world_of[k]'s row, each assigned
-    atom rewritten to its postcondition under event_of[k], evaluated before the update (by the
-    checker of the model before the update, which memoises shared sub-formulas).
-
-    Every assigned atom gets a code per event: keep, ``true``, ``false``, or one of its distinct
-    other postconditions, evaluated once each. The codes of all assigned atoms are read at the
-    surviving pairs in one step, so the cost grows with pairs times assigned atoms, never with
-    worlds times events, and constant postconditions cost no evaluation at all."""
-    model = before.model
-    changed = sorted(event_model.changed_atoms())
-    atoms = model.atoms + tuple(atom for atom in changed if atom not in model.atoms)
-    valuation = np.zeros((len(world_of), len(atoms)), dtype=bool)
-    valuation[:, : len(model.atoms)] = model.valuation[world_of]
-    if not changed:
-        return atoms, valuation
-    position = {atom: j for j, atom in enumerate(changed)}
-    keep, true, false, first_formula = 0, 1, 2, 3
-    codes = np.zeros((event_model.n_events, len(changed)), dtype=np.int64)
-    formulas: list[dict[Formula, int]] = [{} for _ in changed]
-    for event, post in enumerate(event_model.postconditions):
-        for atom, assigned in post.items():
-            j = position[atom]
-            if isinstance(assigned, Top):
-                codes[event, j] = true
-            elif isinstance(assigned, Bottom):
-                codes[event, j] = false
-            else:
-                known = formulas[j]
-                codes[event, j] = first_formula + known.setdefault(assigned, len(known))
-    column_of = {atom: k for k, atom in enumerate(atoms)}
-    columns = np.array([column_of[atom] for atom in changed])
-    at_pairs = codes[event_of]
-    block = np.where(at_pairs == keep, valuation[:, columns], at_pairs == true)
-    for j, known in enumerate(formulas):
-        if not known:
-            continue
-        extensions = np.column_stack([before.extension(formula) for formula in known])
-        rows = np.flatnonzero(at_pairs[:, j] >= first_formula)
-        block[rows, j] = extensions[world_of[rows], at_pairs[rows, j] - first_formula]
-    valuation[:, columns] = block
-    return atoms, valuation
-
-
-def _pair_names(
-    model: KripkeModel, event_model: EventModel, world_of: np.ndarray, event_of: np.ndarray
-) -> tuple[str, ...]:
-    """The names ``w.e`` of the surviving pairs (an error if two pairs would share a name)."""
-    world_names = np.array(model.world_names, dtype=object)
-    suffixes = np.array(["." + name for name in event_model.event_names], dtype=object)
-    names = tuple((world_names[world_of] + suffixes[event_of]).tolist())
-    if len(set(names)) != len(names):
-        seen: set[str] = set()
-        duplicate = next(name for name in names if name in seen or seen.add(name))
-        raise UpdateError(f"the product names two worlds {duplicate!r}: world and event names "
-                          "containing '.' collide")
-    return names

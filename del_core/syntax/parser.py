@@ -1,6 +1,8 @@
 """Parse formula text into formula nodes (the grammar is ``grammar/del.lark``).
 
-One LALR parser with the contextual lexer is built per process, on first use, and builds the
+One LALR parser with the contextual lexer is made per process, on first use, from the tables
+prebuilt from the grammar (:mod:`del_core.syntax.tables`; from the grammar itself when they do
+not fit the installed Lark), and builds the
 nodes while it parses (an inline transformer): no parse tree is kept and nothing recurses, so
 formulas nested thousands of levels deep and 100 kB chains parse as easily as short ones.
 Every failure is a :class:`~del_core.errors.FormulaSyntaxError` with a line, a column, a caret
@@ -25,8 +27,7 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from lark.lexer import BasicLexer, LexerThread
 
-import del_core
-from del_core.errors import FormulaSyntaxError
+from del_core.errors import FormulaSyntaxError, FormulaTypeError, NotAnAtomError
 from del_core.syntax.formula import (
     KEYWORDS,
     And,
@@ -52,11 +53,15 @@ from del_core.syntax.formula import (
     Or,
     Predicate,
     Top,
+    is_name,
 )
 
-__all__ = ["build_parser", "grammar_text", "parse", "parse_atom"]
+__all__ = ["atom_key", "build_parser", "grammar_text", "parse", "parse_atom"]
 
 _GRAMMAR_FILE = "del.lark"
+
+PARSER_OPTIONS = {"parser": "lalr", "lexer": "contextual", "maybe_placeholders": False}
+"""How the grammar is turned into a parser, for :func:`build_parser` and the prebuilt tables."""
 
 _AGENT_MODALITIES = {"K": Knows, "B": Believes, "Kw": KnowsWhether}
 _GROUP_MODALITIES = {
@@ -79,7 +84,7 @@ def grammar_text() -> str:
             encoding="utf-8"
         )
     except (ModuleNotFoundError, FileNotFoundError):
-        source = Path(del_core.__file__).resolve().parent.parent / "grammar" / _GRAMMAR_FILE
+        source = Path(__file__).resolve().parents[2] / "grammar" / _GRAMMAR_FILE
         return source.read_text(encoding="utf-8")
 
 
@@ -197,19 +202,39 @@ def build_parser(*, strict: bool = False) -> Lark:
     ``strict=True`` makes Lark reject any shift/reduce conflict or terminal collision (it needs
     the optional ``interegular`` package); :func:`parse` uses a cached non-strict build.
     """
-    return Lark(
-        grammar_text(),
-        parser="lalr",
-        lexer="contextual",
-        transformer=_FormulaBuilder(),
-        maybe_placeholders=False,
-        strict=strict,
-    )
+    return Lark(grammar_text(), transformer=_FormulaBuilder(), strict=strict, **PARSER_OPTIONS)
 
 
 @functools.cache
 def _parser() -> Lark:
-    return build_parser()
+    return _prebuilt_parser() or build_parser()
+
+
+def _prebuilt_parser() -> Lark | None:
+    """The parser loaded from the prebuilt tables (``del_core.syntax.tables``), or None when
+    they come from another Lark version or do not load (then the grammar is analysed anew)."""
+    import lark
+
+    from del_core.syntax import _parser_tables as tables
+
+    if lark.__version__ != tables.LARK_VERSION:
+        return None
+    try:
+        data, memo = _decode_tables(tables.TABLES)
+        return Lark._load_from_dict(data, memo, transformer=_FormulaBuilder())
+    except Exception:  # a format this Lark does not read: the grammar gives the same parser
+        return None
+
+
+def _decode_tables(text: str) -> tuple[dict, dict]:
+    """``del_core.syntax.tables.decode``, without importing that module (it imports this one)."""
+    import json
+
+    def integer_keys(pairs: list[tuple[str, object]]) -> dict[object, object]:
+        return {int(key) if key.isdigit() else key: value for key, value in pairs}
+
+    tables = json.loads(text, object_pairs_hook=integer_keys)
+    return tables["data"], tables["memo"]
 
 
 def parse(text: str) -> Formula:
@@ -228,7 +253,7 @@ def parse(text: str) -> Formula:
          ^
     """
     if not isinstance(text, str):
-        raise TypeError(f"parse() takes formula text (str), not {type(text).__name__}")
+        raise FormulaTypeError(f"parse() takes formula text (str), not {type(text).__name__}")
     try:
         return _parser().parse(text)
     except _InvalidName as error:
@@ -253,12 +278,31 @@ def parse_atom(text: str) -> AtomicFormula:
     """
     formula = parse(text)
     if not isinstance(formula, AtomicFormula):
-        raise FormulaSyntaxError.at_offset(
+        raise NotAnAtomError.at_offset(
             f"expected an atom (p, track(A1, p11_2) or A1 @ A2), found the formula '{formula}'",
             text,
             len(text) - len(text.lstrip()),
         )
     return formula
+
+
+def atom_key(text: str) -> str:
+    """The valuation key of the atom written in ``text``: the one way del_core turns an atom's
+    text into the key of its valuation column.
+
+    A plain name is its own key (without parsing); ``"track(A1, p11_2)"`` is
+    ``track(A1,p11_2)`` and ``"A2 @ A1"`` is ``A1@A2``. Raises ``FormulaTypeError`` for what is not
+    text, ``FormulaSyntaxError`` for text that does not parse and its subclass
+    ``NotAnAtomError`` for a formula that is not one atom.
+
+    >>> atom_key("p"), atom_key("track(A1, p11_2)"), atom_key("A2 @ A1")
+    ('p', 'track(A1,p11_2)', 'A1@A2')
+    """
+    if not isinstance(text, str):
+        raise FormulaTypeError(f"an atom is written as text, not {type(text).__name__} {text!r}")
+    if is_name(text):
+        return text
+    return parse_atom(text).key
 
 
 # -- explaining what went wrong ------------------------------------------------------------------
