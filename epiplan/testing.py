@@ -20,10 +20,6 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-from epiplan.extras import require
-
-st = require("hypothesis.strategies", "testing", "epiplan.testing")
-
 from del_core import CommonKnowledge, Knows, bisimilar_models, is_kd45, is_s5
 from epiplan.epistemic.names import PAPER_SPEEDS
 from epiplan.epistemic.strategy import PAPER_STRATEGY, Strategy

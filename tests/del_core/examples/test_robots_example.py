@@ -3,8 +3,6 @@ teams and failures, and agreement with the reference evaluator."""
 
 from __future__ import annotations
 
-import doctest
-
 import numpy as np
 import pytest
 from reference_semantics import evaluate
@@ -173,8 +171,3 @@ def test_without_a_failure_the_team_reunites_and_the_strategy_stops() -> None:
 def test_bad_parameters(call, message: str) -> None:
     with pytest.raises(ModelError, match=message):
         call()
-
-
-def test_docstring_examples() -> None:
-    failures, tried = doctest.testmod(robots, optionflags=doctest.ELLIPSIS)
-    assert tried > 0 and failures == 0

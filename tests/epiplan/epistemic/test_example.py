@@ -2,22 +2,14 @@
 
 from __future__ import annotations
 
-import doctest
-
 import pytest
 
 from del_core import is_kd45, is_s5
-from epiplan.epistemic import example as example_module
 from epiplan.epistemic.example import FRAMES, PAPER_CLAIMS, SHAPE, paper_example
 from epiplan.epistemic.team import Failure, Meeting, Separation, Team
 from epiplan.errors import EpiplanError
 
 EXAMPLE = paper_example()
-
-
-def test_the_module_examples_run():
-    failed, attempted = doctest.testmod(example_module)
-    assert attempted > 0 and failed == 0
 
 
 @pytest.mark.parametrize("claim", PAPER_CLAIMS, ids=[c.formula for c in PAPER_CLAIMS])

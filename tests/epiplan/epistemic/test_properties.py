@@ -5,18 +5,11 @@ example, run by tests/test_docs.py.)"""
 
 from __future__ import annotations
 
-import doctest
 import time
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-import epiplan.epistemic.events
-import epiplan.epistemic.names
-import epiplan.epistemic.state
-import epiplan.epistemic.strategy
-import epiplan.epistemic.team
-import epiplan.testing
 from epiplan.epistemic.team import Communication
 from epiplan.testing import (
     consensus_violations,
@@ -27,15 +20,6 @@ from epiplan.testing import (
     rendezvous_violations,
     runs,
 )
-
-MODULES = [epiplan.epistemic.events, epiplan.epistemic.names, epiplan.epistemic.state,
-           epiplan.epistemic.strategy, epiplan.epistemic.team, epiplan.testing]
-
-
-@pytest.mark.parametrize("module", MODULES, ids=[m.__name__ for m in MODULES])
-def test_docstring_examples_run(module):
-    failed, attempted = doctest.testmod(module)
-    assert attempted > 0 and failed == 0
 
 
 def all_violations(run) -> list[str]:
