@@ -34,7 +34,7 @@ def reachable_worlds(model: KripkeModel) -> np.ndarray:
     along any relation of any agent (knowledge or belief)."""
     relations = {id(r): r for r in (*model.knowledge.values(), *model.belief.values())}
     partitions = [r for r in relations.values() if isinstance(r, Partition)]
-    matrices = [r.to_csr().T.tocsr() for r in relations.values() if not isinstance(r, Partition)]
+    matrices = [r.to_csr().T for r in relations.values() if not isinstance(r, Partition)]
     reached = model.designated_mask
     while True:
         grown = reached.copy()

@@ -112,7 +112,8 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
     """``model`` updated by each step in turn (contradicted beliefs revised after each; cut to
     what the designated worlds reach and contracted whenever a step made the model grow), then
     compacted and renamed; an ``EpiplanError`` naming the step when an update is impossible."""
-    for event_model, designated, what in steps:
+    steps = list(steps)
+    for index, (event_model, designated, what) in enumerate(steps):
         before = model.n_worlds
         chosen = tuple(designated)
         if not chosen:
@@ -122,7 +123,7 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
         except UpdateError as error:
             raise EpiplanError(f"{what}: the model rules this out ({error})") from None
         model = _revised(updated, shape, strategy)
-        if model.n_worlds > before:
+        if model.n_worlds > before and index < len(steps) - 1:
             model = contract(generated_submodel(model))
     return _compact(model)
 
@@ -336,10 +337,11 @@ class EpistemicState:
         state = state._updated(event, designated, f"meeting of particles {anchor}")
         if everyone:
             return state.reunited()
-        state = state._updated(self.strategy.advance_event(self.shape, anchor), [0],
-                               f"anchor advance from particles {anchor}")
-        return state._may_fail_unseen(self.shape.robots, f"after the advance from particles "
-                                      f"{anchor}")
+        advance: Step = (self.strategy.advance_event(self.shape, anchor), (0,),
+                         f"robot {self.name}: anchor advance from particles {anchor}")
+        steps = [advance, *may_fail_unseen(self.shape.robots, self.robot, self.shape,
+                                           f"robot {self.name}: after the advance")]
+        return replace(state, model=apply_events(state.model, steps, self.shape, self.strategy))
 
     def communicated(self, group: Iterable[int], tracks: Mapping[int, int]) -> EpistemicState:
         """The robot's connected ``group`` shared what each member tracks (``tracks[j]``, from

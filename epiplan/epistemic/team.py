@@ -283,9 +283,11 @@ class Team:
         if everyone:
             return replace(team._reset(), states=states, connected=True, groups=(),
                            reunions=self.reunions + 1)
-        advance = self.strategy.advance_event(self.shape, anchor)
-        team = replace(team, observer=team._observe(advance, [0], "advance"))
-        return replace(team, states=states, observer=team._anyone_may_fail("advance"))
+        advance = (self.strategy.advance_event(self.shape, anchor), (0,), "observer: advance")
+        steps = [advance, *may_fail_unseen(self.shape.robots, None, self.shape,
+                                           "observer: after the advance")]
+        return replace(team, states=states,
+                       observer=apply_events(team.observer, steps, self.shape, self.strategy))
 
     def _reset(self) -> Team:
         return replace(self, observer=self._observe(reset_event(self.shape), [0], "reset"))
