@@ -110,11 +110,12 @@ Step = tuple[EventModel, Sequence[int | str], str]
 def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
                  strategy: Strategy) -> KripkeModel:
     """``model`` updated by each step in turn (contradicted beliefs revised after each; cut to
-    what the designated worlds reach and contracted whenever a step made the model grow), then
+    what the designated worlds reach and contracted whenever the model has doubled since it was
+    last contracted, which bounds the growth without contracting after every step), then
     compacted and renamed; an ``EpiplanError`` naming the step when an update is impossible."""
     steps = list(steps)
+    contracted = model.n_worlds
     for index, (event_model, designated, what) in enumerate(steps):
-        before = model.n_worlds
         chosen = tuple(designated)
         if not chosen:
             raise EpiplanError(f"{what}: no event of the model matches what was observed")
@@ -123,8 +124,9 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
         except UpdateError as error:
             raise EpiplanError(f"{what}: the model rules this out ({error})") from None
         model = _revised(updated, shape, strategy)
-        if model.n_worlds > before and index < len(steps) - 1:
+        if model.n_worlds > 2 * contracted and index < len(steps) - 1:
             model = contract(generated_submodel(model))
+            contracted = model.n_worlds
     return _compact(model)
 
 
