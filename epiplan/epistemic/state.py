@@ -50,6 +50,7 @@ from del_core import (
     Partition,
     UpdateError,
     contract,
+    contradicted_agents,
     generated_submodel,
     product_update,
     rename_worlds,
@@ -95,6 +96,8 @@ def settle(model: KripkeModel, shape: TeamShape, strategy: Strategy = PAPER_STRA
 
 
 def _revised(model: KripkeModel, shape: TeamShape, strategy: Strategy) -> KripkeModel:
+    if not contradicted_agents(model):
+        return model  # the usual case: no plausibility ranks to compute
     return revise_beliefs(model, strategy.plausibility(shape, model))
 
 
@@ -336,14 +339,17 @@ class EpistemicState:
         else:
             designated = [name for name in event.event_names
                           if self.robot not in present_robots(name)]
-        state = state._updated(event, designated, f"meeting of particles {anchor}")
+        steps: list[Step] = [(event, tuple(designated),
+                              f"robot {self.name}: meeting of particles {anchor}")]
         if everyone:
-            return state.reunited()
-        advance: Step = (self.strategy.advance_event(self.shape, anchor), (0,),
-                         f"robot {self.name}: anchor advance from particles {anchor}")
-        steps = [advance, *may_fail_unseen(self.shape.robots, self.robot, self.shape,
-                                           f"robot {self.name}: after the advance")]
-        return replace(state, model=apply_events(state.model, steps, self.shape, self.strategy))
+            steps.append((reset_event(self.shape), (0,), f"robot {self.name}: reset"))
+        else:
+            steps.append((self.strategy.advance_event(self.shape, anchor), (0,),
+                          f"robot {self.name}: anchor advance from particles {anchor}"))
+            steps += may_fail_unseen(self.shape.robots, self.robot, self.shape,
+                                     f"robot {self.name}: after the advance")
+        model = apply_events(state.model, steps, self.shape, self.strategy)
+        return replace(state, model=model, connected=everyone)
 
     def communicated(self, group: Iterable[int], tracks: Mapping[int, int]) -> EpistemicState:
         """The robot's connected ``group`` shared what each member tracks (``tracks[j]``, from

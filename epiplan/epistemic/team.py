@@ -41,6 +41,7 @@ from epiplan.epistemic.events import (
 from epiplan.epistemic.names import PAPER_SPEEDS, TeamShape
 from epiplan.epistemic.state import (
     EpistemicState,
+    Step,
     apply_event,
     apply_events,
     initial_model,
@@ -276,18 +277,18 @@ class Team:
                 observer = apply_event(observer, failure_event(self.shape, j),
                                        [outcome_name(anchor + 1)], self.shape, self.strategy,
                                        what=f"observer: A{j} lagging")
-        team = replace(self, observer=observer)
         meeting = self.strategy.meeting_event(self.shape, anchor, observer)
-        team = replace(team, observer=team._observe(meeting, [meeting_name(present)],
-                                                    "meeting"))
+        steps: list[Step] = [(meeting, (meeting_name(present),), "observer: meeting")]
         if everyone:
-            return replace(team._reset(), states=states, connected=True, groups=(),
-                           reunions=self.reunions + 1)
-        advance = (self.strategy.advance_event(self.shape, anchor), (0,), "observer: advance")
-        steps = [advance, *may_fail_unseen(self.shape.robots, None, self.shape,
-                                           "observer: after the advance")]
-        return replace(team, states=states,
-                       observer=apply_events(team.observer, steps, self.shape, self.strategy))
+            steps.append((reset_event(self.shape), (0,), "observer: reset"))
+        else:
+            steps.append((self.strategy.advance_event(self.shape, anchor), (0,),
+                          "observer: advance"))
+            steps += may_fail_unseen(self.shape.robots, None, self.shape,
+                                     "observer: after the advance")
+        observer = apply_events(observer, steps, self.shape, self.strategy)
+        return replace(self, states=states, observer=observer, connected=everyone,
+                       reunions=self.reunions + everyone)
 
     def _reset(self) -> Team:
         return replace(self, observer=self._observe(reset_event(self.shape), [0], "reset"))
