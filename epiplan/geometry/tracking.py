@@ -32,6 +32,7 @@ for ``time_step`` seconds and moves by the same exact arcs (``kinematics.unicycl
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -207,12 +208,17 @@ def track_particle(
     target: np.ndarray,
     obstacles: np.ndarray | cKDTree,
     settings: TrackingSettings | None = None,
+    constraint: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> TrackingCommand:
     """One receding-horizon step toward ``target``, the tracked particle (or queued task).
 
     ``target`` is a point ``(2,)`` or its predicted positions ``(H, 2)`` over the horizon.
     ``obstacles`` are the known occupied-cell centres ``(N, 2)`` or a ``cKDTree`` of them.
     The command returned is always admissible for the safety filter (module docstring).
+    ``constraint``, if given, maps the poses ``(C, 3)`` after each first command to a violation
+    ``(C,)`` (at most 0 where the command is acceptable, as for the connectivity filter of the
+    connected baseline): the best admissible command with no violation is chosen, else the
+    admissible one of least violation.
 
     >>> settings = TrackingSettings()
     >>> wall = np.array([[1.0, y] for y in np.arange(-2.0, 2.1, 0.5)])
@@ -259,6 +265,14 @@ def track_particle(
     best_follow = np.argmin(costs, axis=1)
     best_costs = costs[np.arange(first_count), best_follow]
     admissible = clearances >= threshold  # zero-speed commands always are
+    if constraint is not None:
+        violation = np.asarray(constraint(first_poses), dtype=float)
+        satisfied = admissible & (violation <= 0)
+        if satisfied.any():
+            admissible = satisfied
+        else:
+            least = np.min(np.where(admissible, violation, np.inf))
+            admissible &= violation <= least
     chosen = int(np.argmin(np.where(admissible, best_costs, np.inf)))
     return TrackingCommand(
         linear_speed=float(first_speeds[chosen]),

@@ -1,0 +1,177 @@
+"""The team configuration: every constant of the planner and of the mission, with its source.
+
+One frozen dataclass, :class:`TeamConfig`, holds them all, so that a mission is a function of
+(configuration, scenario, method, seed) and nothing else. Sources, in the comments beside each
+field: "paper" (the Simulations section), "authors" (the authors' MATLAB code,
+laurenbramblett/epistemic-planning-mrs-icra23), or "ours" (chosen here, with the reason).
+:func:`load_config` reads a TOML or JSON file holding any subset of the fields (flat keys,
+the field names below) and names the file and key of any mistake.
+
+>>> TeamConfig().behaviour_speeds, TeamConfig().communication_range
+((2.0, 1.0, 0.5), 10.0)
+>>> TeamConfig(robots=3).particle_speeds((2.0, 1.0, 0.5))
+(1.8, 0.9, 0.45)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import tomllib
+from dataclasses import MISSING, asdict, dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from epiplan.errors import EpiplanError
+
+__all__ = ["ConfigError", "METHODS", "TeamConfig", "config_from_mapping", "load_config"]
+
+METHODS = ("epistemic", "connected", "ideal")
+
+
+class ConfigError(EpiplanError):
+    """A configuration value or file is malformed; the message names the file and the key."""
+
+
+@dataclass(frozen=True)
+class TeamConfig:
+    """Every constant of a mission (robots, sensing, fields, consensus, ending), with defaults.
+
+    Times are in seconds, lengths in metres, speeds in m/s.
+    """
+
+    # -- the team -----------------------------------------------------------------------------
+    robots: int = 2  # paper: a two-robot team
+    behaviour_speeds: tuple[float, ...] = (2.0, 1.0, 0.5)  # paper: particles at 2, 1, 0.5 m/s
+    max_speed: float = 2.0  # paper: initial maximum velocity 2 m/s
+    max_turn_rate: float = 1.5  # ours: a nimble ground robot (the tracking controller's default)
+    robot_radius: float = 0.2  # ours: a small ground robot's body (the paper gives none)
+    # -- sensing and communication ---------------------------------------------------------------
+    lidar_range: float = 5.0  # paper: simulated lidar range 5 m
+    lidar_beams: int = 360  # ours: one beam per degree covers every 0.5 m cell within 5 m
+    communication_range: float = 10.0  # paper: 10 m from the centre of the robot
+    line_of_sight: bool = False  # paper: range only
+    map_resolution: float = 0.5  # ours: 100 x 100 cells on the paper's 50 m map
+    task_observation_radius: float = 5.0  # ours: r_o, the lidar range
+    task_completion_radius: float = 1.0  # ours: r_t
+    # -- time -------------------------------------------------------------------------------
+    time_step: float = 0.25  # ours: the controller's step; particles move in the same steps
+    time_limit: float = 1200.0  # ours: a mission that has not ended by then is incomplete
+    coverage_goal: float = 0.99  # ours: fraction of the reachable free cells to see
+    # -- the potential field (eq:taskTotalForce); every term is a unit direction (authors) -----
+    frontier_weight: float = 3.0  # authors: beta_1
+    obstacle_weight: float = 10.0  # authors: beta_3
+    obstacle_influence_radius: float = 1.5  # ours: the known obstacles within this act (F3)
+    teammate_weight: float = 1.0  # authors: |beta_2| before tau (repulsion, sign from phi_i)
+    rendezvous_weight_max: float = 5.0  # authors: the teammates' weight grows to this after tau
+    rendezvous_growth: float = 1.01  # authors: weight (k - tau) * 1.01^(k - tau), k in ramp steps
+    frontier_decay: float = 0.99  # authors: frontier weight 3 * 0.99^(k - tau) after tau
+    ramp_step: float = 0.1  # authors: their step, 0.1 s, in which k counts
+    task_weight: float = 3.0  # ours: beta_4 while a task is queued (beta_1 = 0 then), as beta_1
+    rendezvous_threshold: float = 40.0  # ours: tau; the authors' 5 s suits their 15 m maps only
+    # -- particles and consensus ------------------------------------------------------------------
+    particle_speed_factor: float = 0.9  # ours: kappa, particles at kappa v_b so robots catch up
+    meeting_distance_factor: float = 1.5  # authors: anchor particles meet within 1.5 x lidar
+    presence_fraction: float = 0.25  # ours: present within a quarter of the communication range
+    gap_reading: str = "paper"  # ours: "paper" (one GAP per particle) or "behaviour"
+    assignment_period: int = 4  # ours: the GAP is solved every 4 steps (1 s), held between
+    frontier_sample: int = 200  # ours: at most this many frontier cells enter a GAP
+    # -- the robot ------------------------------------------------------------------------------
+    stagnation_window: int = 24  # ours: 6 s of 0.25 s steps ...
+    stagnation_threshold: float = 0.5  # ... within half a metre: stuck, so take an A* path
+
+    def __post_init__(self) -> None:
+        for field in fields(self):
+            value = getattr(self, field.name)
+            if field.name == "behaviour_speeds":
+                self._check_speeds(value)
+            elif field.name == "gap_reading":
+                if value not in ("paper", "behaviour"):
+                    raise ConfigError(f"gap_reading: 'paper' or 'behaviour', not {value!r}")
+            elif field.name == "line_of_sight":
+                if not isinstance(value, bool):
+                    raise ConfigError(f"line_of_sight: true or false, not {value!r}")
+            elif field.type == "int" or isinstance(field.default, int):
+                if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                    raise ConfigError(f"{field.name}: a whole number >= 1, not {value!r}")
+            elif isinstance(value, bool) or not isinstance(value, int | float) or not (
+                    math.isfinite(value) and value > 0):
+                raise ConfigError(f"{field.name}: a finite number > 0, not {value!r}")
+        if not 0 < self.coverage_goal <= 1:
+            raise ConfigError(f"coverage_goal: in (0, 1], not {self.coverage_goal}")
+        if self.max_speed < self.behaviour_speeds[0]:
+            raise ConfigError(f"max_speed: {self.max_speed} is below the fastest behaviour "
+                              f"({self.behaviour_speeds[0]}): no robot could track it")
+
+    @staticmethod
+    def _check_speeds(value: Any) -> None:
+        if not isinstance(value, tuple) or not value or any(
+                isinstance(s, bool) or not isinstance(s, int | float) or not math.isfinite(s)
+                or s <= 0 for s in value):
+            raise ConfigError(f"behaviour_speeds: positive speeds, not {value!r}")
+        if any(a < b for a, b in zip(value, value[1:], strict=False)):
+            raise ConfigError(f"behaviour_speeds: fastest (most likely) first, not {value!r}")
+
+    @property
+    def meeting_distance(self) -> float:
+        """How close the anchor particles must all be for a meeting a_0 (1.5 x lidar range)."""
+        return self.meeting_distance_factor * self.lidar_range
+
+    @property
+    def presence_distance(self) -> float:
+        """How close a robot must be to its particle to count as present at a meeting."""
+        return self.presence_fraction * self.communication_range
+
+    def particle_speeds(self, speeds: tuple[float, ...]) -> tuple[float, ...]:
+        """The speeds particles move at for a robot with behaviours ``speeds``: kappa v_b."""
+        return tuple(round(self.particle_speed_factor * s, 12) for s in speeds)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The configuration as plain values (tuples as lists), as :func:`load_config` reads."""
+        values = asdict(self)
+        values["behaviour_speeds"] = list(self.behaviour_speeds)
+        return values
+
+
+def _defaults() -> dict[str, Any]:
+    return {f.name: f.default for f in fields(TeamConfig) if f.default is not MISSING}
+
+
+def load_config(path: str | Path, **overrides: Any) -> TeamConfig:
+    """A configuration from a TOML (``.toml``) or JSON file of flat keys, then ``overrides``.
+
+    Unknown keys, values of the wrong kind and unreadable files raise :class:`ConfigError`
+    naming the file (and the key)."""
+    source = Path(path)
+    try:
+        text = source.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise ConfigError(f"{source}: cannot read the configuration ({error})") from None
+    try:
+        values = tomllib.loads(text) if source.suffix == ".toml" else json.loads(text)
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as error:
+        kind = "TOML" if source.suffix == ".toml" else "JSON"
+        raise ConfigError(f"{source}: not valid {kind} ({error})") from None
+    if not isinstance(values, dict):
+        raise ConfigError(f"{source}: the configuration must be a table of keys")
+    return config_from_mapping(values, str(source), **overrides)
+
+
+def config_from_mapping(values: dict[str, Any], where: str = "configuration",
+                        **overrides: Any) -> TeamConfig:
+    """A configuration from a mapping of field names to values (then ``overrides``)."""
+    known = _defaults()
+    merged = {**values, **overrides}
+    for key in merged:
+        if key not in known:
+            raise ConfigError(f"{where}: unknown key {key!r} (known: {', '.join(sorted(known))})")
+    if isinstance(merged.get("behaviour_speeds"), list):
+        merged["behaviour_speeds"] = tuple(merged["behaviour_speeds"])
+    for key, value in merged.items():
+        if isinstance(known[key], float) and isinstance(value, int) and not isinstance(value,
+                                                                                       bool):
+            merged[key] = float(value)
+    try:
+        return TeamConfig(**merged)
+    except ConfigError as error:
+        raise ConfigError(f"{where}: {error}") from None

@@ -1,0 +1,72 @@
+"""What crosses the boundary between a robot's planner and the world: observations in,
+messages between teammates, commands out.
+
+A step has two phases, so that messages reach the whole connected component within the step
+(the paper's assumption): :meth:`RobotPlanner.observe` takes the robot's own observation and
+returns the message it broadcasts; the simulator (or the user's own loop) hands each planner the
+messages of the teammates it can reach, and :meth:`RobotPlanner.act` returns the command. The
+members of a connected component thus all act on the same messages, hence the same shared data.
+
+>>> Command(1.0, 0.0).linear_speed
+1.0
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Command", "Message", "Observation", "SeenTask"]
+
+
+@dataclass(frozen=True)
+class SeenTask:
+    """A task the robot's sensor reports: its identifier and position."""
+
+    identifier: int
+    position: tuple[float, float]
+
+
+@dataclass(frozen=True, eq=False)
+class Observation:
+    """What robot i senses at the start of a step.
+
+    ``pose`` ``[x, y, theta]``; the lidar scan as beam ``endpoints`` ``(B, 2)`` and ``hits``
+    ``(B,)`` from the robot's position; ``speed_cap``, the fastest the robot can now go (lower
+    after a failure); ``tasks``, the tasks within its observation radius."""
+
+    time: float
+    pose: np.ndarray
+    endpoints: np.ndarray
+    hits: np.ndarray
+    speed_cap: float
+    tasks: tuple[SeenTask, ...] = ()
+
+
+@dataclass(frozen=True, eq=False)
+class Message:
+    """What robot ``sender`` broadcasts in a step, read by the teammates it can reach.
+
+    ``track``: the behaviour it tracks; ``failed_to``: the behaviour it moved to by a failure
+    this step (None otherwise); ``present``: it is at its anchor particle; ``log_odds``: its map
+    (read-only); ``tasks``: the tasks it knows; ``done``: the tasks it knows are done."""
+
+    sender: int
+    time: float
+    pose: np.ndarray
+    speed_cap: float
+    track: int
+    failed_to: int | None
+    present: bool
+    log_odds: np.ndarray
+    tasks: tuple[SeenTask, ...]
+    done: frozenset[int]
+
+
+@dataclass(frozen=True)
+class Command:
+    """The unicycle command for the step: forward speed (m/s) and turn rate (rad/s)."""
+
+    linear_speed: float
+    turn_rate: float

@@ -1,0 +1,304 @@
+"""One robot's planner: observations in, a message out; messages in, a command out.
+
+:class:`RobotPlanner` is the embedding API. It holds the robot's own map, its epistemic state (a
+del_core pointed model, :class:`~epiplan.epistemic.EpistemicState`), the team's particles and
+its task queue, and nothing else: it learns about the world only from its
+:class:`~epiplan.planner.messages.Observation` and about teammates only from their
+:class:`~epiplan.planner.messages.Message`. Each step (see ``messages`` for the two phases):
+
+1. ``observe``: the scan enters the map; tasks seen or done are noted; a lower speed cap is the
+   robot's own failure, fed to the epistemic state at once (it tracks the next particle it can
+   follow); the message says what it tracks and whether it is at its anchor particle.
+2. ``act``: from the messages it sees who is connected. The whole team connected is a contact:
+   maps merged, particles reset, tasks auctioned, and the epistemic state reunited. Otherwise
+   the state learns of the separation, of a group forming or parting and of failures seen in the
+   group; when the anchor particles meet, a_0 (``EpistemicState.met``). Then the particles
+   advance with the anchor the robot *knows* (``K_Ai anchor(...)``) and the robot tracks the
+   particle it *knows* it tracks (``K_Ai track(Ai, p_ii,b)``): both are del_core queries on its
+   own model. A queued task while apart takes the robot off its particle until it is done; a
+   stuck robot takes an A* path on its own map.
+
+>>> import numpy as np
+>>> from epiplan.planner.config import TeamConfig
+>>> planner = RobotPlanner(TeamConfig(), 1, np.array([5.0, 5.0, 0.0]))
+>>> planner.decisions().track, planner.decisions().anchor
+(1, 1)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+import numpy as np
+
+from epiplan.epistemic import Decisions, EpistemicState, TeamShape
+from epiplan.geometry.astar import (
+    StagnationDetector,
+    astar_path,
+    next_waypoint,
+    path_completed,
+    traversable_mask,
+)
+from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
+from epiplan.geometry.tracking import TrackingSettings, track_particle
+from epiplan.planner.config import METHODS, ConfigError, TeamConfig
+from epiplan.planner.connectivity import tree_violation
+from epiplan.planner.contact import Contact
+from epiplan.planner.messages import Command, Message, Observation, SeenTask
+from epiplan.planner.particles import ParticleCache, Particles, advance, reset
+from epiplan.tasks import Task, queue_by_cost
+
+__all__ = ["RobotPlanner"]
+
+_CELL_DISC = 0.5 * np.sqrt(2.0)  # a cell's centre blocks the disc of half its diagonal
+_PATH_STEPS = 40  # an A* detour is followed at most this many steps before replanning
+_CONNECTIVITY_MARGIN = 0.5  # m the connected baseline keeps inside the communication range
+
+
+class RobotPlanner:
+    """The planner of robot ``robot`` (1..N) of a team built from ``config``.
+
+    ``start_pose`` is the robot's own pose at the start, where the team stands connected;
+    ``width`` and ``height`` size its map; ``method`` is ``"epistemic"``, ``"connected"`` (the
+    baseline whose filter keeps the communication graph connected) or ``"ideal"`` (the same
+    planner as epistemic, run where every message arrives). ``cache`` is an optional
+    :class:`ParticleCache` shared by planners of one team. No globals: any number of planners
+    may run side by side, and a planner is deterministic given its inputs."""
+
+    def __init__(self, config: TeamConfig, robot: int, start_pose: np.ndarray,
+                 width: float = 50.0, height: float = 50.0, method: str = "epistemic",
+                 cache: ParticleCache | None = None) -> None:
+        if method not in METHODS:
+            raise ConfigError(f"method: one of {', '.join(METHODS)}, not {method!r}")
+        if not 1 <= robot <= config.robots:
+            raise ConfigError(f"robot: 1 to {config.robots}, not {robot}")
+        self.config = config
+        self.robot = robot
+        self.method = method
+        self.cache = cache
+        self.shape = TeamShape(config.robots, len(config.behaviour_speeds))
+        self.epistemic = EpistemicState.start(self.shape, robot, config.behaviour_speeds)
+        self.grid = OccupancyGrid(width, height, OccupancySettings(resolution=config.map_resolution))
+        self.pose = np.array(start_pose, dtype=float)
+        self.time = 0.0
+        self.tick = 0
+        self.speed_cap = config.max_speed
+        self.tasks: dict[int, SeenTask] = {}
+        self.done: set[int] = set()
+        self.queue: tuple[Task, ...] = ()
+        self.rendezvous = 0
+        self._failed_to: int | None = None
+        self._sent: Message | None = None
+        self._met: tuple[bytes, int] | None = None
+        self._stagnation = StagnationDetector(config.stagnation_window,
+                                              config.stagnation_threshold)
+        self._path: np.ndarray | None = None
+        self._path_age = 0
+        self.particles: Particles | None = None
+        self.contact: Contact | None = None
+        self.target = self.pose[:2].copy()
+
+    # -- reading ---------------------------------------------------------------------------
+
+    def decisions(self) -> Decisions:
+        """What the robot decides now, each the answer to a formula query on its own model."""
+        return self.epistemic.decisions()
+
+    @property
+    def connected(self) -> bool:
+        """Whether the robot last saw the whole team connected."""
+        return self.epistemic.connected
+
+    @property
+    def detouring(self) -> bool:
+        """Whether the robot is off its particle for a task (only while the team is apart)."""
+        return bool(self.queue) and not self.connected
+
+    def tracked_particle(self) -> np.ndarray:
+        """The position of the particle the robot tracks, p_ii,b."""
+        if self.particles is None:
+            return self.pose[:2].copy()
+        return self.particles.position(self.robot, self.decisions().track).copy()
+
+    # -- phase 1 -------------------------------------------------------------------------------
+
+    def observe(self, observation: Observation) -> Message:
+        """Take in the robot's own observation; return the message it broadcasts."""
+        self.time = float(observation.time)
+        self.pose = np.array(observation.pose, dtype=float)
+        self.grid.integrate_scan(self.pose[:2], observation.endpoints, observation.hits)
+        for task in observation.tasks:
+            self.tasks.setdefault(task.identifier, task)
+        self._note_done(self.pose[:2])
+        self._failed_to = None
+        cap = float(observation.speed_cap)
+        if cap < self.speed_cap:
+            before = self.decisions().track
+            self.speed_cap = cap
+            self.epistemic = self.epistemic.failed(cap)
+            after = self.decisions().track
+            if after != before and not self.epistemic.connected:
+                self._failed_to = after
+        decisions = self.decisions()
+        present = bool(
+            self.particles is not None and decisions.track == decisions.anchor
+            and np.linalg.norm(self.pose[:2] - self.tracked_particle())
+            <= self.config.presence_distance)
+        log_odds = self.grid.log_odds.copy()
+        log_odds.setflags(write=False)
+        self._sent = Message(self.robot, self.time, self.pose.copy(), self.speed_cap,
+                             decisions.track, self._failed_to, present, log_odds,
+                             tuple(sorted(self.tasks.values(), key=lambda t: t.identifier)),
+                             frozenset(self.done))
+        return self._sent
+
+    def _note_done(self, position: np.ndarray) -> None:
+        for identifier, task in self.tasks.items():
+            if np.linalg.norm(np.asarray(task.position) - position) <= (
+                    self.config.task_completion_radius):
+                self.done.add(identifier)
+
+    # -- phase 2 -------------------------------------------------------------------------------
+
+    def act(self, inbox: Sequence[Message]) -> Command:
+        """Read the teammates' messages of this step; return the command."""
+        if self._sent is None:
+            raise ConfigError(f"robot A{self.robot}: act before observe")
+        messages = [m for m in inbox if m.sender != self.robot]
+        for message in messages:
+            self.done |= message.done
+            for task in message.tasks:
+                self.tasks.setdefault(task.identifier, task)
+        everyone = len({m.sender for m in messages}) == self.config.robots - 1
+        if everyone:
+            self._contact([self._sent, *messages])
+        else:
+            self._apart(messages)
+        decisions = self.decisions()
+        self.particles = advance(
+            self.particles, anchor=decisions.anchor, time=self.time, tick=self.tick,
+            speeds=np.array(self.epistemic.speeds), connected=everyone, config=self.config,
+            cache=self.cache)
+        self.tick += 1
+        return self._command(messages, everyone)
+
+    def _contact(self, messages: list[Message]) -> None:
+        """The whole team is connected: share everything, reset particles and the model."""
+        contact = Contact.from_messages(self.config, self.time, messages)
+        caps = contact.speed_caps
+        if not self.epistemic.connected or self.contact is None or (
+                caps != self.contact.speed_caps):
+            if not self.epistemic.connected:
+                self.rendezvous += 1
+            self.epistemic = self.epistemic.reunited(caps)
+        self.contact = contact
+        self.particles = reset(contact, self.shape.n_behaviours)
+        self.grid = OccupancyGrid(self.grid.width, self.grid.height, self.grid.settings,
+                                  contact.log_odds)
+        self.done |= contact.done
+        self.queue = ()
+        self._met = None
+
+    def _apart(self, messages: list[Message]) -> None:
+        """The team is apart: separation, groups, failures seen, meetings."""
+        if self.particles is None or self.contact is None:
+            raise ConfigError(f"robot A{self.robot}: the team must start connected (every "
+                              "teammate's message at the first step)")
+        state = self.epistemic
+        if state.connected:
+            state = state.separated()
+        group = frozenset(m.sender for m in messages)
+        if group != state.group:
+            if state.group:
+                state = state.parted()
+            if group:
+                tracks = {m.sender: m.track for m in messages}
+                tracks[self.robot] = state.decisions().track
+                state = state.communicated(group | {self.robot}, tracks)
+        else:
+            for message in messages:
+                if message.failed_to is not None:
+                    state = state.saw_failure(message.sender, message.failed_to)
+        for message in messages:  # a group shares maps for its own driving
+            self.grid = self.grid.merged_with(OccupancyGrid(
+                self.grid.width, self.grid.height, self.grid.settings, message.log_odds))
+        self.epistemic = state
+        self._meet(messages)
+        self._queue_tasks()
+
+    def _meet(self, messages: list[Message]) -> None:
+        """a_0 when the anchor particles are pairwise within the observation distance, once per
+        anchor and contact."""
+        decisions = self.decisions()
+        anchor = decisions.anchor
+        if anchor is None or self.particles is None:
+            return
+        key = (self.particles.contact.digest, anchor)
+        if self._met == key:
+            return
+        beliefs = self.particles.common_beliefs(anchor)
+        gaps = np.linalg.norm(beliefs[:, None, :] - beliefs[None, :, :], axis=2)
+        if gaps.max() > self.config.meeting_distance:
+            return
+        self._met = key
+        assert self._sent is not None
+        present = self._sent.present
+        seen = {m.sender for m in messages if m.present} if present else set()
+        self.epistemic = self.epistemic.met(present, seen)
+
+    def _queue_tasks(self) -> None:
+        """While apart, the robot does the open tasks it knows that no teammate was given."""
+        assert self.contact is not None
+        others = {task.identifier for j, queue in enumerate(self.contact.queues)
+                  if j != self.robot - 1 for task in queue}
+        open_tasks = [Task(t.identifier, t.position) for t in self.tasks.values()
+                      if t.identifier not in self.done and t.identifier not in others]
+        self.queue = queue_by_cost((), open_tasks, self.pose[:2], self.speed_cap)
+
+    # -- the command ---------------------------------------------------------------------------
+
+    def _command(self, messages: list[Message], everyone: bool) -> Command:
+        goal = np.asarray(self.queue[0].position, dtype=float) if self.detouring else (
+            self.tracked_particle())
+        target = self._steer(goal)
+        self.target = target
+        obstacles = np.concatenate([self.grid.occupied_points(), self.grid.boundary_points()]
+                                   + [m.pose[None, :2] for m in messages])
+        settings = TrackingSettings(
+            time_step=self.config.time_step, max_speed=min(self.config.max_speed,
+                                                           self.speed_cap),
+            max_turn_rate=self.config.max_turn_rate,
+            obstacle_radius=_CELL_DISC * self.config.map_resolution + self.config.robot_radius)
+        constraint = None
+        if self.method == "connected" and everyone:
+            ordered = sorted([self._sent, *messages], key=lambda m: m.sender)
+            positions = np.array([m.pose[:2] for m in ordered])
+            positions[self.robot - 1] = self.pose[:2]
+            caps = np.array([m.speed_cap for m in ordered])
+            constraint = tree_violation(self.robot - 1, positions, caps,
+                                        self.config.communication_range, self.config.time_step,
+                                        _CONNECTIVITY_MARGIN)
+        command = track_particle(self.pose, target, obstacles, settings, constraint)
+        return Command(command.linear_speed, command.turn_rate)
+
+    def _steer(self, goal: np.ndarray) -> np.ndarray:
+        """The point to steer to: the goal, or a waypoint of an A* path once stuck."""
+        if self._path is not None:
+            self._path_age += 1
+            if path_completed(self._path, self.pose[:2]) or self._path_age > _PATH_STEPS:
+                self._path = None
+                self._stagnation.reset()
+            else:
+                return next_waypoint(self._path, self.pose[:2])
+        far = np.linalg.norm(goal - self.pose[:2]) > 1.0
+        if self._stagnation.update(self.pose[:2]) and far:
+            traversable = traversable_mask(
+                self.grid.occupied_mask(), clearance=self.config.robot_radius
+                + 0.5 * self.config.map_resolution, resolution=self.config.map_resolution)
+            path = astar_path(traversable, self.pose[:2], goal,
+                              resolution=self.config.map_resolution)
+            self._stagnation.reset()
+            if path is not None and len(path.points) > 1:
+                self._path = path.points
+                self._path_age = 0
+                return next_waypoint(self._path, self.pose[:2])
+        return goal

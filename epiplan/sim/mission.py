@@ -1,0 +1,247 @@
+"""One mission of the paper's Simulations: robots, planners, messages and the ground truth.
+
+The simulator owns the truth (the world, the robots' poses and speed caps, the tasks) and hands
+each planner only what its robot senses: its pose, its lidar scan, the tasks within its
+observation radius, its speed cap, and the messages of the teammates in its connected component
+of the communication graph (``ideal``: every teammate). It applies the commands by the unicycle
+model, clipped to each robot's limits, and measures: coverage of the reachable free cells (cells
+whose centre is at least a robot radius from every obstacle and connected to the start, computed
+once from the ground truth), tasks done, collisions (steps with a robot's disc in an obstacle or
+in another robot's disc), consensus violations (steps where two robots' copies of a particle differ
+by more than 1e-9 m, or their anchors differ), and rendezvous (whole-team reconnections after a
+disconnection).
+
+A mission ends when the coverage goal is reached, every task is done and the team has met (the
+communication graph at the nominal range is connected, for every method), or at the time limit.
+"""
+
+from __future__ import annotations
+
+import time as clock
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy import ndimage
+
+from epiplan.geometry.communication import communication_graph, connected_components
+from epiplan.geometry.communication import is_connected
+from epiplan.geometry.occupancy import cell_centers, grid_shape
+from epiplan.planner.config import METHODS, ConfigError, TeamConfig
+from epiplan.planner.messages import Message, Observation, SeenTask
+from epiplan.planner.particles import ParticleCache
+from epiplan.planner.robot import RobotPlanner
+from epiplan.sim.scenarios import MissionScenario, mission_scenario
+from epiplan.sim.world import LidarSettings, simulate_lidar, unicycle_step
+
+__all__ = ["MissionResult", "StepRecord", "reachable_cells", "run_mission"]
+
+_CONSENSUS_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class MissionResult:
+    """What a mission measured (the fields of ``epiplan simulate --json``)."""
+
+    method: str
+    robots: int
+    failures: int
+    comm_range: float
+    seed: int
+    mission_time: float
+    complete: bool
+    coverage: float
+    tasks_total: int
+    tasks_done: int
+    collisions: int
+    consensus_violations: int
+    rendezvous: int
+    steps: int
+    wall_seconds: float
+    coverage_curve: tuple[tuple[float, float], ...] = field(default=(), repr=False)
+
+    def to_dict(self, curve: bool = False) -> dict[str, Any]:
+        """The result as plain values (the coverage curve only when asked)."""
+        values = asdict(self)
+        values.pop("coverage_curve")
+        if curve:
+            values["coverage_curve"] = [list(point) for point in self.coverage_curve]
+        return values
+
+
+@dataclass(frozen=True, eq=False)
+class StepRecord:
+    """The state after a step, for traces and pictures: true poses, each robot's particles,
+    anchors and tracks, the team's seen cells, the tasks done and what happened."""
+
+    time: float
+    poses: np.ndarray
+    particles: tuple[np.ndarray, ...]
+    anchors: tuple[int | None, ...]
+    tracks: tuple[int, ...]
+    connected: bool
+    seen: np.ndarray
+    tasks_done: frozenset[int]
+    events: tuple[str, ...]
+    planners: tuple[RobotPlanner, ...]
+
+
+def reachable_cells(scenario: MissionScenario, config: TeamConfig) -> np.ndarray:
+    """The cells to cover: centre at least a robot radius from every obstacle and the wall, in
+    the 4-connected component of the robots' start cells."""
+    world = scenario.world
+    shape = grid_shape(world.width, world.height, config.map_resolution)
+    cells = np.argwhere(np.ones(shape, dtype=bool))
+    centres = cell_centers(cells, config.map_resolution)
+    clear = (world.clearance(centres) >= config.robot_radius).reshape(shape)
+    labels, _ = ndimage.label(clear)
+    start_cells = np.floor(scenario.starts[:, 1::-1] / config.map_resolution).astype(int)
+    start_labels = {int(labels[r, c]) for r, c in start_cells} - {0}
+    return np.isin(labels, list(start_labels))
+
+
+def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
+                method: str = "epistemic", seed: int = 0, *, failures: int = 0,
+                use_cache: bool = True,
+                on_step: Callable[[StepRecord], None] | None = None,
+                progress: bool = False) -> MissionResult:
+    """Run one mission and measure it. Without ``scenario`` the mission's scenario is
+    ``mission_scenario(seed, config.robots, failures)``. ``use_cache`` hands every planner one
+    :class:`ParticleCache` (the results are the same without it); ``on_step`` sees every
+    step's :class:`StepRecord`; ``progress`` shows a bar on standard error."""
+    if method not in METHODS:
+        raise ConfigError(f"method: one of {', '.join(METHODS)}, not {method!r}")
+    if scenario is None:
+        scenario = mission_scenario(seed, config.robots, failures, config.behaviour_speeds)
+    robots = len(scenario.starts)
+    if robots != config.robots:
+        raise ConfigError(f"the scenario has {robots} robots, the configuration {config.robots}")
+    started = clock.perf_counter()
+    world = scenario.world
+    cache = ParticleCache() if use_cache else None
+    planners = [RobotPlanner(config, i + 1, scenario.starts[i], world.width, world.height,
+                             method, cache) for i in range(robots)]
+    poses = np.array(scenario.starts, dtype=float)
+    caps = np.full(robots, config.max_speed)
+    lidar = LidarSettings(max_range=config.lidar_range, beam_count=config.lidar_beams)
+    shape = grid_shape(world.width, world.height, config.map_resolution)
+    target = reachable_cells(scenario, config)
+    target_count = max(int(target.sum()), 1)
+    seen = np.zeros(shape, dtype=bool)
+    tasks = [SeenTask(i, (float(x), float(y))) for i, (x, y) in enumerate(scenario.tasks)]
+    done: set[int] = set()
+    pending = list(scenario.failures)
+    sight = world.line_of_sight if config.line_of_sight else None
+    comm_range = np.inf if method == "ideal" else config.communication_range
+    counts = {"collisions": 0, "consensus": 0, "rendezvous": 0}
+    was_connected = True
+    curve: list[tuple[float, float]] = []
+    steps = int(round(config.time_limit / config.time_step))
+    bar = _progress_bar(steps) if progress else None
+    mission_time, complete, step = config.time_limit, False, 0
+    for step in range(steps + 1):
+        now = step * config.time_step
+        events: list[str] = []
+        while pending and pending[0].time <= now:
+            failure = pending.pop(0)
+            caps[failure.robot - 1] = min(caps[failure.robot - 1], failure.speed_cap)
+            events.append(f"A{failure.robot} fails: at most {failure.speed_cap:g} m/s")
+        messages: list[Message] = []
+        for i, planner in enumerate(planners):
+            scan = simulate_lidar(world, poses[i], lidar)
+            misses, hits = scan.observed_cells(shape, config.map_resolution)
+            seen[tuple(misses.T)] = True
+            seen[tuple(hits.T)] = True
+            near = [t for t in tasks if np.hypot(*(np.asarray(t.position) - poses[i, :2]))
+                    <= config.task_observation_radius]
+            messages.append(planner.observe(Observation(
+                now, poses[i].copy(), scan.endpoints, scan.hits, float(caps[i]), tuple(near))))
+        for t in tasks:
+            if (np.linalg.norm(poses[:, :2] - np.asarray(t.position), axis=1)
+                    <= config.task_completion_radius).any():
+                done.add(t.identifier)
+        coverage = float((seen & target).sum() / target_count)
+        nominal = communication_graph(poses[:, :2], config.communication_range, sight)
+        met = is_connected(nominal)
+        if step % round(1.0 / config.time_step) == 0:
+            curve.append((now, coverage))
+        if coverage >= config.coverage_goal and len(done) == len(tasks) and met:
+            mission_time, complete = now, True
+            break
+        if step == steps:
+            break
+        graph = communication_graph(poses[:, :2], comm_range, sight)
+        team_connected = is_connected(graph)
+        if team_connected and not was_connected:
+            counts["rendezvous"] += 1
+            events.append("rendezvous")
+        was_connected = team_connected
+        commands = []
+        for component in connected_components(graph):
+            inbox = [messages[j] for j in sorted(component)]
+            for i in sorted(component):
+                commands.append((i, planners[i].act([m for m in inbox if m.sender != i + 1])))
+        for i, command in sorted(commands):
+            speed = float(np.clip(command.linear_speed, 0.0, min(config.max_speed, caps[i])))
+            rate = float(np.clip(command.turn_rate, -config.max_turn_rate, config.max_turn_rate))
+            poses[i] = unicycle_step(poses[i], speed, rate, config.time_step)
+        counts["collisions"] += int(_collides(world, poses, config.robot_radius))
+        counts["consensus"] += int(_disagree(planners))
+        if on_step is not None:
+            on_step(_record(now + config.time_step, poses, planners, team_connected, seen,
+                            done, events))
+        if bar is not None:
+            bar.set_postfix_str(f"t={now:.0f}s coverage={coverage:.0%}", refresh=False)
+            bar.update()
+    if bar is not None:
+        bar.close()
+    return MissionResult(
+        method=method, robots=robots, failures=len(scenario.failures),
+        comm_range=config.communication_range, seed=scenario.seed,
+        mission_time=round(mission_time, 6), complete=complete, coverage=round(coverage, 6),
+        tasks_total=len(tasks), tasks_done=len(done), collisions=counts["collisions"],
+        consensus_violations=counts["consensus"], rendezvous=counts["rendezvous"], steps=step,
+        wall_seconds=round(clock.perf_counter() - started, 3), coverage_curve=tuple(curve))
+
+
+def _collides(world: Any, poses: np.ndarray, radius: float) -> bool:
+    """A robot's disc overlaps an obstacle (or the wall) or another robot's disc."""
+    positions = poses[:, :2]
+    if (world.clearance(positions) < radius).any():
+        return True
+    gaps = np.linalg.norm(positions[:, None] - positions[None, :], axis=2)
+    np.fill_diagonal(gaps, np.inf)
+    return bool((gaps < 2 * radius).any())
+
+
+def _disagree(planners: list[RobotPlanner]) -> bool:
+    """Two robots' copies of the team's particles differ (by more than 1e-9 m), or their
+    anchors differ."""
+    first = planners[0]
+    if first.particles is None:
+        return False
+    for other in planners[1:]:
+        if other.particles is None or other.decisions().anchor != first.decisions().anchor:
+            return True
+        if np.abs(other.particles.positions - first.particles.positions).max() > (
+                _CONSENSUS_TOLERANCE):
+            return True
+    return False
+
+
+def _record(now: float, poses: np.ndarray, planners: list[RobotPlanner], connected: bool,
+            seen: np.ndarray, done: set[int], events: list[str]) -> StepRecord:
+    return StepRecord(
+        time=now, poses=poses.copy(),
+        particles=tuple(p.particles.positions for p in planners if p.particles is not None),
+        anchors=tuple(p.decisions().anchor for p in planners),
+        tracks=tuple(p.decisions().track for p in planners), connected=connected,
+        seen=seen.copy(), tasks_done=frozenset(done), events=tuple(events),
+        planners=tuple(planners))
+
+
+def _progress_bar(total: int) -> Any:
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="step", leave=False, dynamic_ncols=True)
