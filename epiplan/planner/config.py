@@ -27,6 +27,7 @@ from epiplan.errors import EpiplanError
 __all__ = ["ConfigError", "METHODS", "TeamConfig", "config_from_mapping", "load_config"]
 
 METHODS = ("epistemic", "connected", "ideal")
+_CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight")}
 
 
 class ConfigError(EpiplanError):
@@ -61,7 +62,8 @@ class TeamConfig:
     # -- the potential field (eq:taskTotalForce); every term is a unit direction (authors) -----
     frontier_weight: float = 3.0  # authors: beta_1
     obstacle_weight: float = 10.0  # authors: beta_3
-    obstacle_influence_radius: float = 1.5  # ours: the known obstacles within this act (F3)
+    obstacle_influence_radius: float = 0.6  # ours: the known obstacles within this act (F3) ...
+    particle_clearance: float = 0.75  # ours: ... and particles' paths keep this from them
     teammate_weight: float = 1.0  # authors: |beta_2| before tau (repulsion, sign from phi_i)
     rendezvous_weight_max: float = 5.0  # authors: the teammates' weight grows to this after tau
     rendezvous_growth: float = 1.01  # authors: weight (k - tau) * 1.01^(k - tau), k in ramp steps
@@ -74,6 +76,7 @@ class TeamConfig:
     meeting_distance_factor: float = 1.5  # authors: anchor particles meet within 1.5 x lidar
     presence_fraction: float = 0.25  # ours: present within a quarter of the communication range
     gap_reading: str = "paper"  # ours: "paper" (one GAP per particle) or "behaviour"
+    frontier_pull: str = "geodesic"  # ours: F1 along grid paths ("straight": eq:gotofront)
     assignment_period: int = 4  # ours: the GAP is solved every 4 steps (1 s), held between
     frontier_sample: int = 200  # ours: at most this many frontier cells enter a GAP
     # -- the robot ------------------------------------------------------------------------------
@@ -85,9 +88,10 @@ class TeamConfig:
             value = getattr(self, field.name)
             if field.name == "behaviour_speeds":
                 self._check_speeds(value)
-            elif field.name == "gap_reading":
-                if value not in ("paper", "behaviour"):
-                    raise ConfigError(f"gap_reading: 'paper' or 'behaviour', not {value!r}")
+            elif field.name in _CHOICES:
+                if value not in _CHOICES[field.name]:
+                    options = " or ".join(repr(c) for c in _CHOICES[field.name])
+                    raise ConfigError(f"{field.name}: {options}, not {value!r}")
             elif field.name == "line_of_sight":
                 if not isinstance(value, bool):
                     raise ConfigError(f"line_of_sight: true or false, not {value!r}")

@@ -9,10 +9,12 @@ same particles.
 
 >>> import numpy as np
 >>> from epiplan.planner.config import TeamConfig
->>> grid = np.zeros((100, 100))
+>>> grid, hits = np.zeros((100, 100)), np.zeros((100, 100), dtype=bool)
 >>> contact = Contact.from_messages(TeamConfig(), 0.0, [
-...     Message(1, 0.0, np.array([1.0, 1.0, 0.0]), 2.0, 1, None, False, grid, (), frozenset()),
-...     Message(2, 0.0, np.array([2.0, 1.0, 0.0]), 1.0, 1, None, False, grid, (), frozenset())])
+...     Message(1, 0.0, np.array([1.0, 1.0, 0.0]), 2.0, 1, None, False, grid, hits, (),
+...             frozenset()),
+...     Message(2, 0.0, np.array([2.0, 1.0, 0.0]), 1.0, 1, None, False, grid, hits, (),
+...             frozenset())])
 >>> contact.speed_caps, contact.positions.tolist()
 ((2.0, 1.0), [[1.0, 1.0], [2.0, 1.0]])
 """
@@ -23,10 +25,11 @@ import hashlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
-from epiplan.geometry.astar import traversable_mask
+from epiplan.geometry.astar import grid_graph, traversable_mask
 from epiplan.geometry.occupancy import CellState, OccupancyGrid, OccupancySettings, cell_centers
 from epiplan.planner.config import TeamConfig
 from epiplan.planner.messages import Message, SeenTask
@@ -46,6 +49,7 @@ class Contact:
     config: TeamConfig
     time: float
     log_odds: np.ndarray
+    hits: np.ndarray
     poses: np.ndarray
     speed_caps: tuple[float, ...]
     queues: tuple[tuple[Task, ...], ...]
@@ -65,6 +69,8 @@ class Contact:
             merged = merged.merged_with(OccupancyGrid(width, height, settings, message.log_odds))
         log_odds = merged.log_odds
         log_odds.setflags(write=False)
+        hits = np.logical_or.reduce([message.obstacles for message in ordered])
+        hits.setflags(write=False)
         poses = np.array([message.pose for message in ordered], dtype=float)
         poses.setflags(write=False)
         caps = tuple(float(message.speed_cap) for message in ordered)
@@ -80,11 +86,12 @@ class Contact:
         digest = hashlib.blake2b(digest_size=16)
         digest.update(np.float64(time).tobytes())
         digest.update(np.ascontiguousarray(log_odds).tobytes())
+        digest.update(np.packbits(hits).tobytes())
         digest.update(poses.tobytes())
         digest.update(np.array(caps).tobytes())
         digest.update(repr([[t.identifier for t in queue] for queue in queues]).encode())
         digest.update(repr(sorted(done)).encode())
-        return cls(config, float(time), log_odds, poses, caps, tuple(queues), done,
+        return cls(config, float(time), log_odds, hits, poses, caps, tuple(queues), done,
                    digest.digest())
 
     @property
@@ -112,8 +119,8 @@ class Contact:
 
     @cached_property
     def occupied(self) -> np.ndarray:
-        """The commonly known occupied cells."""
-        return self.states == CellState.OCCUPIED
+        """The commonly known occupied cells (occupied on the merged map, or ever hit)."""
+        return (self.states == CellState.OCCUPIED) | self.hits
 
     @cached_property
     def obstacle_points(self) -> np.ndarray:
@@ -127,9 +134,17 @@ class Contact:
                                cell_centers(np.argwhere(ring) - 1, resolution)])
 
     @cached_property
+    def graph(self) -> Any:
+        """The 8-connected grid graph (scipy sparse, edge lengths in metres) over the
+        reachable cells, for the particles' path lengths."""
+        return grid_graph(self.reachable, self.config.map_resolution)
+
+    @cached_property
     def reachable(self) -> np.ndarray:
-        """Cells a robot's centre can reach: at least a robot radius and a half cell clear of
-        every commonly known occupied cell (unknown cells count as reachable)."""
-        return traversable_mask(self.occupied, clearance=self.config.robot_radius
-                                + 0.5 * self.config.map_resolution,
-                                resolution=self.config.map_resolution)
+        """Cells a particle's path may use: at least the particle clearance from every commonly
+        known occupied cell and from the wall around the map (unknown cells count as
+        reachable). Wider than F3's influence
+        radius, so a particle following its path is not pushed back by F3."""
+        walled = np.pad(self.occupied, 1, constant_values=True)  # the map's edge is a wall
+        return traversable_mask(walled, clearance=self.config.particle_clearance,
+                                resolution=self.config.map_resolution)[1:-1, 1:-1]

@@ -50,7 +50,8 @@ class Message:
 
     ``track``: the behaviour it tracks; ``failed_to``: the behaviour it moved to by a failure
     this step (None otherwise); ``present``: it is at its anchor particle; ``log_odds``: its map
-    (read-only); ``tasks``: the tasks it knows; ``done``: the tasks it knows are done."""
+    and ``obstacles`` the cells it knows were ever hit (both read-only); ``tasks``: the tasks it
+    knows; ``done``: the tasks it knows are done."""
 
     sender: int
     time: float
@@ -60,6 +61,7 @@ class Message:
     failed_to: int | None
     present: bool
     log_odds: np.ndarray
+    obstacles: np.ndarray
     tasks: tuple[SeenTask, ...]
     done: frozenset[int]
 

@@ -12,7 +12,12 @@ Each step moves each particle a step of kappa v_b along the weighted sum of unit
 (eq:taskTotalForce as the authors' code writes it: every term is normalised before its weight):
 
 - F1, toward its share of the frontier (a GAP, eq:gapProb, solved every ``assignment_period``
-  steps and held between, less the cells that stopped being frontier). The paper's reading
+  steps and held between, less the cells that stopped being frontier). With ``frontier_pull =
+  "geodesic"`` (the default) the pull follows the grid path length to the nearest cell of the
+  share over the contact's map, a navigation function without the local minima that the
+  straight inverse-square pull of eq:gotofront (``"straight"``) has behind obstacles; a particle
+  whose cell is off that field (inside a known obstacle's clearance) falls back on the straight
+  pull. The paper's reading
   (``gap_reading = "paper"``): for p_ij,b the columns are robot j at p_ij,b with speed v_b and
   every other robot k at its common-belief particle p_ik,a (a the anchor). The per-behaviour
   reading (``"behaviour"``) solves one GAP per behaviour over the particles p_ik,b of every k;
@@ -59,6 +64,7 @@ class Particles:
     positions: np.ndarray
     seen: np.ndarray
     shares: tuple[tuple[np.ndarray, ...], ...]
+    fields: tuple[tuple[np.ndarray | None, ...], ...]
     contact: Contact
     digest: bytes
 
@@ -100,7 +106,8 @@ def reset(contact: Contact, behaviours: int) -> Particles:
     seen = contact.known.copy()
     empty = np.zeros(0, dtype=np.intp)
     shares = tuple(tuple(empty for _ in range(behaviours)) for _ in range(len(positions)))
-    return Particles(positions, seen, shares, contact, contact.digest)
+    fields = tuple(tuple(None for _ in range(behaviours)) for _ in range(len(positions)))
+    return Particles(positions, seen, shares, fields, contact, contact.digest)
 
 
 def rendezvous_weights(time_since_contact: float, config: TeamConfig) -> tuple[float, float]:
@@ -135,14 +142,24 @@ def _sample(cells: np.ndarray, limit: int) -> np.ndarray:
 
 
 def _solve_shares(particles: Particles, frontier_cells: np.ndarray, anchor: int,
-                  speeds: np.ndarray, config: TeamConfig) -> tuple[tuple[np.ndarray, ...], ...]:
-    """Every particle's share of the frontier by the configured reading of the GAP."""
+                  speeds: np.ndarray, config: TeamConfig, together: bool
+                  ) -> tuple[tuple[np.ndarray, ...], ...]:
+    """Every particle's share of the frontier by the configured reading of the GAP, or, for a
+    team that must stay ``together``, one common share: the frontier cells within a lidar range
+    of the frontier cell nearest the team's centre."""
     robots, behaviours = particles.positions.shape[:2]
     empty = np.zeros(0, dtype=np.intp)
     if len(frontier_cells) == 0:
         return tuple(tuple(empty for _ in range(behaviours)) for _ in range(robots))
-    cells = _sample(frontier_cells, config.frontier_sample)
     shape = particles.seen.shape
+    if together:
+        points = cell_centers(np.stack(np.unravel_index(frontier_cells, shape), axis=1),
+                              config.map_resolution)
+        centre = particles.common_beliefs(anchor).mean(axis=0)
+        nearest = points[np.argmin(np.linalg.norm(points - centre, axis=1))]
+        common = frontier_cells[np.linalg.norm(points - nearest, axis=1) <= config.lidar_range]
+        return tuple(tuple(common for _ in range(behaviours)) for _ in range(robots))
+    cells = _sample(frontier_cells, config.frontier_sample)
     points = cell_centers(np.stack(np.unravel_index(cells, shape), axis=1), config.map_resolution)
     solved: dict[bytes, np.ndarray] = {}
 
@@ -169,6 +186,47 @@ def _solve_shares(particles: Particles, frontier_cells: np.ndarray, anchor: int,
     return tuple(shares)
 
 
+def _share_fields(contact: Contact, shares: tuple[tuple[np.ndarray, ...], ...]
+                  ) -> tuple[tuple[np.ndarray | None, ...], ...]:
+    """For each particle, the grid path length from every cell to the nearest cell of its
+    share, over the cells reachable on the contact's map (one multi-source Dijkstra each)."""
+    from scipy.sparse import csgraph
+
+    reachable = contact.reachable.reshape(-1)
+    fields = []
+    for row in shares:
+        computed = []
+        for share in row:
+            sources = share[reachable[share]]
+            computed.append(None if len(sources) == 0 else csgraph.dijkstra(
+                contact.graph, indices=sources, min_only=True))
+        fields.append(tuple(computed))
+    return tuple(fields)
+
+
+_NEIGHBOURS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)])
+
+
+def _downhill(field: np.ndarray, position: np.ndarray, shape: tuple[int, int],
+              resolution: float) -> np.ndarray | None:
+    """The unit direction from ``position`` toward the neighbouring cell where the path length
+    ``field`` is least (None where the particle's cell is off the field)."""
+    cell = np.clip(np.floor(position[::-1] / resolution).astype(int), 0, np.array(shape) - 1)
+    here = field[cell[0] * shape[1] + cell[1]]
+    if not np.isfinite(here):
+        return None
+    around = cell + _NEIGHBOURS
+    inside = ((around >= 0) & (around < np.array(shape))).all(axis=1)
+    around = around[inside]
+    values = field[around[:, 0] * shape[1] + around[:, 1]]
+    best = int(np.argmin(values))
+    if values[best] >= here:
+        return None
+    goal = (around[best][::-1] + 0.5) * resolution
+    offset = goal - position
+    return offset / max(float(np.hypot(*offset)), _UNIT_FLOOR)
+
+
 def _disc_offsets(radius: float, resolution: float) -> np.ndarray:
     reach = int(np.ceil(radius / resolution))
     rows, cols = np.mgrid[-reach:reach + 1, -reach:reach + 1]
@@ -189,7 +247,8 @@ def _swept(seen: np.ndarray, centres: np.ndarray, config: TeamConfig) -> np.ndar
 
 def advance(particles: Particles, *, anchor: int, time: float, tick: int,
             speeds: Mapping[int, tuple[float, ...]] | np.ndarray, connected: bool,
-            config: TeamConfig, cache: ParticleCache | None = None) -> Particles:
+            config: TeamConfig, together: bool = False,
+            cache: ParticleCache | None = None) -> Particles:
     """The particles one step later (module docstring). ``time`` is the mission time, ``tick``
     the step count (the GAP is re-solved when ``tick`` is a multiple of the assignment period
     or nothing is held); ``speeds[j - 1][b - 1]``, robot j's behaviours as the team shared them;
@@ -197,20 +256,22 @@ def advance(particles: Particles, *, anchor: int, time: float, tick: int,
     particles move (the others are reset at every contact and never tracked meanwhile)."""
     speed_array = np.asarray(speeds, dtype=float)
     key = hashlib.blake2b(digest_size=16)
-    for part in (particles.digest, np.array([anchor, tick, connected]).tobytes(),
+    for part in (particles.digest, np.array([anchor, tick, connected, together]).tobytes(),
                  np.float64(time).tobytes(), speed_array.tobytes()):
         key.update(part)
     digest = key.digest()
     if cache is not None and (hit := cache.get(digest)) is not None:
         return hit
-    result = _advanced(particles, anchor, time, tick, speed_array, connected, config, digest)
+    result = _advanced(particles, anchor, time, tick, speed_array, connected, config, together,
+                       digest)
     if cache is not None:
         cache.put(digest, result)
     return result
 
 
 def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds: np.ndarray,
-              connected: bool, config: TeamConfig, digest: bytes) -> Particles:
+              connected: bool, config: TeamConfig, together: bool, digest: bytes
+              ) -> Particles:
     contact = particles.contact
     robots, behaviours = particles.positions.shape[:2]
     frontier = predicted_frontier(contact, particles.seen)
@@ -218,10 +279,14 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
     held_empty = all(len(share) == 0 for row in particles.shares for share in row)
     particle_speeds = config.particle_speed_factor * speeds
     if tick % config.assignment_period == 0 or held_empty:
-        shares = _solve_shares(particles, frontier_cells, anchor, particle_speeds, config)
+        shares = _solve_shares(particles, frontier_cells, anchor, particle_speeds, config,
+                               together)
+        fields = (_share_fields(contact, shares) if config.frontier_pull == "geodesic"
+                  else particles.fields)
     else:
         flat = frontier.reshape(-1)
         shares = tuple(tuple(share[flat[share]] for share in row) for row in particles.shares)
+        fields = particles.fields
     frontier_weight, teammate_weight = rendezvous_weights(time - contact.time, config)
     moving = [(j, b) for j in range(robots) for b in range(1 if connected else behaviours)]
     positions = particles.positions[[j for j, _ in moving], [b for _, b in moving]]
@@ -230,7 +295,12 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
     f1 = np.zeros_like(positions)
     for row, (j, b) in enumerate(moving):
         share = shares[j][b]
-        if len(share):
+        field = fields[j][b] if config.frontier_pull == "geodesic" else None
+        direction = None if field is None else _downhill(field, positions[row], shape,
+                                                         config.map_resolution)
+        if direction is not None:
+            f1[row] = direction
+        elif len(share):
             points = cell_centers(np.stack(np.unravel_index(share, shape), axis=1),
                                   config.map_resolution)
             f1[row] = frontier_attraction(positions[row:row + 1], points, np.zeros(len(points)))[0]
@@ -259,4 +329,4 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
     new_positions[[j for j, _ in moving], [b for _, b in moving]] = moved
     new_positions.setflags(write=False)
     seen = _swept(particles.seen, new_positions[:, anchor - 1], config)
-    return Particles(new_positions, seen, shares, contact, digest)
+    return Particles(new_positions, seen, shares, fields, contact, digest)

@@ -38,7 +38,7 @@ from epiplan.geometry.astar import (
     path_completed,
     traversable_mask,
 )
-from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
+from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings, scan_cells
 from epiplan.geometry.tracking import TrackingSettings, track_particle
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.connectivity import tree_violation
@@ -50,6 +50,7 @@ from epiplan.tasks import Task, queue_by_cost
 __all__ = ["RobotPlanner"]
 
 _CELL_DISC = 0.5 * np.sqrt(2.0)  # a cell's centre blocks the disc of half its diagonal
+_BODY_MARGIN = 0.1  # m kept between the robot's body and that disc
 _PATH_STEPS = 40  # an A* detour is followed at most this many steps before replanning
 _CONNECTIVITY_MARGIN = 0.5  # m the connected baseline keeps inside the communication range
 
@@ -78,6 +79,7 @@ class RobotPlanner:
         self.shape = TeamShape(config.robots, len(config.behaviour_speeds))
         self.epistemic = EpistemicState.start(self.shape, robot, config.behaviour_speeds)
         self.grid = OccupancyGrid(width, height, OccupancySettings(resolution=config.map_resolution))
+        self.hits = np.zeros(self.grid.shape, dtype=bool)
         self.pose = np.array(start_pose, dtype=float)
         self.time = 0.0
         self.tick = 0
@@ -125,7 +127,10 @@ class RobotPlanner:
         """Take in the robot's own observation; return the message it broadcasts."""
         self.time = float(observation.time)
         self.pose = np.array(observation.pose, dtype=float)
-        self.grid.integrate_scan(self.pose[:2], observation.endpoints, observation.hits)
+        misses, hits = scan_cells(self.pose[:2], observation.endpoints, observation.hits,
+                                  self.grid.shape, self.grid.resolution)
+        self.grid.integrate_cells(hits, misses)
+        self.hits[tuple(hits.T)] = True
         for task in observation.tasks:
             self.tasks.setdefault(task.identifier, task)
         self._note_done(self.pose[:2])
@@ -145,8 +150,10 @@ class RobotPlanner:
             <= self.config.presence_distance)
         log_odds = self.grid.log_odds.copy()
         log_odds.setflags(write=False)
+        obstacles = self.hits.copy()
+        obstacles.setflags(write=False)
         self._sent = Message(self.robot, self.time, self.pose.copy(), self.speed_cap,
-                             decisions.track, self._failed_to, present, log_odds,
+                             decisions.track, self._failed_to, present, log_odds, obstacles,
                              tuple(sorted(self.tasks.values(), key=lambda t: t.identifier)),
                              frozenset(self.done))
         return self._sent
@@ -177,7 +184,7 @@ class RobotPlanner:
         self.particles = advance(
             self.particles, anchor=decisions.anchor, time=self.time, tick=self.tick,
             speeds=np.array(self.epistemic.speeds), connected=everyone, config=self.config,
-            cache=self.cache)
+            together=self.method == "connected", cache=self.cache)
         self.tick += 1
         return self._command(messages, everyone)
 
@@ -194,6 +201,7 @@ class RobotPlanner:
         self.particles = reset(contact, self.shape.n_behaviours)
         self.grid = OccupancyGrid(self.grid.width, self.grid.height, self.grid.settings,
                                   contact.log_odds)
+        self.hits = contact.hits.copy()
         self.done |= contact.done
         self.queue = ()
         self._met = None
@@ -221,6 +229,7 @@ class RobotPlanner:
         for message in messages:  # a group shares maps for its own driving
             self.grid = self.grid.merged_with(OccupancyGrid(
                 self.grid.width, self.grid.height, self.grid.settings, message.log_odds))
+            self.hits |= message.obstacles
         self.epistemic = state
         self._meet(messages)
         self._queue_tasks()
@@ -261,24 +270,28 @@ class RobotPlanner:
             self.tracked_particle())
         target = self._steer(goal)
         self.target = target
-        obstacles = np.concatenate([self.grid.occupied_points(), self.grid.boundary_points()]
+        obstacles = np.concatenate([self.grid.cell_centers(self._obstacle_mask()),
+                                    self.grid.boundary_points()]
                                    + [m.pose[None, :2] for m in messages])
         settings = TrackingSettings(
             time_step=self.config.time_step, max_speed=min(self.config.max_speed,
                                                            self.speed_cap),
             max_turn_rate=self.config.max_turn_rate,
-            obstacle_radius=_CELL_DISC * self.config.map_resolution + self.config.robot_radius)
+            obstacle_radius=_CELL_DISC * self.config.map_resolution + self.config.robot_radius
+            + _BODY_MARGIN)
         constraint = None
         if self.method == "connected" and everyone:
             ordered = sorted([self._sent, *messages], key=lambda m: m.sender)
             positions = np.array([m.pose[:2] for m in ordered])
             positions[self.robot - 1] = self.pose[:2]
-            caps = np.array([m.speed_cap for m in ordered])
-            constraint = tree_violation(self.robot - 1, positions, caps,
-                                        self.config.communication_range, self.config.time_step,
-                                        _CONNECTIVITY_MARGIN)
+            constraint = tree_violation(self.robot - 1, positions,
+                                        self.config.communication_range, _CONNECTIVITY_MARGIN)
         command = track_particle(self.pose, target, obstacles, settings, constraint)
         return Command(command.linear_speed, command.turn_rate)
+
+    def _obstacle_mask(self) -> np.ndarray:
+        """The cells the robot drives around: occupied on its map, or ever hit."""
+        return self.grid.occupied_mask() | self.hits
 
     def _steer(self, goal: np.ndarray) -> np.ndarray:
         """The point to steer to: the goal, or a waypoint of an A* path once stuck."""
@@ -292,7 +305,7 @@ class RobotPlanner:
         far = np.linalg.norm(goal - self.pose[:2]) > 1.0
         if self._stagnation.update(self.pose[:2]) and far:
             traversable = traversable_mask(
-                self.grid.occupied_mask(), clearance=self.config.robot_radius
+                self._obstacle_mask(), clearance=self.config.robot_radius
                 + 0.5 * self.config.map_resolution, resolution=self.config.map_resolution)
             path = astar_path(traversable, self.pose[:2], goal,
                               resolution=self.config.map_resolution)
