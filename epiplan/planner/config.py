@@ -80,6 +80,8 @@ class TeamConfig:
     assignment_period: int = 4  # ours: the GAP is solved every 4 steps (1 s), held between
     frontier_sample: int = 200  # ours: at most this many frontier cells enter a GAP
     # -- the robot ------------------------------------------------------------------------------
+    tracking_horizon: int = 6  # ours: steps the controller looks ahead (1.5 s) ...
+    tracking_follow_turns: int = 3  # ... and turn rates it tries after the first command
     stagnation_window: int = 24  # ours: 6 s of 0.25 s steps ...
     stagnation_threshold: float = 0.5  # ... within half a metre: stuck, so take an A* path
 

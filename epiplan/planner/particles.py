@@ -186,22 +186,24 @@ def _solve_shares(particles: Particles, frontier_cells: np.ndarray, anchor: int,
     return tuple(shares)
 
 
-def _share_fields(contact: Contact, shares: tuple[tuple[np.ndarray, ...], ...]
-                  ) -> tuple[tuple[np.ndarray | None, ...], ...]:
-    """For each particle, the grid path length from every cell to the nearest cell of its
-    share, over the cells reachable on the contact's map (one multi-source Dijkstra each)."""
+def _share_fields(contact: Contact, shares: tuple[tuple[np.ndarray, ...], ...],
+                  moving: list[tuple[int, int]]) -> tuple[tuple[np.ndarray | None, ...], ...]:
+    """For each moving particle, the grid path length from every cell to the nearest cell of
+    its share, over the cells reachable on the contact's map (one multi-source Dijkstra per
+    distinct share; None for the particles that stand still)."""
     from scipy.sparse import csgraph
 
     reachable = contact.reachable.reshape(-1)
-    fields = []
-    for row in shares:
-        computed = []
-        for share in row:
-            sources = share[reachable[share]]
-            computed.append(None if len(sources) == 0 else csgraph.dijkstra(
-                contact.graph, indices=sources, min_only=True))
-        fields.append(tuple(computed))
-    return tuple(fields)
+    fields: list[list[np.ndarray | None]] = [[None] * len(row) for row in shares]
+    computed: dict[bytes, np.ndarray | None] = {}
+    for j, b in moving:
+        sources = shares[j][b][reachable[shares[j][b]]]
+        key = sources.tobytes()
+        if key not in computed:
+            computed[key] = None if len(sources) == 0 else csgraph.dijkstra(
+                contact.graph, indices=sources, min_only=True)
+        fields[j][b] = computed[key]
+    return tuple(tuple(row) for row in fields)
 
 
 _NEIGHBOURS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)])
@@ -278,17 +280,17 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
     frontier_cells = np.flatnonzero(frontier)
     held_empty = all(len(share) == 0 for row in particles.shares for share in row)
     particle_speeds = config.particle_speed_factor * speeds
+    moving = [(j, b) for j in range(robots) for b in range(1 if connected else behaviours)]
     if tick % config.assignment_period == 0 or held_empty:
         shares = _solve_shares(particles, frontier_cells, anchor, particle_speeds, config,
                                together)
-        fields = (_share_fields(contact, shares) if config.frontier_pull == "geodesic"
+        fields = (_share_fields(contact, shares, moving) if config.frontier_pull == "geodesic"
                   else particles.fields)
     else:
         flat = frontier.reshape(-1)
         shares = tuple(tuple(share[flat[share]] for share in row) for row in particles.shares)
         fields = particles.fields
     frontier_weight, teammate_weight = rendezvous_weights(time - contact.time, config)
-    moving = [(j, b) for j in range(robots) for b in range(1 if connected else behaviours)]
     positions = particles.positions[[j for j, _ in moving], [b for _, b in moving]]
     beliefs = particles.common_beliefs(anchor)
     shape = particles.seen.shape

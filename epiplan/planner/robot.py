@@ -276,7 +276,8 @@ class RobotPlanner:
         settings = TrackingSettings(
             time_step=self.config.time_step, max_speed=min(self.config.max_speed,
                                                            self.speed_cap),
-            max_turn_rate=self.config.max_turn_rate,
+            max_turn_rate=self.config.max_turn_rate, horizon_steps=self.config.tracking_horizon,
+            follow_turn_samples=self.config.tracking_follow_turns,
             obstacle_radius=_CELL_DISC * self.config.map_resolution + self.config.robot_radius
             + _BODY_MARGIN)
         constraint = None

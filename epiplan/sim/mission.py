@@ -25,9 +25,12 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
-from epiplan.geometry.communication import communication_graph, connected_components
-from epiplan.geometry.communication import is_connected
-from epiplan.geometry.occupancy import cell_centers, grid_shape
+from epiplan.geometry.communication import (
+    communication_graph,
+    connected_components,
+    is_connected,
+)
+from epiplan.geometry.occupancy import CellState, cell_centers, grid_shape
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.messages import Message, Observation, SeenTask
 from epiplan.planner.particles import ParticleCache
@@ -72,19 +75,28 @@ class MissionResult:
 
 @dataclass(frozen=True, eq=False)
 class StepRecord:
-    """The state after a step, for traces and pictures: true poses, each robot's particles,
-    anchors and tracks, the team's seen cells, the tasks done and what happened."""
+    """The state after a step, for traces and pictures (values, not references to planners).
+
+    ``poses`` ``(N, 3)`` true poses; ``particles[i]`` robot i + 1's copy of the team's particles
+    ``(N, B, 2)``; ``anchors``, ``tracks``: each robot's anchor and tracked behaviour (its own
+    decisions); ``targets`` ``(N, 2)``: where each robot steers; ``detouring``: off its particle
+    for a task; ``connected``: the whole team is connected; ``team_map``: the ``CellState`` of
+    every cell on the team's maps merged; ``seen``: cells any lidar has seen; ``tasks_known``
+    and ``tasks_done`` by identifier; ``events``: what happened in the step."""
 
     time: float
     poses: np.ndarray
     particles: tuple[np.ndarray, ...]
     anchors: tuple[int | None, ...]
     tracks: tuple[int, ...]
+    targets: np.ndarray
+    detouring: tuple[bool, ...]
     connected: bool
+    team_map: np.ndarray
     seen: np.ndarray
+    tasks_known: frozenset[int]
     tasks_done: frozenset[int]
     events: tuple[str, ...]
-    planners: tuple[RobotPlanner, ...]
 
 
 def reachable_cells(scenario: MissionScenario, config: TeamConfig) -> np.ndarray:
@@ -232,13 +244,21 @@ def _disagree(planners: list[RobotPlanner]) -> bool:
 
 def _record(now: float, poses: np.ndarray, planners: list[RobotPlanner], connected: bool,
             seen: np.ndarray, done: set[int], events: list[str]) -> StepRecord:
+    team = planners[0].grid
+    for planner in planners[1:]:
+        team = team.merged_with(planner.grid)
+    states = team.states().astype(np.int8)
+    states[np.logical_or.reduce([p.hits for p in planners])] = CellState.OCCUPIED
     return StepRecord(
         time=now, poses=poses.copy(),
         particles=tuple(p.particles.positions for p in planners if p.particles is not None),
         anchors=tuple(p.decisions().anchor for p in planners),
-        tracks=tuple(p.decisions().track for p in planners), connected=connected,
-        seen=seen.copy(), tasks_done=frozenset(done), events=tuple(events),
-        planners=tuple(planners))
+        tracks=tuple(p.decisions().track for p in planners),
+        targets=np.array([p.target for p in planners]),
+        detouring=tuple(p.detouring for p in planners), connected=connected,
+        team_map=states, seen=seen.copy(),
+        tasks_known=frozenset().union(*(p.tasks for p in planners)),
+        tasks_done=frozenset(done), events=tuple(events))
 
 
 def _progress_bar(total: int) -> Any:
