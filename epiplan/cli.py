@@ -1,25 +1,96 @@
-"""The ``epiplan`` command line: simulate missions, run sweeps, show a demo."""
+"""The ``epiplan`` command line: simulate missions and show a demo.
+
+``epiplan simulate`` runs one mission and prints its summary (``--json``: one JSON object);
+``epiplan demo`` runs one short mission per method and prints a table. Errors are one line on
+standard error and exit status 2; nothing is written before the inputs have been read.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
 
 from epiplan import __version__
+from epiplan.errors import EpiplanError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["build_parser", "main"]
+
+SUMMARY_FIELDS = ("mission_time", "complete", "coverage", "tasks_total", "tasks_done",
+                  "collisions", "consensus_violations", "rendezvous", "steps", "wall_seconds")
+DEMO_MAP = {"width": 24.0, "height": 24.0, "min_obstacles": 3, "max_obstacles": 5,
+            "min_tasks": 2, "max_tasks": 3, "max_obstacle_size": 2.5, "start_margin": 4.0}
+DEMO_SEED = 7
+DEMO_OUT = "epiplan-demo"
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage mistake as one line and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(2)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``epiplan`` (its sub-commands arrive with the planner)."""
-    parser = argparse.ArgumentParser(
+    """The argument parser of ``epiplan``."""
+    parser = _Parser(
         prog="epiplan",
         description="Epistemic multi-robot planning: simulate missions and compare methods.",
     )
     parser.add_argument("--version", action="version", version=f"epiplan {__version__}")
-    parser.add_subparsers(dest="command", metavar="COMMAND")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    simulate = commands.add_parser(
+        "simulate", help="run one mission and print its summary",
+        description="Run one mission on a random map (or --scenario FILE) and print its summary.")
+    simulate.add_argument("--config", metavar="FILE", help="team configuration (TOML or JSON)")
+    simulate.add_argument("--scenario", metavar="FILE", help="scenario file (JSON) to run")
+    simulate.add_argument("--method", choices=("epistemic", "connected", "ideal"),
+                          default="epistemic", help="planning method (default: epistemic)")
+    simulate.add_argument("--failures", type=_count, default=0, metavar="N",
+                          help="robots that fail once each, at random times (default: 0)")
+    simulate.add_argument("--robots", type=_positive, metavar="N",
+                          help="team size (default: the configuration's, 2)")
+    simulate.add_argument("--comm-range", type=_distance, metavar="M",
+                          help="communication range in metres (default: 10)")
+    simulate.add_argument("--seed", type=int, default=0, metavar="S",
+                          help="seed of the random map and failures (default: 0)")
+    simulate.add_argument("--out", metavar="DIR", default="epiplan-out",
+                          help="folder for pictures and the scenario file (default: epiplan-out)")
+    simulate.add_argument("--json", action="store_true", help="print one JSON object")
+    simulate.add_argument("--no-plots", action="store_true", help="write no pictures")
+    simulate.add_argument("--animate", action="store_true", help="also write mission.gif")
+    simulate.add_argument("--trace", metavar="FILE", help="write one JSON line per step")
+    simulate.add_argument("--dump-models", metavar="DIR",
+                          help="write each robot's Kripke model at each of its events")
+    commands.add_parser("demo", help="one short mission per method, with pictures",
+                        description="One short mission per method on a small map, a table of "
+                                    f"their results and pictures in ./{DEMO_OUT}/.")
     return parser
+
+
+def _count(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, not {value}")
+    return value
+
+
+def _positive(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, not {value}")
+    return value
+
+
+def _distance(text: str) -> float:
+    value = float(text)
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive distance, not {text}")
+    return value
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -29,4 +100,90 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2
+    try:
+        if args.command == "simulate":
+            return _simulate(args)
+        return _demo()
+    except EpiplanError as error:
+        sys.stderr.write(f"epiplan {args.command}: {error}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write(f"epiplan {args.command}: interrupted\n")
+        return 130
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    from epiplan.planner.config import TeamConfig, config_from_mapping, load_config
+    from epiplan.sim.recording import MissionRecorder
+    from epiplan.sim.scenarios import load_scenario, mission_scenario
+
+    overrides: dict[str, Any] = {}
+    if args.robots is not None:
+        overrides["robots"] = args.robots
+    if args.comm_range is not None:
+        overrides["communication_range"] = args.comm_range
+    if args.config:
+        config = load_config(args.config, **overrides)
+    else:
+        config = config_from_mapping({}, "options", **overrides) if overrides else TeamConfig()
+    if args.scenario:
+        scenario = load_scenario(args.scenario)
+        if args.robots is None and len(scenario.starts) != config.robots:
+            config = config_from_mapping({**config.to_dict(), "robots": len(scenario.starts)})
+    else:
+        scenario = mission_scenario(args.seed, config.robots, args.failures,
+                                    config.behaviour_speeds)
+    recorder = MissionRecorder(scenario, config, out=None if args.no_plots else args.out,
+                               animate=args.animate and not args.no_plots, trace=args.trace,
+                               dump_models=args.dump_models)
+    result = recorder.run(args.method, progress=not args.json)
+    if args.json:
+        print(json.dumps(result.to_dict()))
+    else:
+        print(_summary(result, recorder.written))
+    return 0
+
+
+def _summary(result: Any, written: Sequence[Path]) -> str:
+    status = "complete" if result.complete else "incomplete (time limit)"
+    lines = [f"mission: {result.method}, {result.robots} robots, {result.failures} failures, "
+             f"seed {result.seed}: {status} at {result.mission_time:g} s",
+             f"coverage {result.coverage:.1%}, tasks {result.tasks_done}/{result.tasks_total}, "
+             f"rendezvous {result.rendezvous}, collisions {result.collisions}, "
+             f"consensus violations {result.consensus_violations}",
+             f"{result.steps} steps in {result.wall_seconds:.1f} s"]
+    lines += [f"wrote {path}" for path in written]
+    return "\n".join(lines)
+
+
+def _demo() -> int:
+    from epiplan.planner.config import TeamConfig
+    from epiplan.sim.recording import MissionRecorder
+    from epiplan.sim.scenarios import mission_scenario
+    from epiplan.sim.world import MapSettings
+
+    config = TeamConfig(time_limit=600.0)
+    scenario = mission_scenario(DEMO_SEED, config.robots, 1, config.behaviour_speeds,
+                                MapSettings(**DEMO_MAP), window=(10.0, 40.0))
+    out = Path(DEMO_OUT)
+    print(f"A {DEMO_MAP['width']:g} m x {DEMO_MAP['height']:g} m map, "
+          f"{len(scenario.world.polygons) + len(scenario.world.circles)} obstacles, "
+          f"{len(scenario.tasks)} tasks, 2 robots, 1 failure "
+          f"(A{scenario.failures[0].robot} slows to {scenario.failures[0].speed_cap:g} m/s "
+          f"at {scenario.failures[0].time:g} s):")
+    header = f"{'method':<10} {'time (s)':>8} {'complete':>8} {'coverage':>8} {'tasks':>5} " \
+             f"{'meetings':>8} {'collisions':>10}"
+    rows, curves = [header], {}
+    for method in ("epistemic", "connected", "ideal"):
+        recorder = MissionRecorder(scenario, config, out=out / method, animate=False)
+        result = recorder.run(method, progress=True)
+        curves[method] = result.coverage_curve
+        rows.append(f"{method:<10} {result.mission_time:>8g} {str(result.complete).lower():>8} "
+                    f"{result.coverage:>8.1%} {result.tasks_done:>2}/{result.tasks_total:<2} "
+                    f"{result.rendezvous:>8} {result.collisions:>10}")
+    from epiplan.sim.plots import save_coverage_plot
+
+    save_coverage_plot(curves, out / "coverage.png", goal=config.coverage_goal)
+    print("\n".join(rows))
+    print(f"pictures: {out}/<method>/snapshots.png, {out}/coverage.png")
     return 0

@@ -88,6 +88,7 @@ class RobotPlanner:
         self.done: set[int] = set()
         self.queue: tuple[Task, ...] = ()
         self.rendezvous = 0
+        self.log: list[str] = []  # what changed the robot's model this step, in words
         self._failed_to: int | None = None
         self._sent: Message | None = None
         self._met: tuple[bytes, int] | None = None
@@ -135,12 +136,14 @@ class RobotPlanner:
             self.tasks.setdefault(task.identifier, task)
         self._note_done(self.pose[:2])
         self._failed_to = None
+        self.log = []
         cap = float(observation.speed_cap)
         if cap < self.speed_cap:
             before = self.decisions().track
             self.speed_cap = cap
             self.epistemic = self.epistemic.failed(cap)
             after = self.decisions().track
+            self.log.append(f"failure: at most {cap:g} m/s, tracks particle {after}")
             if after != before and not self.epistemic.connected:
                 self._failed_to = after
         decisions = self.decisions()
@@ -196,6 +199,7 @@ class RobotPlanner:
                 caps != self.contact.speed_caps):
             if not self.epistemic.connected:
                 self.rendezvous += 1
+                self.log.append("reunion: particles reset")
             self.epistemic = self.epistemic.reunited(caps)
         self.contact = contact
         self.particles = reset(contact, self.shape.n_behaviours)
@@ -214,18 +218,22 @@ class RobotPlanner:
         state = self.epistemic
         if state.connected:
             state = state.separated()
+            self.log.append("separation")
         group = frozenset(m.sender for m in messages)
         if group != state.group:
             if state.group:
                 state = state.parted()
+                self.log.append("parting")
             if group:
                 tracks = {m.sender: m.track for m in messages}
                 tracks[self.robot] = state.decisions().track
                 state = state.communicated(group | {self.robot}, tracks)
+                self.log.append("communication with " + ", ".join(f"A{j}" for j in sorted(group)))
         else:
             for message in messages:
                 if message.failed_to is not None:
                     state = state.saw_failure(message.sender, message.failed_to)
+                    self.log.append(f"failure of A{message.sender} seen")
         for message in messages:  # a group shares maps for its own driving
             self.grid = self.grid.merged_with(OccupancyGrid(
                 self.grid.width, self.grid.height, self.grid.settings, message.log_odds))
@@ -253,6 +261,8 @@ class RobotPlanner:
         present = self._sent.present
         seen = {m.sender for m in messages if m.present} if present else set()
         self.epistemic = self.epistemic.met(present, seen)
+        self.log.append(f"meeting of particles {anchor}: " + ("present" if present else "absent")
+                        + ", anchor now " + str(self.decisions().anchor))
 
     def _queue_tasks(self) -> None:
         """While apart, the robot does the open tasks it knows that no teammate was given."""
@@ -266,8 +276,12 @@ class RobotPlanner:
     # -- the command ---------------------------------------------------------------------------
 
     def _command(self, messages: list[Message], everyone: bool) -> Command:
-        goal = np.asarray(self.queue[0].position, dtype=float) if self.detouring else (
-            self.tracked_particle())
+        if self.detouring:
+            goal = np.asarray(self.queue[0].position, dtype=float)
+        elif everyone:
+            goal = self._ahead(self.tracked_particle())
+        else:
+            goal = self.tracked_particle()
         target = self._steer(goal)
         self.target = target
         obstacles = np.concatenate([self.grid.cell_centers(self._obstacle_mask()),
@@ -289,6 +303,16 @@ class RobotPlanner:
                                         self.config.communication_range, _CONNECTIVITY_MARGIN)
         command = track_particle(self.pose, target, obstacles, settings, constraint)
         return Command(command.linear_speed, command.turn_rate)
+
+    def _ahead(self, particle: np.ndarray) -> np.ndarray:
+        """While connected the particle is reset to the robot at every step and stands one step
+        ahead of it: steer to the point the particle's direction reaches over the controller's
+        horizon, so the robot moves at the particle's speed instead of creeping after it."""
+        offset = particle - self.pose[:2]
+        length = float(np.hypot(*offset))
+        if length < 1e-9:
+            return particle
+        return self.pose[:2] + offset * self.config.tracking_horizon
 
     def _obstacle_mask(self) -> np.ndarray:
         """The cells the robot drives around: occupied on its map, or ever hit."""

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
+from del_core import KripkeModel
 from epiplan.geometry.communication import (
     communication_graph,
     connected_components,
@@ -82,7 +83,8 @@ class StepRecord:
     decisions); ``targets`` ``(N, 2)``: where each robot steers; ``detouring``: off its particle
     for a task; ``connected``: the whole team is connected; ``team_map``: the ``CellState`` of
     every cell on the team's maps merged; ``seen``: cells any lidar has seen; ``tasks_known``
-    and ``tasks_done`` by identifier; ``events``: what happened in the step."""
+    and ``tasks_done`` by identifier; ``events``: what happened in the step; ``models``: each
+    robot's Kripke model (immutable, so held by reference)."""
 
     time: float
     poses: np.ndarray
@@ -97,6 +99,7 @@ class StepRecord:
     tasks_known: frozenset[int]
     tasks_done: frozenset[int]
     events: tuple[str, ...]
+    models: tuple[KripkeModel, ...]
 
 
 def reachable_cells(scenario: MissionScenario, config: TeamConfig) -> np.ndarray:
@@ -258,7 +261,9 @@ def _record(now: float, poses: np.ndarray, planners: list[RobotPlanner], connect
         detouring=tuple(p.detouring for p in planners), connected=connected,
         team_map=states, seen=seen.copy(),
         tasks_known=frozenset().union(*(p.tasks for p in planners)),
-        tasks_done=frozenset(done), events=tuple(events))
+        tasks_done=frozenset(done),
+        events=tuple(events) + tuple(f"A{p.robot}: {entry}" for p in planners for entry in p.log),
+        models=tuple(p.epistemic.model for p in planners))
 
 
 def _progress_bar(total: int) -> Any:

@@ -1,0 +1,137 @@
+"""A mission run with its outputs: pictures, the scenario file, a trace and the robots' models.
+
+:class:`MissionRecorder` runs :func:`~epiplan.sim.mission.run_mission` and, as asked, writes
+into its output folder the snapshots (``snapshots.png``), the coverage over time
+(``coverage.png``), an animation (``mission.gif``) and the scenario (``scenario.json``, which
+``epiplan simulate --scenario`` runs again); a trace file of one JSON object per step (time,
+poses, particles, anchors, tracks, events); and each robot's Kripke model at each of its events
+as a model file ``del-check`` reads (``A1_0003.json``, listed in ``index.tsv``).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import IO, Any
+
+from del_core import KripkeModel, save_model
+from epiplan.errors import EpiplanError
+from epiplan.planner.config import TeamConfig
+from epiplan.sim.mission import MissionResult, StepRecord, run_mission
+from epiplan.sim.scenarios import MissionScenario, save_scenario
+
+__all__ = ["MissionRecorder"]
+
+_KEEP_EVERY = 4  # records kept for pictures: one a second at 0.25 s steps
+
+
+class MissionRecorder:
+    """Runs one mission of ``scenario`` and writes what was asked (module docstring).
+
+    ``out``: folder for pictures and the scenario file (None: none); ``animate``: also the GIF;
+    ``trace``: path of the JSON-lines trace; ``dump_models``: folder for the models.
+    ``written`` lists the files written, in order."""
+
+    def __init__(self, scenario: MissionScenario, config: TeamConfig, *,
+                 out: str | Path | None = None, animate: bool = False,
+                 trace: str | Path | None = None, dump_models: str | Path | None = None) -> None:
+        self.scenario = scenario
+        self.config = config
+        self.out = None if out is None else Path(out)
+        self.animate = animate
+        self.trace = None if trace is None else Path(trace)
+        self.dump_models = None if dump_models is None else Path(dump_models)
+        self.written: list[Path] = []
+        self.records: list[StepRecord] = []
+
+    def run(self, method: str, *, progress: bool = False) -> MissionResult:
+        """Run the mission with ``method`` and write the outputs; returns its result."""
+        for folder in (self.out, self.dump_models):
+            if folder is not None:
+                try:
+                    folder.mkdir(parents=True, exist_ok=True)
+                except OSError as error:
+                    raise EpiplanError(f"{folder}: cannot create the folder ({error})") from None
+        trace = self._open(self.trace) if self.trace is not None else None
+        last_models: list[KripkeModel | None] = [None] * len(self.scenario.starts)
+        counts = [0] * len(self.scenario.starts)
+        index = self._open(self.dump_models / "index.tsv") if self.dump_models else None
+        if index is not None:
+            index.write("file\trobot\ttime\tevents\n")
+
+        def on_step(record: StepRecord) -> None:
+            if self.out is not None and (len(self.records) == 0 or round(
+                    record.time / self.config.time_step) % _KEEP_EVERY == 0):
+                self.records.append(record)
+            if trace is not None:
+                trace.write(json.dumps(_trace_line(record)) + "\n")
+            if index is not None:
+                self._dump(record, last_models, counts, index)
+
+        try:
+            result = run_mission(self.config, self.scenario, method, self.scenario.seed,
+                                 on_step=on_step if (self.out or trace or index) else None,
+                                 progress=progress)
+        finally:
+            for stream in (trace, index):
+                if stream is not None:
+                    stream.close()
+        if self.trace is not None:
+            self.written.append(self.trace)
+        if self.dump_models is not None:
+            self.written.append(self.dump_models / "index.tsv")
+        if self.out is not None:
+            self._pictures(result)
+        return result
+
+    @staticmethod
+    def _open(path: Path) -> IO[str]:
+        try:
+            return path.open("w", encoding="utf-8")
+        except OSError as error:
+            raise EpiplanError(f"{path}: cannot write ({error})") from None
+
+    def _dump(self, record: StepRecord, last: list[KripkeModel | None], counts: list[int],
+              index: IO[str]) -> None:
+        """Save each robot's model when it changed (the first one too)."""
+        assert self.dump_models is not None
+        for i, model in enumerate(record.models):
+            if model is last[i]:
+                continue
+            last[i] = model
+            name = f"A{i + 1}_{counts[i]:04d}.json"
+            counts[i] += 1
+            save_model(model, self.dump_models / name)
+            events = "; ".join(e for e in record.events if e.startswith(f"A{i + 1}: "))
+            index.write(f"{name}\tA{i + 1}\t{record.time:g}\t{events or 'start'}\n")
+
+    def _pictures(self, result: MissionResult) -> None:
+        from epiplan.sim.plots import save_animation, save_coverage_plot, save_snapshots
+
+        assert self.out is not None
+        scenario_path = self.out / "scenario.json"
+        save_scenario(self.scenario, scenario_path)
+        self.written.append(scenario_path)
+        if self.records:
+            snapshots = self.out / "snapshots.png"
+            save_snapshots(self.records, self.scenario, self.config, snapshots)
+            self.written.append(snapshots)
+        coverage = self.out / "coverage.png"
+        save_coverage_plot({result.method: result.coverage_curve}, coverage,
+                           goal=self.config.coverage_goal)
+        self.written.append(coverage)
+        if self.animate and self.records:
+            animation = self.out / "mission.gif"
+            save_animation(self.records, self.scenario, self.config, animation, every=2)
+            self.written.append(animation)
+
+
+def _trace_line(record: StepRecord) -> dict[str, Any]:
+    return {
+        "time": round(record.time, 6),
+        "poses": [[round(float(v), 6) for v in pose] for pose in record.poses],
+        "particles": record.particles[0].round(6).tolist() if record.particles else [],
+        "anchors": list(record.anchors), "tracks": list(record.tracks),
+        "connected": record.connected, "tasks_done": sorted(record.tasks_done),
+        "events": list(record.events),
+    }
