@@ -1,0 +1,96 @@
+"""Particles: the rendezvous pull after tau, the GAP readings, the connected baseline's filter."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from epiplan.geometry.occupancy import log_odds
+from epiplan.planner import TeamConfig
+from epiplan.planner.connectivity import tree_neighbours, tree_violation
+from epiplan.planner.contact import Contact
+from epiplan.planner.messages import Message
+from epiplan.planner.particles import ParticleCache, advance, rendezvous_weights, reset
+
+CONFIG = TeamConfig()
+
+
+def contact_at(positions, config: TeamConfig = CONFIG, free_rows=slice(0, 60)) -> Contact:
+    """A contact on the 50 m map with the lower rows known free and the rest unknown: a long
+    frontier along y = 30 m pulls every particle north."""
+    grid = np.zeros((100, 100))
+    grid[free_rows] = log_odds(0.12)
+    hits = np.zeros((100, 100), dtype=bool)
+    messages = [Message(j + 1, 0.0, np.array([*p, 0.0]), 2.0, 1, None, False, grid, hits, (),
+                        frozenset()) for j, p in enumerate(positions)]
+    return Contact.from_messages(config, 0.0, messages)
+
+
+def run_apart(contact: Contact, seconds: float, config: TeamConfig = CONFIG, anchor: int = 1,
+              start: float = 0.0):
+    """The particles after each step of ``seconds`` apart, from t_r = ``start``."""
+    particles = reset(contact, 3)
+    speeds = np.array([config.behaviour_speeds] * len(contact.poses))
+    history = []
+    for tick in range(round(seconds / config.time_step)):
+        particles = advance(particles, anchor=anchor, time=start + (tick + 1) * config.time_step,
+                            tick=tick, speeds=speeds, connected=False, config=config)
+        history.append(particles)
+    return history
+
+
+def test_the_weights_repel_before_tau_and_ramp_to_rendezvous_after():
+    assert rendezvous_weights(0.0, CONFIG) == (3.0, -1.0)
+    frontier, teammates = rendezvous_weights(CONFIG.rendezvous_threshold + 1.0, CONFIG)
+    assert teammates == CONFIG.rendezvous_weight_max and frontier < 3.0
+
+
+def test_anchor_particles_40_m_apart_meet_soon_after_tau_against_the_frontier_pull():
+    """Acceptance: after t_r passes tau, two anchor particles 40 m apart come within
+    communication range within 40 / v_min + 10 s, though the frontier still pulls them."""
+    contact = contact_at([(5.0, 10.0), (45.0, 10.0)])
+    slowest = CONFIG.particle_speed_factor * min(CONFIG.behaviour_speeds)
+    budget = 40.0 / slowest + 10.0
+    for anchor in (1, 3):
+        history = run_apart(contact, budget, anchor=anchor, start=CONFIG.rendezvous_threshold)
+        gaps = np.array([np.linalg.norm(p.position(1, anchor) - p.position(2, anchor))
+                         for p in history])
+        assert gaps.min() <= CONFIG.communication_range, anchor
+
+
+def test_particles_sweep_the_frontier_they_are_pulled_to():
+    contact = contact_at([(20.0, 10.0), (30.0, 10.0)])
+    history = run_apart(contact, 10.0)
+    assert history[-1].seen.sum() > contact.known.sum()
+    assert history[-1].position(1, 1)[1] > 10.0  # pulled north, toward the frontier
+
+
+@pytest.mark.parametrize("reading", ["paper", "behaviour"])
+def test_both_gap_readings_agree_on_the_anchor_particles(reading):
+    contact = contact_at([(20.0, 10.0), (30.0, 10.0)])
+    config = dataclasses.replace(CONFIG, gap_reading=reading)
+    first = run_apart(contact, 1.0, config)[-1]
+    paper = run_apart(contact, 1.0, CONFIG)[-1]
+    assert np.allclose(first.positions[:, 0], paper.positions[:, 0])
+
+
+def test_a_cache_returns_the_same_particles():
+    contact = contact_at([(20.0, 10.0), (30.0, 10.0)])
+    particles = reset(contact, 3)
+    speeds = np.array([CONFIG.behaviour_speeds] * 2)
+    cache = ParticleCache()
+    step = {"anchor": 1, "time": 0.25, "tick": 0, "speeds": speeds, "connected": False,
+            "config": CONFIG}
+    cached = advance(particles, cache=cache, **step)
+    assert advance(particles, cache=cache, **step) is cached
+    assert np.array_equal(advance(particles, **step).positions, cached.positions)
+
+
+def test_the_spanning_tree_discs_keep_the_team_connected():
+    positions = np.array([[0.0, 0.0], [9.0, 0.0], [18.0, 0.0]])
+    assert tree_neighbours(1, positions) == [0, 2]
+    violation = tree_violation(1, positions, 10.0, 0.5)
+    assert violation(np.array([[9.0, 0.0, 0.0]]))[0] <= 0  # standing still is always allowed
+    assert violation(np.array([[9.0, 3.0, 0.0]]))[0] > 0  # leaving both discs is not
