@@ -21,6 +21,8 @@ __all__ = ["EXTRA_OF", "require"]
 EXTRA_OF = {
     "cvxpy": "planner",
     "ortools": "planner",
+    "pettingzoo": "planner",
+    "gymnasium": "planner",
     "shapely": "planner",
     "tqdm": "planner",
     "hypothesis": "testing",

@@ -1,0 +1,297 @@
+"""The mission simulator as a PettingZoo ``ParallelEnv``: one agent per robot.
+
+:class:`EpiplanEnv` runs the simulator of :func:`~epiplan.sim.mission.run_mission` one step at a
+time for a loop of one's own (reinforcement learning, other planners, or the
+:class:`~epiplan.planner.robot.RobotPlanner` driven by hand). It owns the ground truth and hands
+each agent what its robot senses; it has no planners. Messages between teammates go through the
+env: :meth:`EpiplanEnv.send` posts an agent's message for the current step, and it reaches the
+agents of its connected component of the communication graph at once (``ideal``: every agent).
+Driven by ``RobotPlanner`` s this is the same simulator as ``run_mission`` (same poses, step for
+step).
+
+Needs the ``planner`` extra (PettingZoo and Gymnasium); ``import epiplan.sim`` does not import
+this module.
+
+>>> EpiplanEnv().possible_agents
+['robot_1', 'robot_2']
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from epiplan.extras import require
+from epiplan.geometry.communication import (
+    communication_graph,
+    connected_components,
+    is_connected,
+)
+from epiplan.geometry.kinematics import wrap_angle
+from epiplan.geometry.occupancy import grid_shape
+from epiplan.planner.config import METHODS, ConfigError, TeamConfig
+from epiplan.planner.messages import Command, Message, Observation, SeenTask
+from epiplan.sim.mission import reachable_cells
+from epiplan.sim.scenarios import MissionScenario, mission_scenario
+from epiplan.sim.world import LidarSettings, simulate_lidar, unicycle_step
+
+ParallelEnv = require("pettingzoo", "planner", "epiplan.sim.env").ParallelEnv
+spaces = require("gymnasium.spaces", "planner", "epiplan.sim.env")
+
+__all__ = ["EpiplanEnv"]
+
+
+class EpiplanEnv(ParallelEnv):
+    """A team of ``config.robots`` robots (agents ``"robot_1"`` ... ``"robot_N"``) on a mission.
+
+    ``scenario`` fixes the map, starts, tasks and failures for every reset; without it each
+    ``reset(seed)`` draws ``mission_scenario(seed, config.robots, failures,
+    config.behaviour_speeds)`` (``seed=None``: the previous reset's seed, 0 at first).
+    ``method`` is one of ``epiplan.planner.config.METHODS``; with ``"ideal"`` every message
+    reaches every agent. Only ``render_mode=None`` is supported (:meth:`render` returns None;
+    ``epiplan.sim.plots`` draws missions from ``run_mission``'s step records).
+
+    Each agent's observation (float32 arrays, :meth:`observation_space`): ``"pose"`` ``[x, y,
+    theta]``; ``"lidar"``, the distance along every beam (``config.lidar_range`` when nothing is
+    hit); ``"speed_cap"``, the fastest it can now go (lower after a failure); ``"neighbours"``,
+    which robots its messages reach this step (its connected component, itself included). Its
+    action (:meth:`action_space`) is ``(v, omega)``, forward speed and turn rate; the env clips
+    it to ``[0, min(max_speed, speed_cap)]`` and ``[-max_turn_rate, max_turn_rate]``. A
+    :class:`~epiplan.planner.messages.Command` is accepted too, and any array-like (float64
+    arrays keep a planner's commands exact). An agent without an action stands still.
+
+    ``infos[agent]`` holds ``"observation"``, the planner
+    :class:`~epiplan.planner.messages.Observation` (time, pose, beam endpoints and hits, speed
+    cap, the tasks within ``config.task_observation_radius``); ``"messages"``, the list of the
+    messages the other agents of its component have sent for this step (filled in by
+    :meth:`send`, so read it after everyone has sent); ``"time"``, ``"coverage"`` (fraction of
+    the reachable free cells any lidar has seen), ``"tasks_done"`` and ``"collision"`` (a
+    robot's disc in an obstacle or the wall, or in another robot's disc, after the step).
+
+    The reward, shared by all agents, is the step's increase in coverage. The mission terminates
+    when coverage reaches ``config.coverage_goal``, every task is done and the team is connected
+    at the nominal communication range; it is truncated at ``config.time_limit``. Either way
+    ``agents`` becomes empty.
+
+    Driving ``RobotPlanner`` s with the env (the two phases of ``epiplan.planner.messages``)::
+
+        env = EpiplanEnv(config)
+        observations, infos = env.reset(seed=3)
+        width, height = env.scenario.world.width, env.scenario.world.height
+        planners = {agent: RobotPlanner(config, i + 1, env.scenario.starts[i], width, height)
+                    for i, agent in enumerate(env.possible_agents)}
+        while env.agents:
+            for agent in env.agents:
+                env.send(agent, planners[agent].observe(infos[agent]["observation"]))
+            actions = {agent: planners[agent].act(infos[agent]["messages"])
+                       for agent in env.agents}
+            observations, rewards, terminations, truncations, infos = env.step(actions)
+    """
+
+    metadata = {"name": "epiplan_v0", "render_modes": []}  # noqa: RUF012 (PettingZoo's API)
+
+    def __init__(self, config: TeamConfig | None = None, scenario: MissionScenario | None = None,
+                 method: str = "epistemic", failures: int = 0,
+                 render_mode: str | None = None) -> None:
+        config = TeamConfig() if config is None else config
+        if method not in METHODS:
+            raise ConfigError(f"method: one of {', '.join(METHODS)}, not {method!r}")
+        if render_mode is not None:
+            raise ConfigError(f"render_mode: only None is supported, not {render_mode!r}")
+        if scenario is not None and len(scenario.starts) != config.robots:
+            raise ConfigError(f"the scenario has {len(scenario.starts)} robots, the "
+                              f"configuration {config.robots}")
+        self.config = config
+        self.fixed_scenario = scenario
+        self.method = method
+        self.failures = failures
+        self.render_mode = render_mode
+        self.possible_agents = [f"robot_{i + 1}" for i in range(config.robots)]
+        self.agents: list[str] = []
+        self.scenario: MissionScenario | None = None
+        self._seed = 0
+        self._lidar = LidarSettings(max_range=config.lidar_range, beam_count=config.lidar_beams)
+        self._comm_range = np.inf if method == "ideal" else config.communication_range
+        count = config.robots
+        self._observation_spaces = {agent: spaces.Dict({
+            "pose": spaces.Box(_float32(-np.inf, -np.inf, -np.pi),
+                               _float32(np.inf, np.inf, np.pi), dtype=np.float32),
+            "lidar": spaces.Box(0.0, config.lidar_range, (config.lidar_beams,),
+                                dtype=np.float32),
+            "speed_cap": spaces.Box(0.0, config.max_speed, (1,), dtype=np.float32),
+            "neighbours": spaces.MultiBinary(count),
+        }) for agent in self.possible_agents}
+        self._action_spaces = {agent: spaces.Box(
+            _float32(0.0, -config.max_turn_rate),
+            _float32(config.max_speed, config.max_turn_rate), dtype=np.float32)
+            for agent in self.possible_agents}
+
+    # -- spaces (the same object on every call, as PettingZoo requires) ------------------------
+
+    def observation_space(self, agent: str) -> Any:
+        """The observation space of ``agent`` (a ``gymnasium.spaces.Dict``)."""
+        return self._observation_spaces[agent]
+
+    def action_space(self, agent: str) -> Any:
+        """The action space of ``agent``: ``Box([0, -max_turn_rate], [max_speed,
+        max_turn_rate])``, ``(v, omega)``."""
+        return self._action_spaces[agent]
+
+    # -- the loop --------------------------------------------------------------------------------
+
+    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[
+            dict[str, dict[str, np.ndarray]], dict[str, dict[str, Any]]]:
+        """Start a mission; the observations and infos at time 0."""
+        if seed is not None:
+            self._seed = int(seed)
+        config = self.config
+        scenario = self.fixed_scenario or mission_scenario(
+            self._seed, config.robots, self.failures, config.behaviour_speeds)
+        self.scenario = scenario
+        world = scenario.world
+        self._shape = grid_shape(world.width, world.height, config.map_resolution)
+        self._target = reachable_cells(scenario, config)
+        self._target_count = max(int(self._target.sum()), 1)
+        self._seen = np.zeros(self._shape, dtype=bool)
+        self._sight = world.line_of_sight if config.line_of_sight else None
+        self._poses = np.array(scenario.starts, dtype=float)
+        self._caps = np.full(config.robots, config.max_speed)
+        self._tasks = [SeenTask(i, (float(x), float(y)))
+                       for i, (x, y) in enumerate(scenario.tasks)]
+        self._done: set[int] = set()
+        self._pending = list(scenario.failures)
+        self._step = 0
+        self._collision = False
+        self.agents = list(self.possible_agents)
+        observations, infos, _ = self._sense()
+        return observations, infos
+
+    def send(self, agent: str, message: Message | None) -> None:
+        """Post ``agent``'s message for this step (None withdraws it); it reaches the other
+        agents of its component, in their ``infos[...]["messages"]``, at once."""
+        if agent not in self._outbox:
+            raise ConfigError(f"send: {agent!r} is not an agent of this step")
+        self._outbox[agent] = message
+        for other in self._components[agent]:
+            self._inboxes[other][:] = [
+                self._outbox[a] for a in self._components[other]
+                if a != other and self._outbox[a] is not None]
+
+    def inbox(self, agent: str) -> list[Message]:
+        """The messages the other agents of ``agent``'s component have sent for this step."""
+        return list(self._inboxes[agent])
+
+    def step(self, actions: dict[str, Any]) -> tuple[
+            dict[str, dict[str, np.ndarray]], dict[str, float], dict[str, bool],
+            dict[str, bool], dict[str, dict[str, Any]]]:
+        """Move every robot by its action for one time step, then sense."""
+        if not self.agents:
+            return {}, {}, {}, {}, {}
+        config = self.config
+        before = self._coverage
+        for i, agent in enumerate(self.possible_agents):
+            speed, rate = _command(actions.get(agent))
+            speed = float(np.clip(speed, 0.0, min(config.max_speed, self._caps[i])))
+            rate = float(np.clip(rate, -config.max_turn_rate, config.max_turn_rate))
+            self._poses[i] = unicycle_step(self._poses[i], speed, rate, config.time_step)
+        self._collision = _collides(self.scenario.world, self._poses, config.robot_radius)
+        self._step += 1
+        observations, infos, complete = self._sense()
+        reward = self._coverage - before
+        truncated = not complete and self._step >= round(config.time_limit / config.time_step)
+        agents = self.agents
+        if complete or truncated:
+            self.agents = []
+        return (observations, dict.fromkeys(agents, reward), dict.fromkeys(agents, complete),
+                dict.fromkeys(agents, truncated), infos)
+
+    def render(self) -> None:
+        """Nothing to render (only ``render_mode=None`` is supported)."""
+        return None
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+    # -- the simulator -------------------------------------------------------------------------
+
+    def _sense(self) -> tuple[dict[str, dict[str, np.ndarray]], dict[str, dict[str, Any]],
+                              bool]:
+        """Failures due by now, scans, tasks done, coverage and the graph of this step."""
+        config, world = self.config, self.scenario.world
+        now = self._step * config.time_step
+        while self._pending and self._pending[0].time <= now:
+            failure = self._pending.pop(0)
+            index = failure.robot - 1
+            self._caps[index] = min(self._caps[index], failure.speed_cap)
+        scans = []
+        for i in range(config.robots):
+            scan = simulate_lidar(world, self._poses[i], self._lidar)
+            misses, hits = scan.observed_cells(self._shape, config.map_resolution)
+            self._seen[tuple(misses.T)] = True
+            self._seen[tuple(hits.T)] = True
+            scans.append(scan)
+        for task in self._tasks:
+            if (np.linalg.norm(self._poses[:, :2] - np.asarray(task.position), axis=1)
+                    <= config.task_completion_radius).any():
+                self._done.add(task.identifier)
+        self._coverage = float((self._seen & self._target).sum() / self._target_count)
+        met = is_connected(communication_graph(self._poses[:, :2], config.communication_range,
+                                               self._sight))
+        complete = bool(self._coverage >= config.coverage_goal
+                        and len(self._done) == len(self._tasks) and met)
+        graph = communication_graph(self._poses[:, :2], self._comm_range, self._sight)
+        agents = self.possible_agents
+        self._components = {}
+        for component in connected_components(graph):
+            members = [agents[j] for j in sorted(component)]
+            for j in component:
+                self._components[agents[j]] = members
+        self._outbox: dict[str, Message | None] = dict.fromkeys(agents)
+        self._inboxes: dict[str, list[Message]] = {agent: [] for agent in agents}
+        observations, infos = {}, {}
+        for i, agent in enumerate(agents):
+            pose, scan = self._poses[i], scans[i]
+            near = tuple(t for t in self._tasks if np.hypot(*(np.asarray(t.position) - pose[:2]))
+                         <= config.task_observation_radius)
+            neighbours = np.zeros(config.robots, dtype=np.int8)
+            neighbours[[agents.index(a) for a in self._components[agent]]] = 1
+            observations[agent] = {
+                "pose": np.array([pose[0], pose[1], wrap_angle(pose[2])], dtype=np.float32),
+                "lidar": np.clip(scan.distances, 0.0, config.lidar_range).astype(np.float32),
+                "speed_cap": np.array([self._caps[i]], dtype=np.float32),
+                "neighbours": neighbours,
+            }
+            infos[agent] = {
+                "observation": Observation(now, pose.copy(), scan.endpoints, scan.hits,
+                                           float(self._caps[i]), near),
+                "messages": self._inboxes[agent], "time": now, "coverage": self._coverage,
+                "tasks_done": frozenset(self._done), "collision": self._collision,
+            }
+        return observations, infos, complete
+
+
+def _float32(*values: float) -> np.ndarray:
+    return np.array(values, dtype=np.float32)
+
+
+def _command(action: Any) -> tuple[float, float]:
+    """(v, omega) of an action: a ``Command``, a pair, or nothing (stand still)."""
+    if action is None:
+        return 0.0, 0.0
+    if isinstance(action, Command):
+        return float(action.linear_speed), float(action.turn_rate)
+    values = np.asarray(action, dtype=float).reshape(-1)
+    if values.shape != (2,):
+        raise ConfigError(f"an action is (v, omega), got shape {values.shape}")
+    return float(values[0]), float(values[1])
+
+
+def _collides(world: Any, poses: np.ndarray, radius: float) -> bool:
+    """A robot's disc overlaps an obstacle (or the wall) or another robot's disc."""
+    positions = poses[:, :2]
+    if (world.clearance(positions) < radius).any():
+        return True
+    gaps = np.linalg.norm(positions[:, None] - positions[None, :], axis=2)
+    np.fill_diagonal(gaps, np.inf)
+    return bool((gaps < 2 * radius).any())
