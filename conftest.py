@@ -13,6 +13,7 @@ NEEDS = {
     "del_core/testing": "hypothesis",  # testing extra
     "epiplan/testing.py": "hypothesis",  # testing extra
     "epiplan/sim": "shapely",  # planner extra
+    "epiplan/sim/env.py": "pettingzoo",  # planner extra
     "epiplan/geometry/assignment.py": "cvxpy",  # planner extra: the model's examples
 }
 """Files and folders, and the optional library whose absence skips them."""

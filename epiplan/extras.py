@@ -25,6 +25,7 @@ EXTRA_OF = {
     "gymnasium": "planner",
     "shapely": "planner",
     "tqdm": "planner",
+    "matplotlib": "render",
     "hypothesis": "testing",
     "dask": "cluster",
     "distributed": "cluster",

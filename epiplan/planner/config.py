@@ -17,10 +17,12 @@ from __future__ import annotations
 
 import json
 import math
-import tomllib
 from dataclasses import MISSING, asdict, dataclass, fields
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
+
+import tomllib
 
 from epiplan.errors import EpiplanError
 
@@ -115,7 +117,7 @@ class TeamConfig:
                 isinstance(s, bool) or not isinstance(s, int | float) or not math.isfinite(s)
                 or s <= 0 for s in value):
             raise ConfigError(f"behaviour_speeds: positive speeds, not {value!r}")
-        if any(a < b for a, b in zip(value, value[1:], strict=False)):
+        if any(a < b for a, b in pairwise(value)):
             raise ConfigError(f"behaviour_speeds: fastest (most likely) first, not {value!r}")
 
     @property

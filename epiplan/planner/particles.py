@@ -72,6 +72,21 @@ class Particles:
         """p_j,b for robot ``robot`` and behaviour ``behaviour`` (both from 1)."""
         return self.positions[robot - 1, behaviour - 1]
 
+    def lookahead(self, robot: int, behaviour: int, steps: int, step_length: float,
+                  resolution: float) -> np.ndarray:
+        """Where p_j,b heads: ``steps`` steps of ``step_length`` down its frontier field from
+        its position (its position where it holds no field), for a controller's horizon."""
+        point = self.position(robot, behaviour).copy()
+        field = self.fields[robot - 1][behaviour - 1]
+        if field is None:
+            return point
+        for _ in range(steps):
+            direction = _downhill(field, point, self.seen.shape, resolution)
+            if direction is None:
+                break
+            point = point + step_length * direction
+        return point
+
     def common_beliefs(self, anchor: int) -> np.ndarray:
         """The positions of the common belief set C: every robot's particle ``anchor``."""
         return self.positions[:, anchor - 1]

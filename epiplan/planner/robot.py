@@ -28,6 +28,7 @@ its task queue, and nothing else: it learns about the world only from its
 from __future__ import annotations
 
 from collections.abc import Sequence
+
 import numpy as np
 
 from epiplan.epistemic import Decisions, EpistemicState, TeamShape
@@ -78,7 +79,8 @@ class RobotPlanner:
         self.cache = cache
         self.shape = TeamShape(config.robots, len(config.behaviour_speeds))
         self.epistemic = EpistemicState.start(self.shape, robot, config.behaviour_speeds)
-        self.grid = OccupancyGrid(width, height, OccupancySettings(resolution=config.map_resolution))
+        settings = OccupancySettings(resolution=config.map_resolution)
+        self.grid = OccupancyGrid(width, height, settings)
         self.hits = np.zeros(self.grid.shape, dtype=bool)
         self.pose = np.array(start_pose, dtype=float)
         self.time = 0.0
@@ -278,6 +280,8 @@ class RobotPlanner:
     def _command(self, messages: list[Message], everyone: bool) -> Command:
         if self.detouring:
             goal = np.asarray(self.queue[0].position, dtype=float)
+        elif everyone and (task := self._auctioned_task()) is not None:
+            goal = np.asarray(task.position, dtype=float)  # where F4 pulls its particle
         elif everyone:
             goal = self._ahead(self.tracked_particle())
         else:
@@ -304,15 +308,25 @@ class RobotPlanner:
         command = track_particle(self.pose, target, obstacles, settings, constraint)
         return Command(command.linear_speed, command.turn_rate)
 
+    def _auctioned_task(self) -> Task | None:
+        """The first task the last contact's auction gave this robot that is not done."""
+        if self.contact is None:
+            return None
+        queue = [t for t in self.contact.queues[self.robot - 1] if t.identifier not in self.done]
+        return queue[0] if queue else None
+
     def _ahead(self, particle: np.ndarray) -> np.ndarray:
         """While connected the particle is reset to the robot at every step and stands one step
-        ahead of it: steer to the point the particle's direction reaches over the controller's
-        horizon, so the robot moves at the particle's speed instead of creeping after it."""
-        offset = particle - self.pose[:2]
-        length = float(np.hypot(*offset))
-        if length < 1e-9:
+        ahead of it: steer to where the particle heads over the controller's horizon (down its
+        frontier field, round the known obstacles), so the robot moves at the particle's speed
+        instead of creeping after it."""
+        if self.particles is None:
             return particle
-        return self.pose[:2] + offset * self.config.tracking_horizon
+        track = self.decisions().track
+        step = self.config.particle_speed_factor * self.epistemic.speeds[self.robot - 1][
+            track - 1] * self.config.time_step
+        return self.particles.lookahead(self.robot, track, self.config.tracking_horizon, step,
+                                        self.config.map_resolution)
 
     def _obstacle_mask(self) -> np.ndarray:
         """The cells the robot drives around: occupied on its map, or ever hit."""

@@ -152,7 +152,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
     counts = {"collisions": 0, "consensus": 0, "rendezvous": 0}
     was_connected = True
     curve: list[tuple[float, float]] = []
-    steps = int(round(config.time_limit / config.time_step))
+    steps = round(config.time_limit / config.time_step)
     bar = _progress_bar(steps) if progress else None
     mission_time, complete, step = config.time_limit, False, 0
     for step in range(steps + 1):

@@ -82,7 +82,7 @@ class MissionScenario:
 
 def mission_scenario(seed: int, robots: int = 2, failures: int = 0,
                      speeds: tuple[float, ...] = (2.0, 1.0, 0.5),
-                     settings: MapSettings = MapSettings(),
+                     settings: MapSettings | None = None,
                      window: tuple[float, float] = FAILURE_WINDOW) -> MissionScenario:
     """The scenario of (seed, robots, failures): ``random_scenario(seed, robots)`` and a failure
     schedule drawn from ``SeedSequence([seed, robots, failures])``."""
@@ -90,7 +90,7 @@ def mission_scenario(seed: int, robots: int = 2, failures: int = 0,
         raise ScenarioError(f"failures: between 0 and the {robots} robots, not {failures}")
     if failures and len(speeds) < 2:
         raise ScenarioError("failures: a failure needs a slower behaviour to fall back on")
-    drawn = random_scenario(seed, robots, settings)
+    drawn = random_scenario(seed, robots, settings or MapSettings())
     rng = np.random.default_rng(np.random.SeedSequence([seed, robots, failures]))
     who = rng.choice(robots, size=failures, replace=False) + 1
     times = np.sort(rng.uniform(*window, size=failures))

@@ -88,7 +88,7 @@ def test_a_bad_scenario_is_named_with_its_file_and_key(small_scenario, change, m
 def test_simulate_json_prints_the_metrics(small_scenario, capsys):
     assert main(["simulate", "--scenario", str(small_scenario), "--json", "--no-plots"]) == 0
     result = json.loads(capsys.readouterr().out)
-    assert FIELDS <= set(result) and result["complete"] and result["failures"] == 1
+    assert set(result) >= FIELDS and result["complete"] and result["failures"] == 1
 
 
 def test_simulate_writes_pictures_trace_and_models(small_scenario, tmp_path, capsys):
