@@ -172,7 +172,7 @@ def _demo() -> int:
           f"(A{scenario.failures[0].robot} slows to {scenario.failures[0].speed_cap:g} m/s "
           f"at {scenario.failures[0].time:g} s):")
     header = f"{'method':<10} {'time (s)':>8} {'complete':>8} {'coverage':>8} {'tasks':>5} " \
-             f"{'meetings':>8} {'collisions':>10}"
+             f"{'rendezvous':>10} {'collisions':>10}"
     rows, curves = [header], {}
     for method in ("epistemic", "connected", "ideal"):
         recorder = MissionRecorder(scenario, config, out=out / method, animate=False)
@@ -180,7 +180,7 @@ def _demo() -> int:
         curves[method] = result.coverage_curve
         rows.append(f"{method:<10} {result.mission_time:>8g} {str(result.complete).lower():>8} "
                     f"{result.coverage:>8.1%} {result.tasks_done:>2}/{result.tasks_total:<2} "
-                    f"{result.rendezvous:>8} {result.collisions:>10}")
+                    f"{result.rendezvous:>10} {result.collisions:>10}")
     from epiplan.sim.plots import save_coverage_plot
 
     save_coverage_plot(curves, out / "coverage.png", goal=config.coverage_goal)

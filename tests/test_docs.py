@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from del_core.cli import main as del_check
+from epiplan.cli import main as epiplan_main
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
@@ -89,15 +90,20 @@ def test_python_blocks_run(page, tmp_path, monkeypatch):
         namespace = runpy.run_path(str(script), init_globals=namespace, run_name="__main__")
 
 
-def test_readme_main_command_prints_what_it_shows(capsys, monkeypatch):
+def test_readme_main_command_prints_what_it_shows(capsys, monkeypatch, tmp_path):
+    """The README's first command: the demo (run in a scratch folder, where it leaves its
+    pictures) and the formula check, printing exactly the block shown below it."""
     text = (ROOT / "README.md").read_text()
-    command = re.search(r"```sh\n(pip install \. && del-check .*?)\n```", text).group(1)
+    command = re.search(r"```sh\n(pip install '\.\[planner\]' && epiplan demo && del-check .*?)"
+                        r"\n```", text).group(1)
     shown = re.search(re.escape(command) + r"\n```\n\n```text\n(.*?)```", text,
                       flags=re.DOTALL).group(1)
-    words = shlex.split(command.removeprefix("pip install . && "))
+    words = shlex.split(command.split(" && ", 2)[2])
+    monkeypatch.chdir(tmp_path)
+    assert epiplan_main(["demo"]) == 0
+    assert (tmp_path / "epiplan-demo" / "coverage.png").is_file()
     monkeypatch.chdir(ROOT)
-    status = del_check(words[1:])
-    assert status == 0
+    assert del_check(words[1:]) == 0
     assert capsys.readouterr().out == shown
 
 
