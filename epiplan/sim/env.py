@@ -32,7 +32,7 @@ from epiplan.geometry.kinematics import wrap_angle
 from epiplan.geometry.occupancy import grid_shape
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.messages import Command, Message, Observation, SeenTask
-from epiplan.sim.mission import reachable_cells
+from epiplan.sim.mission import collides, reachable_cells
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
 from epiplan.sim.world import LidarSettings, simulate_lidar, unicycle_step
 
@@ -195,7 +195,7 @@ class EpiplanEnv(ParallelEnv):
             speed = float(np.clip(speed, 0.0, min(config.max_speed, self._caps[i])))
             rate = float(np.clip(rate, -config.max_turn_rate, config.max_turn_rate))
             self._poses[i] = unicycle_step(self._poses[i], speed, rate, config.time_step)
-        self._collision = _collides(self.scenario.world, self._poses, config.robot_radius)
+        self._collision = collides(self.scenario.world, self._poses, config.robot_radius)
         self._step += 1
         observations, infos, complete = self._sense()
         reward = self._coverage - before
@@ -285,13 +285,3 @@ def _command(action: Any) -> tuple[float, float]:
     if values.shape != (2,):
         raise ConfigError(f"an action is (v, omega), got shape {values.shape}")
     return float(values[0]), float(values[1])
-
-
-def _collides(world: Any, poses: np.ndarray, radius: float) -> bool:
-    """A robot's disc overlaps an obstacle (or the wall) or another robot's disc."""
-    positions = poses[:, :2]
-    if (world.clearance(positions) < radius).any():
-        return True
-    gaps = np.linalg.norm(positions[:, None] - positions[None, :], axis=2)
-    np.fill_diagonal(gaps, np.inf)
-    return bool((gaps < 2 * radius).any())

@@ -39,7 +39,7 @@ from epiplan.planner.robot import RobotPlanner
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
 from epiplan.sim.world import LidarSettings, simulate_lidar, unicycle_step
 
-__all__ = ["MissionResult", "StepRecord", "reachable_cells", "run_mission"]
+__all__ = ["MissionResult", "StepRecord", "collides", "reachable_cells", "run_mission"]
 
 _CONSENSUS_TOLERANCE = 1e-9
 
@@ -201,7 +201,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
             speed = float(np.clip(command.linear_speed, 0.0, min(config.max_speed, caps[i])))
             rate = float(np.clip(command.turn_rate, -config.max_turn_rate, config.max_turn_rate))
             poses[i] = unicycle_step(poses[i], speed, rate, config.time_step)
-        counts["collisions"] += int(_collides(world, poses, config.robot_radius))
+        counts["collisions"] += int(collides(world, poses, config.robot_radius))
         counts["consensus"] += int(_disagree(planners))
         if on_step is not None:
             on_step(_record(now + config.time_step, poses, planners, team_connected, seen,
@@ -220,7 +220,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
         wall_seconds=round(clock.perf_counter() - started, 3), coverage_curve=tuple(curve))
 
 
-def _collides(world: Any, poses: np.ndarray, radius: float) -> bool:
+def collides(world: Any, poses: np.ndarray, radius: float) -> bool:
     """A robot's disc overlaps an obstacle (or the wall) or another robot's disc."""
     positions = poses[:, :2]
     if (world.clearance(positions) < radius).any():
