@@ -19,8 +19,6 @@ from epiplan.errors import EpiplanError
 
 __all__ = ["build_parser", "main"]
 
-SUMMARY_FIELDS = ("mission_time", "complete", "coverage", "tasks_total", "tasks_done",
-                  "collisions", "consensus_violations", "rendezvous", "steps", "wall_seconds")
 DEMO_MAP = {"width": 24.0, "height": 24.0, "min_obstacles": 3, "max_obstacles": 5,
             "min_tasks": 2, "max_tasks": 3, "max_obstacle_size": 2.5, "start_margin": 4.0}
 DEMO_SEED = 7

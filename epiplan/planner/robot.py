@@ -89,7 +89,6 @@ class RobotPlanner:
         self.tasks: dict[int, SeenTask] = {}
         self.done: set[int] = set()
         self.queue: tuple[Task, ...] = ()
-        self.rendezvous = 0
         self.log: list[str] = []  # what changed the robot's model this step, in words
         self._failed_to: int | None = None
         self._sent: Message | None = None
@@ -200,7 +199,6 @@ class RobotPlanner:
         if not self.epistemic.connected or self.contact is None or (
                 caps != self.contact.speed_caps):
             if not self.epistemic.connected:
-                self.rendezvous += 1
                 self.log.append("reunion: particles reset")
             self.epistemic = self.epistemic.reunited(caps)
         self.contact = contact
