@@ -27,8 +27,11 @@ from timing import median_milliseconds
 
 from epiplan.geometry.astar import astar_path, distance_field, traversable_mask
 from epiplan.geometry.communication import communication_graph, grid_line_of_sight
-from epiplan.geometry.occupancy import OccupancyGrid, cluster_frontiers, frontier_mask
-from epiplan.sim.world import LidarSettings, random_scenario, simulate_lidar, unicycle_step
+from epiplan.geometry.frontiers import cluster_frontiers, frontier_mask
+from epiplan.geometry.kinematics import unicycle_step
+from epiplan.geometry.occupancy import OccupancyGrid
+from epiplan.sim.lidar import LidarSettings, simulate_lidar
+from epiplan.sim.scenarios import random_scenario
 
 BEHAVIOURS = 3
 

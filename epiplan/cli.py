@@ -157,8 +157,7 @@ def _summary(result: Any, written: Sequence[Path]) -> str:
 def _demo() -> int:
     from epiplan.planner.config import TeamConfig
     from epiplan.sim.recording import MissionRecorder
-    from epiplan.sim.scenarios import mission_scenario
-    from epiplan.sim.world import MapSettings
+    from epiplan.sim.scenarios import MapSettings, mission_scenario
 
     config = TeamConfig(time_limit=600.0)
     scenario = mission_scenario(DEMO_SEED, config.robots, 1, config.behaviour_speeds,

@@ -33,7 +33,7 @@ from scipy import ndimage, sparse
 from scipy.sparse import csgraph
 
 from epiplan.geometry.conventions import as_points
-from epiplan.geometry.occupancy import GridError, cell_centers, points_to_cells
+from epiplan.geometry.grid import GridError, cell_centers, points_to_cells
 
 __all__ = [
     "GridPath",

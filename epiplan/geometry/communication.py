@@ -22,7 +22,7 @@ import numpy as np
 
 from epiplan.errors import EpiplanError
 from epiplan.geometry.conventions import as_points
-from epiplan.geometry.occupancy import line_of_sight_on_grid
+from epiplan.geometry.raycast import line_of_sight_on_grid
 
 __all__ = [
     "CommunicationError",

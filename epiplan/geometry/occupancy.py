@@ -1,16 +1,10 @@
-"""Occupancy grid of the map M, frontier set F and grid line of sight.
+"""Occupancy grid of the map M, kept as log-odds so that one observation is one addition.
 
-The paper (Preliminaries, "Notation & Communication") partitions the environment into cells,
+The paper (Preliminaries, "Notation & Communication") partitions the environment into cells and
 updates the occupancy map M by recursive Bayesian estimation as the robots observe unexplored
-cells, and defines the frontier set F as the explored cells adjacent to unknown cells. This module
-is that map, kept as log-odds so that one observation is one addition.
-
-The conventions are those of ``epiplan.geometry.conventions``: metres, x to the right, y up,
-origin at the map's lower-left corner; grid arrays indexed ``[iy, ix]``, the cell ``(iy, ix)``
-centred at ``((ix + 0.5) * resolution, (iy + 0.5) * resolution)``; cells as ``(N, 2)`` integer
-``[iy, ix]`` rows, points as ``(N, 2)`` float ``[x, y]`` rows (frontier points and occupied
-points are cell centres). This module holds the one pair of conversions between them,
-:func:`cell_centers` and :func:`points_to_cells`.
+cells. This module is that map; its coordinates are ``epiplan.geometry.grid``'s, the cells a scan
+observed come from ``epiplan.geometry.raycast`` and the frontier set F from
+``epiplan.geometry.frontiers``.
 
 >>> grid = OccupancyGrid(width=2.0, height=1.0)
 >>> grid.shape
@@ -25,48 +19,23 @@ points are cell centres). This module holds the one pair of conversions between 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import IntEnum
 
 import numpy as np
-from scipy import ndimage
 
-from epiplan.errors import EpiplanError
-from epiplan.geometry.conventions import as_points
+from epiplan.geometry.frontiers import frontier_mask
+from epiplan.geometry.grid import (
+    CellState,
+    GridError,
+    as_cells,
+    cell_centers,
+    grid_shape,
+    inside_grid,
+    points_to_cells,
+)
+from epiplan.geometry.raycast import scan_cells
 
-__all__ = [
-    "CellState",
-    "FrontierClusters",
-    "GridError",
-    "OccupancyGrid",
-    "OccupancySettings",
-    "apply_observations",
-    "cell_centers",
-    "classify_cells",
-    "cluster_frontiers",
-    "frontier_mask",
-    "grid_shape",
-    "line_of_sight_on_grid",
-    "log_odds",
-    "points_to_cells",
-    "probability",
-    "scan_cells",
-    "traverse_segments",
-]
-
-_TINY = 1e-9
-_NUDGE = 1e-6  # fraction of a cell by which a hit point is pushed past the surface
-
-
-class GridError(EpiplanError):
-    """Bad input to a grid function: a resolution, probability, shape or array out of range."""
-
-
-class CellState(IntEnum):
-    """Classification of a cell by its occupancy probability (see ``classify_cells``)."""
-
-    FREE = 0
-    OCCUPIED = 1
-    UNKNOWN = 2
+__all__ = ["OccupancyGrid", "OccupancySettings", "apply_observations", "classify_cells",
+           "log_odds", "probability"]
 
 
 @dataclass(frozen=True)
@@ -169,166 +138,6 @@ def probability(log_odds_value: np.ndarray | float) -> np.ndarray:
     return 0.5 * (1.0 + np.tanh(0.5 * value))
 
 
-def grid_shape(width: float, height: float, resolution: float = 0.5) -> tuple[int, int]:
-    """Shape ``(ny, nx)`` of the grid covering a width x height rectangle (cells may overhang).
-
-    >>> grid_shape(50.0, 50.0, 0.5)
-    (100, 100)
-    """
-    if not (width > 0 and height > 0 and resolution > 0):
-        raise GridError(
-            f"grid_shape: width, height and resolution must be positive, "
-            f"got {width}, {height}, {resolution}"
-        )
-    return int(np.ceil(height / resolution - _TINY)), int(np.ceil(width / resolution - _TINY))
-
-
-def cell_centers(cells_or_mask: np.ndarray, resolution: float = 0.5) -> np.ndarray:
-    """Centres ``(N, 2)`` in metres of cells given as an ``(N, 2)`` ``[iy, ix]`` array or a mask.
-
-    A boolean 2-D mask gives the centres of its true cells in row-major order.
-
-    >>> cell_centers(np.array([[0, 0], [2, 1]]), 0.5).tolist()
-    [[0.25, 0.25], [0.75, 1.25]]
-    >>> cell_centers(np.array([[False, True], [False, False]]), 1.0).tolist()
-    [[1.5, 0.5]]
-    """
-    array = np.asarray(cells_or_mask)
-    if array.dtype == bool:
-        if array.ndim != 2:
-            raise GridError(f"cell_centers: a mask must be 2-D, got shape {array.shape}")
-        cells = np.argwhere(array).astype(float)
-    else:
-        cells = _as_cells(array, "cell_centers: cells")
-    return (cells[:, ::-1] + 0.5) * resolution
-
-
-def points_to_cells(
-    points: np.ndarray, resolution: float = 0.5, shape: tuple[int, int] | None = None
-) -> np.ndarray:
-    """Cells ``(N, 2)`` ``[iy, ix]`` containing the points ``(N, 2)`` ``[x, y]``.
-
-    With ``shape`` the indices are clipped into the grid (a point on the far edge of the map
-    belongs to the last cell); without it they may fall outside.
-
-    >>> points_to_cells(np.array([[0.3, 1.2], [50.0, 0.0]]), 0.5, shape=(100, 100)).tolist()
-    [[2, 0], [0, 99]]
-    """
-    xy = as_points(points, "points_to_cells: points", GridError)
-    cells = np.floor(xy[:, ::-1] / resolution).astype(np.intp)
-    if shape is not None:
-        np.clip(cells, 0, np.asarray(shape, dtype=np.intp) - 1, out=cells)
-    return cells
-
-
-def _as_cells(cells: np.ndarray, where: str) -> np.ndarray:
-    """Cells ``(N, 2)`` of whole ``[iy, ix]`` indices (a single ``(2,)`` cell allowed)."""
-    values = as_points(cells, f"{where} [iy, ix]", GridError)
-    rows = values.astype(np.intp)
-    if not np.array_equal(rows, values):
-        raise GridError(f"{where}: cell indices [iy, ix] must be whole numbers")
-    return rows
-
-
-def _segment_points(
-    starts: np.ndarray, ends: np.ndarray, where: str
-) -> tuple[np.ndarray, np.ndarray]:
-    """End points ``(N, 2)`` and start points broadcast to them (one start may serve all)."""
-    ends_array = as_points(ends, f"{where}: ends", GridError)
-    starts_array = as_points(starts, f"{where}: starts", GridError)
-    if len(starts_array) not in (1, len(ends_array)):
-        raise GridError(f"{where}: {len(starts_array)} starts for {len(ends_array)} ends")
-    return ends_array, np.broadcast_to(starts_array, ends_array.shape)
-
-
-def _inside(cells: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-    """Mask of the ``[iy, ix]`` rows that index a cell of a grid of this shape."""
-    return (
-        (cells[:, 0] >= 0)
-        & (cells[:, 0] < shape[0])
-        & (cells[:, 1] >= 0)
-        & (cells[:, 1] < shape[1])
-    )
-
-
-def traverse_segments(
-    starts: np.ndarray, ends: np.ndarray, resolution: float = 0.5
-) -> tuple[np.ndarray, np.ndarray]:
-    """Every cell that each segment ``[start, end)`` passes through, in order along it.
-
-    Exact (no sampling): the segment is cut where it crosses the grid lines, and each piece of
-    positive length names the cell that contains its midpoint. A segment through a grid corner
-    does not visit the two cells that it only touches. Vectorised over segments; ``starts`` may
-    be one point shared by all segments.
-
-    Returns ``(segment_ids, cells)``: for each visited cell the index of its segment and its
-    ``[iy, ix]`` (possibly outside any particular grid), grouped by segment.
-
-    >>> ids, cells = traverse_segments([0.2, 0.2], [[1.2, 0.2]], 0.5)
-    >>> ids.tolist(), cells.tolist()
-    ([0, 0, 0], [[0, 0], [0, 1], [0, 2]])
-    """
-    ends_array, starts_array = _segment_points(starts, ends, "traverse_segments")
-    count = len(ends_array)
-    if count == 0:
-        return np.zeros(0, dtype=np.intp), np.zeros((0, 2), dtype=np.intp)
-    origin = starts_array / resolution
-    delta = (ends_array - starts_array) / resolution
-    crossings = []
-    for axis in (0, 1):
-        o, d = origin[:, axis], delta[:, axis]
-        span = int(np.ceil(np.abs(d).max() + _TINY)) + 1
-        first = np.where(d > 0, np.floor(o) + 1.0, np.ceil(o) - 1.0)
-        lines = first[:, None] + np.sign(d)[:, None] * np.arange(span)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            t = (lines - o[:, None]) / d[:, None]
-        crossings.append(np.where((d[:, None] != 0) & (t > 0) & (t < 1), t, 1.0))
-    cuts = np.concatenate([np.zeros((count, 1)), *crossings, np.ones((count, 1))], axis=1)
-    cuts.sort(axis=1)
-    low, high = cuts[:, :-1], cuts[:, 1:]
-    keep = high - low > _TINY
-    middle = 0.5 * (low + high)
-    segment_ids = np.broadcast_to(np.arange(count)[:, None], keep.shape)[keep]
-    points = origin[segment_ids] + middle[keep][:, None] * delta[segment_ids]
-    cells = np.floor(points[:, ::-1]).astype(np.intp)
-    return segment_ids, cells
-
-
-def scan_cells(
-    origins: np.ndarray,
-    endpoints: np.ndarray,
-    hits: np.ndarray,
-    shape: tuple[int, int],
-    resolution: float = 0.5,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The cells a lidar scan observed: ``(miss_cells, hit_cells)``, unique, inside the grid.
-
-    Every cell a beam crosses before its end point is a miss; for a beam that hit something the
-    cell just beyond its end point (the obstacle side of the surface) is a hit. A cell that is a
-    hit for any beam of the scan is not also a miss, and each cell counts once per scan, so one
-    scan is one Bayesian observation per cell. Hits outside the grid (the world's outer wall)
-    are dropped. ``origins`` is one point or one per beam.
-
-    >>> misses, hits = scan_cells([0.25, 0.25], [[1.5, 0.25]], [True], (1, 4), 0.5)
-    >>> misses.tolist(), hits.tolist()
-    ([[0, 0], [0, 1], [0, 2]], [[0, 3]])
-    """
-    ends, starts = _segment_points(origins, endpoints, "scan_cells")
-    hit_mask = np.asarray(hits, dtype=bool).reshape(-1)
-    if hit_mask.shape != (len(ends),):
-        raise GridError(f"scan_cells: {len(ends)} endpoints but {hit_mask.size} hit flags")
-    _, crossed = traverse_segments(starts, ends, resolution)
-    direction = ends[hit_mask] - starts[hit_mask]
-    length = np.linalg.norm(direction, axis=1, keepdims=True)
-    nudge = np.divide(direction, length, out=np.zeros_like(direction), where=length > 0)
-    hit_cells = points_to_cells(ends[hit_mask] + nudge * (_NUDGE * resolution), resolution)
-    hit = np.zeros(shape, dtype=bool)
-    hit[tuple(hit_cells[_inside(hit_cells, shape)].T)] = True
-    miss = np.zeros(shape, dtype=bool)
-    miss[tuple(crossed[_inside(crossed, shape)].T)] = True
-    miss &= ~hit
-    return np.argwhere(miss), np.argwhere(hit)
-
 
 def apply_observations(
     log_odds_grid: np.ndarray,
@@ -355,8 +164,8 @@ def apply_observations(
         (hit_cells, settings.hit_increment),
         (miss_cells, settings.miss_increment),
     ):
-        rows = _as_cells(cells, "apply_observations: cells")
-        if not _inside(rows, result.shape).all():
+        rows = as_cells(cells, "apply_observations: cells")
+        if not inside_grid(rows, result.shape).all():
             raise GridError(f"apply_observations: a cell lies outside the grid {result.shape}")
         result[rows[:, 0], rows[:, 1]] += increment
     low, high = settings.log_odds_bounds
@@ -379,111 +188,6 @@ def classify_cells(
     states[values <= log_odds(settings.free_threshold)] = CellState.FREE
     states[values >= log_odds(settings.occupied_threshold)] = CellState.OCCUPIED
     return states
-
-
-def _structure(connectivity: int) -> np.ndarray:
-    """The 3x3 neighbourhood of 4- or 8-adjacency."""
-    if connectivity not in (4, 8):
-        raise GridError(f"connectivity: must be 4 or 8, got {connectivity}")
-    return ndimage.generate_binary_structure(2, 1 if connectivity == 4 else 2)
-
-
-def frontier_mask(states: np.ndarray, connectivity: int = 4) -> np.ndarray:
-    """The frontier set F: free cells adjacent to an unknown cell (Preliminaries).
-
-    Adjacency is 4 (edge-sharing; the default, so a frontier cell touches the unknown region
-    along a side the lidar can see through) or 8 (also corner-sharing). Occupied cells are never
-    frontier cells, and the outside of the map is not unknown.
-
-    >>> F, O, U = CellState.FREE, CellState.OCCUPIED, CellState.UNKNOWN
-    >>> frontier_mask(np.array([[F, F, U], [F, O, U]])).astype(int).tolist()
-    [[0, 1, 0], [0, 0, 0]]
-    """
-    cells = np.asarray(states)
-    if cells.ndim != 2:
-        raise GridError(f"frontier_mask: states must be 2-D, got shape {cells.shape}")
-    unknown_near = ndimage.binary_dilation(
-        cells == CellState.UNKNOWN, structure=_structure(connectivity)
-    )
-    return (cells == CellState.FREE) & unknown_near
-
-
-@dataclass(frozen=True, eq=False)
-class FrontierClusters:
-    """Connected groups of frontier cells.
-
-    Attributes:
-        labels: ``(ny, nx)`` int array, 0 off the frontier, cluster ``k`` labelled ``k + 1``.
-        sizes: ``(K,)`` number of cells of each cluster.
-        centroids: ``(K, 2)`` mean of each cluster's cell centres (may lie off the frontier).
-        representatives: ``(K, 2)`` centre of the member cell nearest to each centroid, a goal
-            that is always a free frontier cell.
-    """
-
-    labels: np.ndarray
-    sizes: np.ndarray
-    centroids: np.ndarray
-    representatives: np.ndarray
-
-
-def cluster_frontiers(
-    frontier: np.ndarray, resolution: float = 0.5, connectivity: int = 8, min_size: int = 1
-) -> FrontierClusters:
-    """Group frontier cells into connected components (8-adjacent by default) and summarise them.
-
-    Clusters with fewer than ``min_size`` cells are dropped. Clusters are numbered in the order of
-    their first cell in row-major order.
-
-    >>> mask = np.array([[1, 1, 0, 0], [0, 0, 0, 1]], dtype=bool)
-    >>> clusters = cluster_frontiers(mask, resolution=1.0)
-    >>> clusters.sizes.tolist(), clusters.centroids.tolist()
-    ([2, 1], [[1.0, 0.5], [3.5, 1.5]])
-    """
-    mask = np.asarray(frontier, dtype=bool)
-    labels, count = ndimage.label(mask, structure=_structure(connectivity))
-    sizes = np.bincount(labels.ravel(), minlength=count + 1)[1:]
-    kept = np.flatnonzero(sizes >= min_size)
-    relabel = np.zeros(count + 1, dtype=labels.dtype)
-    relabel[kept + 1] = np.arange(1, len(kept) + 1)
-    labels = relabel[labels]
-    members = np.argwhere(labels > 0)
-    member_labels = labels[members[:, 0], members[:, 1]] - 1
-    points = cell_centers(members, resolution)
-    sizes = sizes[kept]
-    sums = np.stack(
-        [np.bincount(member_labels, points[:, axis], minlength=len(kept)) for axis in (0, 1)],
-        axis=1,
-    )
-    centroids = sums / np.maximum(sizes, 1)[:, None]
-    distance = np.linalg.norm(points - centroids[member_labels], axis=1)
-    order = np.lexsort((distance, member_labels))
-    _, first = np.unique(member_labels[order], return_index=True)
-    representatives = points[order[first]].reshape(-1, 2)
-    return FrontierClusters(labels, sizes, centroids, representatives)
-
-
-def line_of_sight_on_grid(
-    starts: np.ndarray, ends: np.ndarray, blocked: np.ndarray, resolution: float = 0.5
-) -> np.ndarray:
-    """For each segment, whether it crosses no blocked cell (vectorised over segments).
-
-    The cells holding the segment's own two end points are not tested (a robot standing in a
-    cell that also holds an obstacle edge still sees out of it), and cells outside the grid are
-    not blocked.
-
-    >>> wall = np.array([[False, True, False]])
-    >>> line_of_sight_on_grid([[0.5, 0.5], [0.5, 0.5]], [[2.5, 0.5], [0.9, 0.5]], wall, 1.0)
-    array([False,  True])
-    """
-    ends_array, starts_array = _segment_points(starts, ends, "line_of_sight_on_grid")
-    grid = np.asarray(blocked, dtype=bool)
-    segment_ids, cells = traverse_segments(starts_array, ends_array, resolution)
-    first = points_to_cells(starts_array, resolution)[segment_ids]
-    last = points_to_cells(ends_array, resolution)[segment_ids]
-    tested = _inside(cells, grid.shape) & (cells != first).any(axis=1) & (cells != last).any(axis=1)
-    hit = np.zeros(len(cells), dtype=bool)
-    hit[tested] = grid[cells[tested, 0], cells[tested, 1]]
-    return np.bincount(segment_ids[hit], minlength=len(ends_array)) == 0
 
 
 class OccupancyGrid:

@@ -30,7 +30,8 @@ from typing import Any
 import numpy as np
 
 from epiplan.geometry.astar import grid_graph, traversable_mask
-from epiplan.geometry.occupancy import CellState, OccupancyGrid, OccupancySettings, cell_centers
+from epiplan.geometry.grid import CellState, cell_centers
+from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
 from epiplan.planner.config import TeamConfig
 from epiplan.planner.messages import Message, SeenTask
 from epiplan.tasks import Task, auction_tasks

@@ -45,7 +45,8 @@ import numpy as np
 
 from epiplan.geometry.assignment import assign_frontiers
 from epiplan.geometry.fields import cooperative_force, frontier_attraction, obstacle_repulsion
-from epiplan.geometry.occupancy import CellState, cell_centers, frontier_mask
+from epiplan.geometry.frontiers import frontier_mask
+from epiplan.geometry.grid import CellState, cell_centers
 from epiplan.planner.config import TeamConfig
 from epiplan.planner.contact import Contact
 

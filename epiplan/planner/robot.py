@@ -39,7 +39,8 @@ from epiplan.geometry.astar import (
     path_completed,
     traversable_mask,
 )
-from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings, scan_cells
+from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
+from epiplan.geometry.raycast import scan_cells
 from epiplan.geometry.tracking import TrackingSettings, track_particle
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.connectivity import tree_violation

@@ -28,13 +28,13 @@ from epiplan.geometry.communication import (
     connected_components,
     is_connected,
 )
-from epiplan.geometry.kinematics import wrap_angle
-from epiplan.geometry.occupancy import grid_shape
+from epiplan.geometry.grid import grid_shape
+from epiplan.geometry.kinematics import unicycle_step, wrap_angle
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.messages import Command, Message, Observation, SeenTask
+from epiplan.sim.lidar import LidarSettings, simulate_lidar
 from epiplan.sim.mission import collides, reachable_cells
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
-from epiplan.sim.world import LidarSettings, simulate_lidar, unicycle_step
 
 ParallelEnv = require("pettingzoo", "planner", "epiplan.sim.env").ParallelEnv
 spaces = require("gymnasium.spaces", "planner", "epiplan.sim.env")

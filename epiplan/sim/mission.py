@@ -31,13 +31,14 @@ from epiplan.geometry.communication import (
     connected_components,
     is_connected,
 )
-from epiplan.geometry.occupancy import CellState, cell_centers, grid_shape
+from epiplan.geometry.grid import CellState, cell_centers, grid_shape
+from epiplan.geometry.kinematics import unicycle_step
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.messages import Message, Observation, SeenTask
 from epiplan.planner.particles import ParticleCache
 from epiplan.planner.robot import RobotPlanner
+from epiplan.sim.lidar import LidarSettings, simulate_lidar
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
-from epiplan.sim.world import LidarSettings, simulate_lidar, unicycle_step
 
 __all__ = ["MissionResult", "StepRecord", "collides", "reachable_cells", "run_mission"]
 

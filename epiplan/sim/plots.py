@@ -24,7 +24,8 @@ import numpy as np
 
 from epiplan.errors import EpiplanError
 from epiplan.extras import require
-from epiplan.geometry.occupancy import CellState, cell_centers, frontier_mask
+from epiplan.geometry.frontiers import frontier_mask
+from epiplan.geometry.grid import CellState, cell_centers
 from epiplan.planner.config import TeamConfig
 from epiplan.sim.mission import StepRecord
 from epiplan.sim.scenarios import MissionScenario

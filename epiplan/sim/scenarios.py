@@ -1,6 +1,10 @@
 """Mission scenarios: a map, the robots' starts, the tasks and a failure schedule, as values and
 as JSON files.
 
+:func:`random_scenario` draws a map as the paper's Simulations do: 5-15 obstacles initially
+unknown to the robots and at most seven tasks at free positions, from a seed with a numpy
+``Generator``.
+
 A mission scenario depends on (seed, robots, failures) only, never on the method, so every
 method meets the same map and the same failures. :func:`mission_scenario` draws one (the map by
 ``random_scenario``; the failures from a numpy ``SeedSequence`` of the same seed: ``failures``
@@ -29,18 +33,194 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import shapely
 
 from epiplan.errors import EpiplanError
-from epiplan.sim.world import MapSettings, Scenario, World, WorldError, random_scenario
+from epiplan.sim.world import World, WorldError
 
-__all__ = ["MissionScenario", "ScenarioError", "ScheduledFailure", "load_scenario",
-           "mission_scenario", "save_scenario", "scenario_to_dict"]
+__all__ = ["MapSettings", "MissionScenario", "Scenario", "ScenarioError", "ScheduledFailure",
+           "load_scenario", "mission_scenario", "random_scenario", "save_scenario",
+           "scenario_to_dict"]
 
 FAILURE_WINDOW = (10.0, 150.0)  # s: failures happen within this window of mission time
 
 
 class ScenarioError(EpiplanError):
     """A scenario file or value is malformed; the message names the file and the item."""
+
+
+@dataclass(frozen=True)
+class MapSettings:
+    """How ``random_scenario`` draws a map (paper: 50 m x 50 m, 5-15 obstacles, <= 7 tasks).
+
+    Attributes:
+        width, height: map size in metres (50, 50).
+        min_obstacles, max_obstacles: obstacle count, drawn uniformly (5, 15).
+        min_tasks, max_tasks: task count, drawn uniformly (1, 7).
+        min_obstacle_size, max_obstacle_size: circle radius, or polygon circumradius, in metres
+            (1.0, 4.0).
+        circle_fraction: probability that an obstacle is a circle rather than a polygon (0.3).
+        min_vertices, max_vertices: polygon vertex count (3, 8); polygons are star-shaped about
+            their centre, so always simple.
+        obstacle_gap: least distance between two obstacles and between an obstacle and the outer
+            wall (2.0 m). Obstacles are disjoint, so the free space is connected and every gap is
+            wide enough for a robot.
+        start_center: ``(x, y)`` of the robots' start row, or None to draw it (None).
+        start_margin: least distance from a drawn start centre to the wall (5.0 m).
+        robot_spacing: distance between neighbouring robots of the start row along x (1.0 m);
+            the team starts within communication range, as in the paper's experiments.
+        start_clearance: least distance from any start to any obstacle (2.0 m).
+        task_clearance: least distance from a task to any obstacle or wall (1.0 m).
+        task_start_distance: least distance from a task to any start (5.0 m).
+        max_attempts: draws allowed per obstacle or task batch before giving up (1000).
+    """
+
+    width: float = 50.0
+    height: float = 50.0
+    min_obstacles: int = 5
+    max_obstacles: int = 15
+    min_tasks: int = 1
+    max_tasks: int = 7
+    min_obstacle_size: float = 1.0
+    max_obstacle_size: float = 4.0
+    circle_fraction: float = 0.3
+    min_vertices: int = 3
+    max_vertices: int = 8
+    obstacle_gap: float = 2.0
+    start_center: tuple[float, float] | None = None
+    start_margin: float = 5.0
+    robot_spacing: float = 1.0
+    start_clearance: float = 2.0
+    task_clearance: float = 1.0
+    task_start_distance: float = 5.0
+    max_attempts: int = 1000
+
+    def __post_init__(self) -> None:
+        pairs = (
+            ("obstacles", self.min_obstacles, self.max_obstacles),
+            ("tasks", self.min_tasks, self.max_tasks),
+            ("vertices", self.min_vertices, self.max_vertices),
+            ("obstacle_size", self.min_obstacle_size, self.max_obstacle_size),
+        )
+        for name, low, high in pairs:
+            if not 0 <= low <= high:
+                raise WorldError(
+                    f"MapSettings.min_{name}/max_{name}: need 0 <= min <= max, got {low}, {high}"
+                )
+        if self.min_vertices < 3:
+            raise WorldError(f"MapSettings.min_vertices: at least 3, got {self.min_vertices}")
+        if not 0 <= self.circle_fraction <= 1:
+            raise WorldError(
+                f"MapSettings.circle_fraction: must lie in [0, 1], got {self.circle_fraction}"
+            )
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """A world with the robots' start poses and the (initially unknown) task positions.
+
+    Attributes:
+        world: the obstacles.
+        starts: ``(N, 3)`` start poses ``[x, y, theta]``.
+        tasks: ``(T, 2)`` task positions.
+        seed: the seed it was drawn from.
+    """
+
+    world: World
+    starts: np.ndarray
+    tasks: np.ndarray
+    seed: int
+
+
+def _draw_obstacle(
+    rng: np.random.Generator, settings: MapSettings
+) -> tuple[str, np.ndarray, shapely.Geometry, float] | None:
+    """One random obstacle: (kind, data, shapely core, inflation) with the core inflated by the
+    inflation radius being the obstacle (a circle is a point inflated by its radius); None when
+    the drawn size does not fit inside the walls' gap."""
+    size = rng.uniform(settings.min_obstacle_size, settings.max_obstacle_size)
+    low = settings.obstacle_gap + size
+    high = np.array([settings.width, settings.height]) - low
+    if (high < low).any():
+        return None
+    center = rng.uniform(low, high)
+    if rng.random() < settings.circle_fraction:
+        return "circle", np.array([*center, size]), shapely.Point(center), size
+    count = int(rng.integers(settings.min_vertices, settings.max_vertices + 1))
+    angles = rng.uniform(0, 2 * np.pi) + (np.arange(count) + rng.uniform(-0.3, 0.3, count)) * (
+        2 * np.pi / count
+    )
+    radii = size * rng.uniform(0.6, 1.0, count)
+    vertices = center + radii[:, None] * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    return "polygon", vertices, shapely.Polygon(vertices), 0.0
+
+
+def random_scenario(
+    seed: int, robot_count: int = 2, settings: MapSettings = MapSettings()
+) -> Scenario:
+    """Draw a map as the paper's Simulations do: obstacles, start poses, tasks, from one seed.
+
+    The same seed and settings always give the same scenario (numpy ``default_rng(seed)``).
+    Obstacles keep ``obstacle_gap`` from one another and from the wall and ``start_clearance``
+    from every start; tasks lie at free positions (``task_clearance`` from obstacles and walls).
+    Raises ``WorldError`` when the settings leave no room after ``max_attempts`` draws.
+    """
+    if robot_count < 1:
+        raise WorldError(f"random_scenario: robot_count must be at least 1, got {robot_count}")
+    rng = np.random.default_rng(seed)
+    row = (np.arange(robot_count) - (robot_count - 1) / 2) * settings.robot_spacing
+    if settings.start_center is None:
+        low = np.array([settings.start_margin + row[-1], settings.start_margin])
+        high = np.array([settings.width, settings.height]) - low
+        if (high < low).any():
+            raise WorldError("random_scenario: the start row does not fit inside start_margin")
+        center = rng.uniform(low, high)
+    else:
+        center = np.asarray(settings.start_center, dtype=float)
+    starts = np.stack([center[0] + row, np.full(robot_count, center[1]), np.zeros(robot_count)], 1)
+    start_points = shapely.points(starts[:, :2])
+    cores: list[shapely.Geometry] = []
+    inflations: list[float] = []
+    polygons: list[np.ndarray] = []
+    circles: list[np.ndarray] = []
+    for index in range(int(rng.integers(settings.min_obstacles, settings.max_obstacles + 1))):
+        for _ in range(settings.max_attempts):
+            drawn = _draw_obstacle(rng, settings)
+            if drawn is None:
+                continue
+            kind, data, core, inflation = drawn
+            to_starts = shapely.distance(core, start_points) - inflation
+            to_others = (
+                shapely.distance(core, np.array(cores, dtype=object))
+                - inflation
+                - np.array(inflations, dtype=float)
+            )
+            if to_starts.min() >= settings.start_clearance and (
+                to_others.size == 0 or to_others.min() >= settings.obstacle_gap
+            ):
+                break
+        else:
+            raise WorldError(f"random_scenario(seed={seed}): no room for obstacle {index}")
+        cores.append(core)
+        inflations.append(inflation)
+        (circles if kind == "circle" else polygons).append(data)
+    world = World(
+        settings.width, settings.height, tuple(polygons), np.array(circles).reshape(-1, 3)
+    )
+    task_count = int(rng.integers(settings.min_tasks, settings.max_tasks + 1))
+    tasks = np.zeros((0, 2))
+    for _ in range(settings.max_attempts):
+        if len(tasks) >= task_count:
+            break
+        candidates = rng.uniform([0.0, 0.0], [settings.width, settings.height], size=(64, 2))
+        far = np.linalg.norm(candidates[:, None] - starts[None, :, :2], axis=2).min(axis=1)
+        good = (world.clearance(candidates) >= settings.task_clearance) & (
+            far >= settings.task_start_distance
+        )
+        tasks = np.concatenate([tasks, candidates[good]])
+    if len(tasks) < task_count:
+        raise WorldError(f"random_scenario(seed={seed}): no room for {task_count} tasks")
+    return Scenario(world, starts, tasks[:task_count], seed)
 
 
 @dataclass(frozen=True)

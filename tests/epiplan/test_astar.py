@@ -21,7 +21,7 @@ from epiplan.geometry.astar import (
     sample_field,
     traversable_mask,
 )
-from epiplan.geometry.occupancy import GridError, cell_centers, points_to_cells
+from epiplan.geometry.grid import GridError, cell_centers, points_to_cells
 
 
 def reference_graph(traversable, resolution):

@@ -12,11 +12,13 @@ from epiplan.geometry import (
     astar,
     communication,
     fields,
+    grid,
     occupancy,
+    raycast,
     tracking,
 )
 from epiplan.geometry.conventions import as_points, as_pose, as_speeds
-from epiplan.sim import world
+from epiplan.sim import lidar, world
 
 POSES = np.array([[1.0, 1.0, 0.0], [4.0, 1.0, 0.0]])  # two poses: six numbers, not three points
 NAN_POINT = np.array([[1.0, np.nan]])
@@ -45,11 +47,11 @@ def test_points_poses_and_speeds_by_hand():
 
 # each call receives poses where points belong, or a NaN coordinate: every one must refuse
 MALFORMED = {
-    "points_to_cells poses": (occupancy.GridError, lambda: occupancy.points_to_cells(POSES)),
-    "points_to_cells nan": (occupancy.GridError, lambda: occupancy.points_to_cells(NAN_POINT)),
-    "cell_centers poses": (occupancy.GridError, lambda: occupancy.cell_centers(POSES.astype(int))),
+    "points_to_cells poses": (grid.GridError, lambda: grid.points_to_cells(POSES)),
+    "points_to_cells nan": (grid.GridError, lambda: grid.points_to_cells(NAN_POINT)),
+    "cell_centers poses": (grid.GridError, lambda: grid.cell_centers(POSES.astype(int))),
     "fractional cells": (
-        occupancy.GridError,
+        grid.GridError,
         lambda: occupancy.apply_observations(np.zeros((2, 2)), [[0.7, 0.2]], np.zeros((0, 2))),
     ),
     "task targets without flags": (
@@ -58,19 +60,19 @@ MALFORMED = {
                                    task_targets=np.ones((1, 2))),
     ),
     "traverse_segments nan": (
-        occupancy.GridError, lambda: occupancy.traverse_segments([0.0, 0.0], NAN_POINT)
+        grid.GridError, lambda: raycast.traverse_segments([0.0, 0.0], NAN_POINT)
     ),
     "scan nan origin": (
-        occupancy.GridError,
+        grid.GridError,
         lambda: occupancy.OccupancyGrid(2.0, 2.0).integrate_scan([np.nan, 0.0], [[1, 1]], [True]),
     ),
     "scan infinite end": (
-        occupancy.GridError,
+        grid.GridError,
         lambda: occupancy.OccupancyGrid(2.0, 2.0).integrate_scan([0, 0], [[np.inf, 1]], [True]),
     ),
     "line of sight poses": (
-        occupancy.GridError,
-        lambda: occupancy.line_of_sight_on_grid(POSES, POSES, FREE),
+        grid.GridError,
+        lambda: raycast.line_of_sight_on_grid(POSES, POSES, FREE),
     ),
     "communication poses": (
         communication.CommunicationError, lambda: communication.communication_graph(POSES)
@@ -79,18 +81,18 @@ MALFORMED = {
         communication.CommunicationError,
         lambda: communication.communication_graph(np.vstack([[0.0, 0.0], NAN_POINT])),
     ),
-    "astar nan start": (occupancy.GridError, lambda: astar.astar_path(FREE, (np.nan, 0.0), (1, 1))),
-    "astar pose start": (occupancy.GridError, lambda: astar.astar_path(FREE, (0, 0, 0), (1, 1))),
-    "distance field poses": (occupancy.GridError, lambda: astar.distance_field(FREE, POSES)),
+    "astar nan start": (grid.GridError, lambda: astar.astar_path(FREE, (np.nan, 0.0), (1, 1))),
+    "astar pose start": (grid.GridError, lambda: astar.astar_path(FREE, (0, 0, 0), (1, 1))),
+    "distance field poses": (grid.GridError, lambda: astar.distance_field(FREE, POSES)),
     "sample field poses": (
-        occupancy.GridError, lambda: astar.sample_field(np.zeros((10, 10)), POSES)
+        grid.GridError, lambda: astar.sample_field(np.zeros((10, 10)), POSES)
     ),
-    "waypoint poses": (occupancy.GridError, lambda: astar.next_waypoint(POSES, np.zeros(2))),
+    "waypoint poses": (grid.GridError, lambda: astar.next_waypoint(POSES, np.zeros(2))),
     "path completed nan": (
-        occupancy.GridError, lambda: astar.path_completed(np.zeros((2, 2)), np.array([np.nan, 0]))
+        grid.GridError, lambda: astar.path_completed(np.zeros((2, 2)), np.array([np.nan, 0]))
     ),
     "stagnation nan": (
-        occupancy.GridError, lambda: astar.StagnationDetector().update(np.array([np.nan, 0.0]))
+        grid.GridError, lambda: astar.StagnationDetector().update(np.array([np.nan, 0.0]))
     ),
     "speeds of the wrong length": (
         assignment.AssignmentError,
@@ -119,8 +121,8 @@ MALFORMED = {
     "world clearance nan": (world.WorldError, lambda: WORLD.clearance(NAN_POINT)),
     "world collides poses": (world.WorldError, lambda: WORLD.collides(POSES)),
     "world line of sight poses": (world.WorldError, lambda: WORLD.line_of_sight(POSES, POSES)),
-    "lidar nan pose": (world.WorldError, lambda: world.simulate_lidar(WORLD, [np.nan, 1.0, 0.0])),
-    "lidar point for a pose": (world.WorldError, lambda: world.simulate_lidar(WORLD, [1.0, 1.0])),
+    "lidar nan pose": (world.WorldError, lambda: lidar.simulate_lidar(WORLD, [np.nan, 1.0, 0.0])),
+    "lidar point for a pose": (world.WorldError, lambda: lidar.simulate_lidar(WORLD, [1.0, 1.0])),
     "world nan polygon": (
         world.WorldError, lambda: world.World(5.0, 5.0, (np.array([[0, 0], [1, np.nan], [1, 1]]),))
     ),

@@ -1,4 +1,5 @@
-"""Occupancy grid: log-odds updates by hand, exact beam traversal, frontiers and clusters."""
+"""Grid coordinates, ray casting, the occupancy grid and frontiers: log-odds updates by hand,
+exact beam traversal, frontiers and clusters."""
 
 import math
 
@@ -7,24 +8,17 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from epiplan.geometry.frontiers import cluster_frontiers, frontier_mask
+from epiplan.geometry.grid import CellState, GridError, cell_centers, grid_shape, points_to_cells
 from epiplan.geometry.occupancy import (
-    CellState,
-    GridError,
     OccupancyGrid,
     OccupancySettings,
     apply_observations,
-    cell_centers,
     classify_cells,
-    cluster_frontiers,
-    frontier_mask,
-    grid_shape,
-    line_of_sight_on_grid,
     log_odds,
-    points_to_cells,
     probability,
-    scan_cells,
-    traverse_segments,
 )
+from epiplan.geometry.raycast import line_of_sight_on_grid, scan_cells, traverse_segments
 
 F, X, U = CellState.FREE, CellState.OCCUPIED, CellState.UNKNOWN
 HIT = math.log(0.86 / 0.14)  # logit of the hit probability, by hand

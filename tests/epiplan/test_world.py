@@ -1,4 +1,5 @@
-"""Simulated world: unicycle steps, lidar distances and random scenarios, against hand values."""
+"""Simulated world, lidar and random maps: unicycle steps, lidar distances and random scenarios,
+against hand values."""
 
 import math
 
@@ -8,18 +9,11 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from epiplan.geometry.kinematics import KinematicsError
+from epiplan.geometry.kinematics import KinematicsError, unicycle_step, wrap_angle
 from epiplan.geometry.occupancy import OccupancyGrid
-from epiplan.sim.world import (
-    LidarSettings,
-    MapSettings,
-    World,
-    WorldError,
-    random_scenario,
-    simulate_lidar,
-    unicycle_step,
-    wrap_angle,
-)
+from epiplan.sim.lidar import LidarSettings, simulate_lidar
+from epiplan.sim.scenarios import MapSettings, random_scenario
+from epiplan.sim.world import World, WorldError
 
 # A 20 m x 10 m world with a wall (the square 10..12 x 0..10 would close the room, so a block
 # 10..12 x 2..8) and a circle of radius 1 at (5, 8).

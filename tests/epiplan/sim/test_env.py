@@ -19,8 +19,8 @@ from epiplan.planner.messages import Command
 from epiplan.planner.robot import RobotPlanner
 from epiplan.sim.env import EpiplanEnv
 from epiplan.sim.mission import run_mission
-from epiplan.sim.scenarios import MissionScenario, mission_scenario
-from epiplan.sim.world import Scenario, World
+from epiplan.sim.scenarios import MissionScenario, Scenario, mission_scenario
+from epiplan.sim.world import World
 
 ROOT = Path(__file__).resolve().parents[3]
 

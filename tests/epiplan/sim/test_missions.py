@@ -10,8 +10,8 @@ import pytest
 
 from epiplan.planner import RobotPlanner, TeamConfig
 from epiplan.sim.mission import StepRecord, run_mission
-from epiplan.sim.scenarios import MissionScenario, mission_scenario
-from epiplan.sim.world import MapSettings, Scenario, World
+from epiplan.sim.scenarios import MapSettings, MissionScenario, Scenario, mission_scenario
+from epiplan.sim.world import World
 
 SMALL = MapSettings(width=20.0, height=20.0, min_obstacles=2, max_obstacles=3, min_tasks=1,
                     max_tasks=2, max_obstacle_size=2.0, start_margin=3.0)

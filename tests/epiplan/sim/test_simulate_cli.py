@@ -11,13 +11,13 @@ import pytest
 from epiplan.cli import main
 from epiplan.planner.config import ConfigError, TeamConfig, load_config
 from epiplan.sim.scenarios import (
+    MapSettings,
     ScenarioError,
     load_scenario,
     mission_scenario,
     save_scenario,
     scenario_to_dict,
 )
-from epiplan.sim.world import MapSettings
 
 SMALL = MapSettings(width=20.0, height=20.0, min_obstacles=2, max_obstacles=3, min_tasks=1,
                     max_tasks=2, max_obstacle_size=2.0, start_margin=3.0)
