@@ -13,9 +13,11 @@ members of a connected component thus all act on the same messages, hence the sa
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+
+from epiplan.geometry.raycast import scan_cells
 
 __all__ = ["Command", "Message", "Observation", "SeenTask"]
 
@@ -34,7 +36,13 @@ class Observation:
 
     ``pose`` ``[x, y, theta]``; the lidar scan as beam ``endpoints`` ``(B, 2)`` and ``hits``
     ``(B,)`` from the robot's position; ``speed_cap``, the fastest the robot can now go (lower
-    after a failure); ``tasks``, the tasks within its observation radius."""
+    after a failure); ``tasks``, the tasks within its observation radius.
+
+    >>> seen = Observation(0.0, np.array([0.25, 0.25, 0.0]), np.array([[1.5, 0.25]]),
+    ...                    np.array([True]), 2.0)
+    >>> [cells.tolist() for cells in seen.observed_cells((1, 4), 0.5)]
+    [[[0, 0], [0, 1], [0, 2]], [[0, 3]]]
+    """
 
     time: float
     pose: np.ndarray
@@ -42,6 +50,19 @@ class Observation:
     hits: np.ndarray
     speed_cap: float
     tasks: tuple[SeenTask, ...] = ()
+    _cells: dict[tuple[tuple[int, int], float], tuple[np.ndarray, np.ndarray]] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
+
+    def observed_cells(self, shape: tuple[int, int], resolution: float
+                       ) -> tuple[np.ndarray, np.ndarray]:
+        """The cells the scan saw, ``(miss_cells, hit_cells)`` (``raycast.scan_cells``), worked
+        out once per observation: the simulator's coverage and the planner's map read the same
+        cells, so a step traverses each scan once."""
+        key = (tuple(shape), float(resolution))
+        if key not in self._cells:
+            self._cells[key] = scan_cells(np.asarray(self.pose)[:2], self.endpoints, self.hits,
+                                          shape, resolution)
+        return self._cells[key]
 
 
 @dataclass(frozen=True, eq=False)

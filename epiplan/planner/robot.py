@@ -40,7 +40,6 @@ from epiplan.geometry.astar import (
     traversable_mask,
 )
 from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
-from epiplan.geometry.raycast import scan_cells
 from epiplan.geometry.tracking import TrackingSettings, track_particle
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.connectivity import tree_violation
@@ -130,8 +129,7 @@ class RobotPlanner:
         """Take in the robot's own observation; return the message it broadcasts."""
         self.time = float(observation.time)
         self.pose = np.array(observation.pose, dtype=float)
-        misses, hits = scan_cells(self.pose[:2], observation.endpoints, observation.hits,
-                                  self.grid.shape, self.grid.resolution)
+        misses, hits = observation.observed_cells(self.grid.shape, self.grid.resolution)
         self.grid.integrate_cells(hits, misses)
         self.hits[tuple(hits.T)] = True
         for task in observation.tasks:

@@ -224,13 +224,19 @@ class EpiplanEnv(ParallelEnv):
             failure = self._pending.pop(0)
             index = failure.robot - 1
             self._caps[index] = min(self._caps[index], failure.speed_cap)
-        scans = []
+        scans, sensed = [], []
         for i in range(config.robots):
-            scan = simulate_lidar(world, self._poses[i], self._lidar)
-            misses, hits = scan.observed_cells(self._shape, config.map_resolution)
+            pose = self._poses[i]
+            scan = simulate_lidar(world, pose, self._lidar)
+            near = tuple(t for t in self._tasks if np.hypot(*(np.asarray(t.position) - pose[:2]))
+                         <= config.task_observation_radius)
+            observation = Observation(now, pose.copy(), scan.endpoints, scan.hits,
+                                      float(self._caps[i]), near)
+            misses, hits = observation.observed_cells(self._shape, config.map_resolution)
             self._seen[tuple(misses.T)] = True
             self._seen[tuple(hits.T)] = True
             scans.append(scan)
+            sensed.append(observation)
         for task in self._tasks:
             if (np.linalg.norm(self._poses[:, :2] - np.asarray(task.position), axis=1)
                     <= config.task_completion_radius).any():
@@ -252,8 +258,6 @@ class EpiplanEnv(ParallelEnv):
         observations, infos = {}, {}
         for i, agent in enumerate(agents):
             pose, scan = self._poses[i], scans[i]
-            near = tuple(t for t in self._tasks if np.hypot(*(np.asarray(t.position) - pose[:2]))
-                         <= config.task_observation_radius)
             neighbours = np.zeros(config.robots, dtype=np.int8)
             neighbours[[agents.index(a) for a in self._components[agent]]] = 1
             observations[agent] = {
@@ -263,8 +267,7 @@ class EpiplanEnv(ParallelEnv):
                 "neighbours": neighbours,
             }
             infos[agent] = {
-                "observation": Observation(now, pose.copy(), scan.endpoints, scan.hits,
-                                           float(self._caps[i]), near),
+                "observation": sensed[i],
                 "messages": self._inboxes[agent], "time": now, "coverage": self._coverage,
                 "tasks_done": frozenset(self._done), "collision": self._collision,
             }

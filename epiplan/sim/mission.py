@@ -166,13 +166,14 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
         messages: list[Message] = []
         for i, planner in enumerate(planners):
             scan = simulate_lidar(world, poses[i], lidar)
-            misses, hits = scan.observed_cells(shape, config.map_resolution)
-            seen[tuple(misses.T)] = True
-            seen[tuple(hits.T)] = True
             near = [t for t in tasks if np.hypot(*(np.asarray(t.position) - poses[i, :2]))
                     <= config.task_observation_radius]
-            messages.append(planner.observe(Observation(
-                now, poses[i].copy(), scan.endpoints, scan.hits, float(caps[i]), tuple(near))))
+            observation = Observation(now, poses[i].copy(), scan.endpoints, scan.hits,
+                                      float(caps[i]), tuple(near))
+            misses, hits = observation.observed_cells(shape, config.map_resolution)
+            seen[tuple(misses.T)] = True
+            seen[tuple(hits.T)] = True
+            messages.append(planner.observe(observation))
         for t in tasks:
             if (np.linalg.norm(poses[:, :2] - np.asarray(t.position), axis=1)
                     <= config.task_completion_radius).any():
