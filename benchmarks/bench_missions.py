@@ -20,7 +20,8 @@ import statistics
 import time
 
 from epiplan.planner import TeamConfig
-from epiplan.sim.mission import reachable_cells, run_mission
+from epiplan.sim.mission import run_mission
+from epiplan.sim.truth import reachable_cells
 from epiplan.sim.scenarios import mission_scenario
 
 

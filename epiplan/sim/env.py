@@ -24,17 +24,13 @@ import numpy as np
 
 from epiplan.extras import require
 from epiplan.geometry.communication import (
-    communication_graph,
     connected_components,
-    is_connected,
 )
-from epiplan.geometry.grid import grid_shape
-from epiplan.geometry.kinematics import unicycle_step, wrap_angle
+from epiplan.geometry.kinematics import wrap_angle
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
-from epiplan.planner.messages import Command, Message, Observation, SeenTask
-from epiplan.sim.lidar import LidarSettings, simulate_lidar
-from epiplan.sim.mission import collides, reachable_cells
+from epiplan.planner.messages import Command, Message
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
+from epiplan.sim.truth import GroundTruth
 
 ParallelEnv = require("pettingzoo", "planner", "epiplan.sim.env").ParallelEnv
 spaces = require("gymnasium.spaces", "planner", "epiplan.sim.env")
@@ -111,8 +107,6 @@ class EpiplanEnv(ParallelEnv):
         self.agents: list[str] = []
         self.scenario: MissionScenario | None = None
         self._seed = 0
-        self._lidar = LidarSettings(max_range=config.lidar_range, beam_count=config.lidar_beams)
-        self._comm_range = np.inf if method == "ideal" else config.communication_range
         count = config.robots
         self._observation_spaces = {agent: spaces.Dict({
             "pose": spaces.Box(_float32(-np.inf, -np.inf, -np.pi),
@@ -149,18 +143,7 @@ class EpiplanEnv(ParallelEnv):
         scenario = self.fixed_scenario or mission_scenario(
             self._seed, config.robots, self.failures, config.behaviour_speeds)
         self.scenario = scenario
-        world = scenario.world
-        self._shape = grid_shape(world.width, world.height, config.map_resolution)
-        self._target = reachable_cells(scenario, config)
-        self._target_count = max(int(self._target.sum()), 1)
-        self._seen = np.zeros(self._shape, dtype=bool)
-        self._sight = world.line_of_sight if config.line_of_sight else None
-        self._poses = np.array(scenario.starts, dtype=float)
-        self._caps = np.full(config.robots, config.max_speed)
-        self._tasks = [SeenTask(i, (float(x), float(y)))
-                       for i, (x, y) in enumerate(scenario.tasks)]
-        self._done: set[int] = set()
-        self._pending = list(scenario.failures)
+        self._truth = GroundTruth(config, scenario, self.method)
         self._step = 0
         self._collision = False
         self.agents = list(self.possible_agents)
@@ -189,16 +172,12 @@ class EpiplanEnv(ParallelEnv):
         if not self.agents:
             return {}, {}, {}, {}, {}
         config = self.config
-        before = self._coverage
-        for i, agent in enumerate(self.possible_agents):
-            speed, rate = _command(actions.get(agent))
-            speed = float(np.clip(speed, 0.0, min(config.max_speed, self._caps[i])))
-            rate = float(np.clip(rate, -config.max_turn_rate, config.max_turn_rate))
-            self._poses[i] = unicycle_step(self._poses[i], speed, rate, config.time_step)
-        self._collision = collides(self.scenario.world, self._poses, config.robot_radius)
+        before = self._truth.coverage
+        self._collision = self._truth.move(
+            [_command(actions.get(agent)) for agent in self.possible_agents])
         self._step += 1
         observations, infos, complete = self._sense()
-        reward = self._coverage - before
+        reward = self._truth.coverage - before
         truncated = not complete and self._step >= round(config.time_limit / config.time_step)
         agents = self.agents
         if complete or truncated:
@@ -218,35 +197,11 @@ class EpiplanEnv(ParallelEnv):
     def _sense(self) -> tuple[dict[str, dict[str, np.ndarray]], dict[str, dict[str, Any]],
                               bool]:
         """Failures due by now, scans, tasks done, coverage and the graph of this step."""
-        config, world = self.config, self.scenario.world
+        config, truth = self.config, self._truth
         now = self._step * config.time_step
-        while self._pending and self._pending[0].time <= now:
-            failure = self._pending.pop(0)
-            index = failure.robot - 1
-            self._caps[index] = min(self._caps[index], failure.speed_cap)
-        scans, sensed = [], []
-        for i in range(config.robots):
-            pose = self._poses[i]
-            scan = simulate_lidar(world, pose, self._lidar)
-            near = tuple(t for t in self._tasks if np.hypot(*(np.asarray(t.position) - pose[:2]))
-                         <= config.task_observation_radius)
-            observation = Observation(now, pose.copy(), scan.endpoints, scan.hits,
-                                      float(self._caps[i]), near)
-            misses, hits = observation.observed_cells(self._shape, config.map_resolution)
-            self._seen[tuple(misses.T)] = True
-            self._seen[tuple(hits.T)] = True
-            scans.append(scan)
-            sensed.append(observation)
-        for task in self._tasks:
-            if (np.linalg.norm(self._poses[:, :2] - np.asarray(task.position), axis=1)
-                    <= config.task_completion_radius).any():
-                self._done.add(task.identifier)
-        self._coverage = float((self._seen & self._target).sum() / self._target_count)
-        met = is_connected(communication_graph(self._poses[:, :2], config.communication_range,
-                                               self._sight))
-        complete = bool(self._coverage >= config.coverage_goal
-                        and len(self._done) == len(self._tasks) and met)
-        graph = communication_graph(self._poses[:, :2], self._comm_range, self._sight)
+        _, scans, sensed = truth.sense(now)
+        complete = truth.finished()
+        graph = truth.graph()
         agents = self.possible_agents
         self._components = {}
         for component in connected_components(graph):
@@ -257,19 +212,19 @@ class EpiplanEnv(ParallelEnv):
         self._inboxes: dict[str, list[Message]] = {agent: [] for agent in agents}
         observations, infos = {}, {}
         for i, agent in enumerate(agents):
-            pose, scan = self._poses[i], scans[i]
+            pose, scan = truth.poses[i], scans[i]
             neighbours = np.zeros(config.robots, dtype=np.int8)
             neighbours[[agents.index(a) for a in self._components[agent]]] = 1
             observations[agent] = {
                 "pose": np.array([pose[0], pose[1], wrap_angle(pose[2])], dtype=np.float32),
                 "lidar": np.clip(scan.distances, 0.0, config.lidar_range).astype(np.float32),
-                "speed_cap": np.array([self._caps[i]], dtype=np.float32),
+                "speed_cap": np.array([truth.caps[i]], dtype=np.float32),
                 "neighbours": neighbours,
             }
             infos[agent] = {
                 "observation": sensed[i],
-                "messages": self._inboxes[agent], "time": now, "coverage": self._coverage,
-                "tasks_done": frozenset(self._done), "collision": self._collision,
+                "messages": self._inboxes[agent], "time": now, "coverage": truth.coverage,
+                "tasks_done": frozenset(truth.done), "collision": self._collision,
             }
         return observations, infos, complete
 

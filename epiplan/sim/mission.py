@@ -1,7 +1,7 @@
 """One mission of the paper's Simulations: robots, planners, messages and the ground truth.
 
-The simulator owns the truth (the world, the robots' poses and speed caps, the tasks) and hands
-each planner only what its robot senses: its pose, its lidar scan, the tasks within its
+The simulator owns the truth (``epiplan.sim.truth``: the world, the robots' poses and speed caps,
+the tasks) and hands each planner only what its robot senses: its pose, its lidar scan, the tasks within its
 observation radius, its speed cap, and the messages of the teammates in its connected component
 of the communication graph (``ideal``: every teammate). It applies the commands by the unicycle
 model, clipped to each robot's limits, and measures: coverage of the reachable free cells (cells
@@ -23,24 +23,20 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy import ndimage
 
 from del_core import KripkeModel
 from epiplan.geometry.communication import (
-    communication_graph,
     connected_components,
     is_connected,
 )
-from epiplan.geometry.grid import CellState, cell_centers, grid_shape
-from epiplan.geometry.kinematics import unicycle_step
+from epiplan.geometry.grid import CellState
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
-from epiplan.planner.messages import Message, Observation, SeenTask
 from epiplan.planner.particles import ParticleCache
 from epiplan.planner.robot import RobotPlanner
-from epiplan.sim.lidar import LidarSettings, simulate_lidar
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
+from epiplan.sim.truth import GroundTruth
 
-__all__ = ["MissionResult", "StepRecord", "collides", "reachable_cells", "run_mission"]
+__all__ = ["MissionResult", "StepRecord", "run_mission"]
 
 _CONSENSUS_TOLERANCE = 1e-9
 
@@ -103,20 +99,6 @@ class StepRecord:
     models: tuple[KripkeModel, ...]
 
 
-def reachable_cells(scenario: MissionScenario, config: TeamConfig) -> np.ndarray:
-    """The cells to cover: centre at least a robot radius from every obstacle and the wall, in
-    the 4-connected component of the robots' start cells."""
-    world = scenario.world
-    shape = grid_shape(world.width, world.height, config.map_resolution)
-    cells = np.argwhere(np.ones(shape, dtype=bool))
-    centres = cell_centers(cells, config.map_resolution)
-    clear = (world.clearance(centres) >= config.robot_radius).reshape(shape)
-    labels, _ = ndimage.label(clear)
-    start_cells = np.floor(scenario.starts[:, 1::-1] / config.map_resolution).astype(int)
-    start_labels = {int(labels[r, c]) for r, c in start_cells} - {0}
-    return np.isin(labels, list(start_labels))
-
-
 def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
                 method: str = "epistemic", seed: int = 0, *, failures: int = 0,
                 use_cache: bool = True,
@@ -138,18 +120,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
     cache = ParticleCache() if use_cache else None
     planners = [RobotPlanner(config, i + 1, scenario.starts[i], world.width, world.height,
                              method, cache) for i in range(robots)]
-    poses = np.array(scenario.starts, dtype=float)
-    caps = np.full(robots, config.max_speed)
-    lidar = LidarSettings(max_range=config.lidar_range, beam_count=config.lidar_beams)
-    shape = grid_shape(world.width, world.height, config.map_resolution)
-    target = reachable_cells(scenario, config)
-    target_count = max(int(target.sum()), 1)
-    seen = np.zeros(shape, dtype=bool)
-    tasks = [SeenTask(i, (float(x), float(y))) for i, (x, y) in enumerate(scenario.tasks)]
-    done: set[int] = set()
-    pending = list(scenario.failures)
-    sight = world.line_of_sight if config.line_of_sight else None
-    comm_range = np.inf if method == "ideal" else config.communication_range
+    truth = GroundTruth(config, scenario, method)
     counts = {"collisions": 0, "consensus": 0, "rendezvous": 0}
     was_connected = True
     curve: list[tuple[float, float]] = []
@@ -158,78 +129,46 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
     mission_time, complete, step = config.time_limit, False, 0
     for step in range(steps + 1):
         now = step * config.time_step
-        events: list[str] = []
-        while pending and pending[0].time <= now:
-            failure = pending.pop(0)
-            caps[failure.robot - 1] = min(caps[failure.robot - 1], failure.speed_cap)
-            events.append(f"A{failure.robot} fails: at most {failure.speed_cap:g} m/s")
-        messages: list[Message] = []
-        for i, planner in enumerate(planners):
-            scan = simulate_lidar(world, poses[i], lidar)
-            near = [t for t in tasks if np.hypot(*(np.asarray(t.position) - poses[i, :2]))
-                    <= config.task_observation_radius]
-            observation = Observation(now, poses[i].copy(), scan.endpoints, scan.hits,
-                                      float(caps[i]), tuple(near))
-            misses, hits = observation.observed_cells(shape, config.map_resolution)
-            seen[tuple(misses.T)] = True
-            seen[tuple(hits.T)] = True
-            messages.append(planner.observe(observation))
-        for t in tasks:
-            if (np.linalg.norm(poses[:, :2] - np.asarray(t.position), axis=1)
-                    <= config.task_completion_radius).any():
-                done.add(t.identifier)
-        coverage = float((seen & target).sum() / target_count)
-        nominal = communication_graph(poses[:, :2], config.communication_range, sight)
-        met = is_connected(nominal)
+        events, _, observations = truth.sense(now)
+        messages = [planner.observe(observation)
+                    for planner, observation in zip(planners, observations, strict=True)]
         if step % round(1.0 / config.time_step) == 0:
-            curve.append((now, coverage))
-        if coverage >= config.coverage_goal and len(done) == len(tasks) and met:
+            curve.append((now, truth.coverage))
+        if truth.finished():
             mission_time, complete = now, True
             break
         if step == steps:
             break
-        graph = communication_graph(poses[:, :2], comm_range, sight)
+        graph = truth.graph()
         team_connected = is_connected(graph)
         if team_connected and not was_connected:
             counts["rendezvous"] += 1
             events.append("rendezvous")
         was_connected = team_connected
-        commands = []
+        commands: list[tuple[float, float]] = [(0.0, 0.0)] * robots
         for component in connected_components(graph):
             inbox = [messages[j] for j in sorted(component)]
             for i in sorted(component):
-                commands.append((i, planners[i].act([m for m in inbox if m.sender != i + 1])))
-        for i, command in sorted(commands):
-            speed = float(np.clip(command.linear_speed, 0.0, min(config.max_speed, caps[i])))
-            rate = float(np.clip(command.turn_rate, -config.max_turn_rate, config.max_turn_rate))
-            poses[i] = unicycle_step(poses[i], speed, rate, config.time_step)
-        counts["collisions"] += int(collides(world, poses, config.robot_radius))
+                command = planners[i].act([m for m in inbox if m.sender != i + 1])
+                commands[i] = (command.linear_speed, command.turn_rate)
+        counts["collisions"] += int(truth.move(commands))
         counts["consensus"] += int(_disagree(planners))
         if on_step is not None:
-            on_step(_record(now + config.time_step, poses, planners, team_connected, seen,
-                            done, events))
+            on_step(_record(now + config.time_step, truth.poses, planners, team_connected,
+                            truth.seen, truth.done, events))
         if bar is not None:
-            bar.set_postfix_str(f"t={now:.0f}s coverage={coverage:.0%}", refresh=False)
+            bar.set_postfix_str(f"t={now:.0f}s coverage={truth.coverage:.0%}", refresh=False)
             bar.update()
     if bar is not None:
         bar.close()
     return MissionResult(
         method=method, robots=robots, failures=len(scenario.failures),
         comm_range=config.communication_range, seed=scenario.seed,
-        mission_time=round(mission_time, 6), complete=complete, coverage=round(coverage, 6),
-        tasks_total=len(tasks), tasks_done=len(done), collisions=counts["collisions"],
+        mission_time=round(mission_time, 6), complete=complete,
+        coverage=round(truth.coverage, 6), tasks_total=len(truth.tasks),
+        tasks_done=len(truth.done), collisions=counts["collisions"],
         consensus_violations=counts["consensus"], rendezvous=counts["rendezvous"], steps=step,
         wall_seconds=round(clock.perf_counter() - started, 3), coverage_curve=tuple(curve))
-
-
-def collides(world: Any, poses: np.ndarray, radius: float) -> bool:
-    """A robot's disc overlaps an obstacle (or the wall) or another robot's disc."""
-    positions = poses[:, :2]
-    if (world.clearance(positions) < radius).any():
-        return True
-    gaps = np.linalg.norm(positions[:, None] - positions[None, :], axis=2)
-    np.fill_diagonal(gaps, np.inf)
-    return bool((gaps < 2 * radius).any())
 
 
 def _disagree(planners: list[RobotPlanner]) -> bool:
