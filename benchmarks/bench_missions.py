@@ -21,8 +21,8 @@ import time
 
 from epiplan.planner import TeamConfig
 from epiplan.sim.mission import run_mission
-from epiplan.sim.truth import reachable_cells
 from epiplan.sim.scenarios import mission_scenario
+from epiplan.sim.truth import reachable_cells
 
 
 def physical_bound(config: TeamConfig, free_cells: int) -> float:

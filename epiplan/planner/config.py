@@ -29,7 +29,9 @@ from epiplan.errors import EpiplanError
 __all__ = ["ConfigError", "METHODS", "TeamConfig", "config_from_mapping", "load_config"]
 
 METHODS = ("epistemic", "connected", "ideal")
-_CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight")}
+_CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight"),
+            "group_events": ("auto", "on", "off"), "rendezvous_pull": ("geodesic", "straight")}
+GROUP_EVENTS_UP_TO = 3  # robots: "auto" applies group events in teams this small
 
 
 class ConfigError(EpiplanError):
@@ -79,8 +81,13 @@ class TeamConfig:
     presence_fraction: float = 0.25  # ours: present within a quarter of the communication range
     gap_reading: str = "paper"  # ours: "paper" (one GAP per particle) or "behaviour"
     frontier_pull: str = "geodesic"  # ours: F1 along grid paths ("straight": eq:gotofront)
+    rendezvous_pull: str = "geodesic"  # ours: F2 after tau along grid paths to the centroid of C
+    # ("straight": eq:cooperativeBehavior, whose nearest teammate dominates: clusters can form)
     assignment_period: int = 4  # ours: the GAP is solved every 4 steps (1 s), held between
     frontier_sample: int = 200  # ours: at most this many frontier cells enter a GAP
+    group_events: str = "auto"  # ours: part of the team in range is an epistemic event ("on"),
+    # or shares maps only ("off"); "auto": on up to 3 robots. Each private sharing deepens what
+    # robots know about each other's knowledge, so from 4 robots on the models grow unboundedly
     # -- the robot ------------------------------------------------------------------------------
     tracking_horizon: int = 6  # ours: steps the controller looks ahead (1.5 s) ...
     tracking_follow_turns: int = 3  # ... and turn rates it tries after the first command
@@ -119,6 +126,14 @@ class TeamConfig:
             raise ConfigError(f"behaviour_speeds: positive speeds, not {value!r}")
         if any(a < b for a, b in pairwise(value)):
             raise ConfigError(f"behaviour_speeds: fastest (most likely) first, not {value!r}")
+
+    @property
+    def uses_group_events(self) -> bool:
+        """Whether a connected part of the team (not all of it) is an epistemic event: it
+        shares tracks, sees its members' failures and parts (``group_events``)."""
+        if self.group_events == "auto":
+            return self.robots <= GROUP_EVENTS_UP_TO
+        return self.group_events == "on"
 
     @property
     def meeting_distance(self) -> float:

@@ -25,7 +25,12 @@ Each step moves each particle a step of kappa v_b along the weighted sum of unit
 - F2, the teammates (the common belief set C_i, eq:cooperativeBehavior): repulsion with weight
   1 before tau; after it the authors' ramp, the weight growing as min(k 1.01^k, 5) and the
   frontier weight decaying as 3 x 0.99^k, k = (t_r - tau) / 0.1 s. A particle with no frontier
-  left is attracted to its teammates at the full weight.
+  left is attracted to its teammates at the full weight. Attraction (``rendezvous_pull =
+  "geodesic"``, the default) follows the grid path length to the meeting cell, the reachable
+  cell nearest the centroid of C_i (recomputed with the GAP, held between): with three robots
+  or more, the inverse-square sum of eq:cooperativeBehavior (``"straight"``) is ruled by the
+  nearest teammate, so particles settle in separate clusters, and straight pulls stall behind
+  obstacles.
 - F3, away from the commonly known obstacles within the influence radius.
 - F4, toward the first auctioned task, only while the whole team is connected (beta_1 = 0 then).
 
@@ -68,6 +73,7 @@ class Particles:
     fields: tuple[tuple[np.ndarray | None, ...], ...]
     contact: Contact
     digest: bytes
+    meeting: np.ndarray | None = None
 
     def position(self, robot: int, behaviour: int) -> np.ndarray:
         """p_j,b for robot ``robot`` and behaviour ``behaviour`` (both from 1)."""
@@ -222,6 +228,35 @@ def _share_fields(contact: Contact, shares: tuple[tuple[np.ndarray, ...], ...],
     return tuple(tuple(row) for row in fields)
 
 
+def _meeting_field(contact: Contact, beliefs: np.ndarray, config: TeamConfig) -> np.ndarray:
+    """The grid path length from every cell to the meeting cell: the reachable cell nearest the
+    centroid of the common belief set ``beliefs``."""
+    from scipy.sparse import csgraph
+
+    reachable = np.flatnonzero(contact.reachable.reshape(-1))
+    shape = contact.reachable.shape
+    centres = cell_centers(np.stack(np.unravel_index(reachable, shape), axis=1),
+                           config.map_resolution)
+    target = reachable[np.argmin(np.linalg.norm(centres - beliefs.mean(axis=0), axis=1))]
+    return csgraph.dijkstra(contact.graph, indices=[int(target)], min_only=True)
+
+
+def _toward_meeting(field: np.ndarray, position: np.ndarray, beliefs: np.ndarray,
+                    shape: tuple[int, int], config: TeamConfig) -> np.ndarray:
+    """The unit direction down the meeting field; off the field, straight to the centroid of C
+    (nothing once within a cell of it)."""
+    direction = _downhill(field, position, shape, config.map_resolution)
+    if direction is not None:
+        return direction
+    cell = np.clip(np.floor(position[::-1] / config.map_resolution).astype(int), 0,
+                   np.array(shape) - 1)
+    if field[cell[0] * shape[1] + cell[1]] == 0:
+        return np.zeros(2)  # at the meeting cell
+    offset = beliefs.mean(axis=0) - position
+    length = float(np.hypot(*offset))
+    return offset / length if length > config.map_resolution else np.zeros(2)
+
+
 _NEIGHBOURS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)])
 
 
@@ -297,7 +332,8 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
     held_empty = all(len(share) == 0 for row in particles.shares for share in row)
     particle_speeds = config.particle_speed_factor * speeds
     moving = [(j, b) for j in range(robots) for b in range(1 if connected else behaviours)]
-    if tick % config.assignment_period == 0 or held_empty:
+    solving = tick % config.assignment_period == 0 or held_empty
+    if solving:
         shares = _solve_shares(particles, frontier_cells, anchor, particle_speeds, config,
                                together)
         fields = (_share_fields(contact, shares, moving) if config.frontier_pull == "geodesic"
@@ -322,7 +358,15 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
             points = cell_centers(np.stack(np.unravel_index(share, shape), axis=1),
                                   config.map_resolution)
             f1[row] = frontier_attraction(positions[row:row + 1], points, np.zeros(len(points)))[0]
-    f2 = _unit(cooperative_force(positions, beliefs, 1.0))
+    no_frontier = len(frontier_cells) == 0
+    meeting = particles.meeting
+    if (teammate_weight > 0 or no_frontier) and config.rendezvous_pull == "geodesic":
+        if meeting is None or solving:
+            meeting = _meeting_field(contact, beliefs, config)
+        f2 = np.array([_toward_meeting(meeting, p, beliefs, shape, config) for p in positions])
+    else:
+        meeting = None
+        f2 = _unit(cooperative_force(positions, beliefs, 1.0))
     f3 = _unit(obstacle_repulsion(positions, contact.obstacle_points,
                                   config.obstacle_influence_radius))
     f4 = np.zeros_like(positions)
@@ -333,7 +377,6 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
             if queue:
                 f4[row] = np.asarray(queue[0].position) - positions[row]
                 has_task[row] = True
-    no_frontier = len(frontier_cells) == 0
     beta_1 = np.where(has_task, 0.0, frontier_weight)
     beta_2 = config.rendezvous_weight_max if no_frontier else teammate_weight
     total = (beta_1[:, None] * _unit(f1) + beta_2 * f2 + config.obstacle_weight * f3
@@ -347,4 +390,4 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
     new_positions[[j for j, _ in moving], [b for _, b in moving]] = moved
     new_positions.setflags(write=False)
     seen = _swept(particles.seen, new_positions[:, anchor - 1], config)
-    return Particles(new_positions, seen, shares, fields, contact, digest)
+    return Particles(new_positions, seen, shares, fields, contact, digest, meeting)

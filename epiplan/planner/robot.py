@@ -218,7 +218,8 @@ class RobotPlanner:
         if state.connected:
             state = state.separated()
             self.log.append("separation")
-        group = frozenset(m.sender for m in messages)
+        group = frozenset(m.sender for m in messages) if self.config.uses_group_events else (
+            frozenset())
         if group != state.group:
             if state.group:
                 state = state.parted()
@@ -230,7 +231,7 @@ class RobotPlanner:
                 self.log.append("communication with " + ", ".join(f"A{j}" for j in sorted(group)))
         else:
             for message in messages:
-                if message.failed_to is not None:
+                if message.sender in group and message.failed_to is not None:
                     state = state.saw_failure(message.sender, message.failed_to)
                     self.log.append(f"failure of A{message.sender} seen")
         for message in messages:  # a group shares maps for its own driving

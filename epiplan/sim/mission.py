@@ -1,15 +1,15 @@
 """One mission of the paper's Simulations: robots, planners, messages and the ground truth.
 
-The simulator owns the truth (``epiplan.sim.truth``: the world, the robots' poses and speed caps,
-the tasks) and hands each planner only what its robot senses: its pose, its lidar scan, the tasks within its
-observation radius, its speed cap, and the messages of the teammates in its connected component
-of the communication graph (``ideal``: every teammate). It applies the commands by the unicycle
-model, clipped to each robot's limits, and measures: coverage of the reachable free cells (cells
-whose centre is at least a robot radius from every obstacle and connected to the start, computed
-once from the ground truth), tasks done, collisions (steps with a robot's disc in an obstacle or
-in another robot's disc), consensus violations (steps where two robots' copies of a particle differ
-by more than 1e-9 m, or their anchors differ), and rendezvous (whole-team reconnections after a
-disconnection).
+The simulator owns the truth (``epiplan.sim.truth``: the world, the robots' poses and speed
+caps, the tasks) and hands each planner only what its robot senses: its pose, its lidar scan,
+the tasks within its observation radius, its speed cap, and the messages of the teammates in its
+connected component of the communication graph (``ideal``: every teammate). It applies the
+commands by the unicycle model, clipped to each robot's limits, and measures: coverage of the
+reachable free cells (cells whose centre is at least a robot radius from every obstacle and
+connected to the start, computed once from the ground truth), tasks done, collisions (steps with
+a robot's disc in an obstacle or in another robot's disc), consensus violations (steps where two
+robots' copies of a particle differ by more than 1e-9 m, or their anchors differ), and
+rendezvous (whole-team reconnections after a disconnection).
 
 A mission ends when the coverage goal is reached, every task is done and the team has met (the
 communication graph at the nominal range is connected, for every method), or at the time limit.

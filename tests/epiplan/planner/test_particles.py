@@ -60,6 +60,19 @@ def test_anchor_particles_40_m_apart_meet_soon_after_tau_against_the_frontier_pu
         assert gaps.min() <= CONFIG.communication_range, anchor
 
 
+@pytest.mark.parametrize("pull", ["geodesic", "straight"])
+def test_four_particles_in_two_pairs_meet(pull):
+    """Two pairs of anchor particles 35 m apart: after tau the geodesic pull to the centroid
+    brings all four within the meeting distance; the straight inverse-square pull is ruled by
+    the nearest teammate, so each pair stays a cluster of its own."""
+    config = dataclasses.replace(CONFIG, robots=4, rendezvous_pull=pull)
+    contact = contact_at([(5.0, 10.0), (6.0, 10.0), (40.0, 10.0), (41.0, 10.0)], config)
+    history = run_apart(contact, 60.0, config, start=config.rendezvous_threshold)
+    spread = [np.linalg.norm(p.positions[:, 0][:, None] - p.positions[:, 0][None], axis=2).max()
+              for p in history]
+    assert (min(spread) <= config.meeting_distance) == (pull == "geodesic")
+
+
 def test_particles_sweep_the_frontier_they_are_pulled_to():
     contact = contact_at([(20.0, 10.0), (30.0, 10.0)])
     history = run_apart(contact, 10.0)
