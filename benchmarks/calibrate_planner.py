@@ -4,7 +4,8 @@ For each setting tried (the rendezvous pull, the GAP reading and the particle sp
 kappa), the
 epistemic method runs the paper's 2-robot missions on the calibration seeds (100 onward by
 default; reported results use other seeds) and the script prints the median mission time, its
-quartiles, the missions completed and the paired median difference to the current default. The
+quartiles, the missions completed and the paired median difference to the current default
+(each mission's time is listed first; * marks a mission incomplete at the time limit). The
 default is the setting with the lowest median mission time.
 
 Run: ``python benchmarks/calibrate_planner.py [--seeds 10] [--first-seed 100] [--failures 1]``.
@@ -46,6 +47,7 @@ def main() -> None:
           f"failure(s), method {args.method}")
     print(f"{'setting':<22} {'value':>9} {'median s':>9} {'q1':>7} {'q3':>7} {'complete':>8} "
           f"{'paired diff':>11}")
+    runs: dict[TeamConfig, list] = {}  # the default configuration runs once for all settings
     for name, values in SETTINGS.items():
         if args.only and name != args.only:
             continue
@@ -53,7 +55,13 @@ def main() -> None:
         times = {}
         for value in values:
             config = dataclasses.replace(base, **{name: value})
-            results = [run_mission(config, scenario, args.method) for scenario in scenarios]
+            if config not in runs:
+                runs[config] = [run_mission(config, scenario, args.method)
+                                for scenario in scenarios]
+            results = runs[config]
+            print(f"{name} = {value!s}: " + " ".join(
+                f"{seed}:{r.mission_time:g}{'' if r.complete else '*'}"
+                for seed, r in zip(seeds, results, strict=True)), flush=True)
             times[value] = np.array([r.mission_time for r in results])
             q1, q3 = np.percentile(times[value], [25, 75])
             done = sum(r.complete for r in results)

@@ -53,6 +53,7 @@ __all__ = ["RobotPlanner"]
 _CELL_DISC = 0.5 * np.sqrt(2.0)  # a cell's centre blocks the disc of half its diagonal
 _BODY_MARGIN = 0.1  # m kept between the robot's body and that disc
 _PATH_STEPS = 40  # an A* detour is followed at most this many steps before replanning
+_PATH_MARGIN = 0.05  # m: A* cells keep this beyond the controller's obstacle radius
 _CONNECTIVITY_MARGIN = 0.5  # m the connected baseline keeps inside the communication range
 
 
@@ -294,8 +295,7 @@ class RobotPlanner:
                                                            self.speed_cap),
             max_turn_rate=self.config.max_turn_rate, horizon_steps=self.config.tracking_horizon,
             follow_turn_samples=self.config.tracking_follow_turns,
-            obstacle_radius=_CELL_DISC * self.config.map_resolution + self.config.robot_radius
-            + _BODY_MARGIN)
+            obstacle_radius=self._keep_off)
         constraint = None
         if self.method == "connected" and everyone:
             ordered = sorted([self._sent, *messages], key=lambda m: m.sender)
@@ -326,6 +326,12 @@ class RobotPlanner:
         return self.particles.lookahead(self.robot, track, self.config.tracking_horizon, step,
                                         self.config.map_resolution)
 
+    @property
+    def _keep_off(self) -> float:
+        """How far the robot's centre keeps from an obstacle cell's centre: the cell's disc,
+        the body and a margin (the controller's obstacle radius)."""
+        return _CELL_DISC * self.config.map_resolution + self.config.robot_radius + _BODY_MARGIN
+
     def _obstacle_mask(self) -> np.ndarray:
         """The cells the robot drives around: occupied on its map, or ever hit."""
         return self.grid.occupied_mask() | self.hits
@@ -341,9 +347,9 @@ class RobotPlanner:
                 return next_waypoint(self._path, self.pose[:2])
         far = np.linalg.norm(goal - self.pose[:2]) > 1.0
         if self._stagnation.update(self.pose[:2]) and far:
-            traversable = traversable_mask(
-                self._obstacle_mask(), clearance=self.config.robot_radius
-                + 0.5 * self.config.map_resolution, resolution=self.config.map_resolution)
+            traversable = traversable_mask(  # the controller must be able to follow it
+                self._obstacle_mask(), clearance=self._keep_off + _PATH_MARGIN,
+                resolution=self.config.map_resolution)
             path = astar_path(traversable, self.pose[:2], goal,
                               resolution=self.config.map_resolution)
             self._stagnation.reset()
