@@ -1,6 +1,7 @@
-"""The ``epiplan`` command line: simulate missions and show a demo.
+"""The ``epiplan`` command line: simulate missions, sweep experiments and show a demo.
 
 ``epiplan simulate`` runs one mission and prints its summary (``--json``: one JSON object);
+``epiplan sweep`` runs a grid of missions and writes their table, summary and figures;
 ``epiplan demo`` runs one short mission per method and prints a table. Errors are one line on
 standard error and exit status 2; nothing is written before the inputs have been read.
 """
@@ -9,8 +10,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -64,6 +67,34 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--trace", metavar="FILE", help="write one JSON line per step")
     simulate.add_argument("--dump-models", metavar="DIR",
                           help="write each robot's Kripke model at each of its events")
+    sweep = commands.add_parser(
+        "sweep", help="run a grid of missions and compare the methods",
+        description="Run maps x methods x failure scenarios x team sizes x communication "
+                    "ranges, and write results.csv, summary.md and the comparison figures.")
+    sweep.add_argument("--config", metavar="FILE",
+                       help="team configuration (TOML or JSON; a [map] table draws the maps)")
+    sweep.add_argument("--maps", type=_positive, default=15, metavar="N",
+                       help="random maps (default: 15)")
+    sweep.add_argument("--seed", type=int, default=0, metavar="S",
+                       help="root seed of the maps and failures (default: 0)")
+    sweep.add_argument("--methods", nargs="+", choices=("epistemic", "connected", "ideal"),
+                       default=["epistemic", "connected", "ideal"], metavar="METHOD",
+                       help="methods to compare (default: epistemic connected ideal)")
+    sweep.add_argument("--failures", nargs="+", type=_count, default=[0, 1, 2], metavar="N",
+                       help="failure scenarios: robots that fail once each (default: 0 1 2)")
+    sweep.add_argument("--robots", nargs="+", type=_positive, default=[2], metavar="N",
+                       help="team sizes (default: 2)")
+    sweep.add_argument("--comm-range", nargs="+", type=_distance, default=[10.0], metavar="M",
+                       help="communication ranges in metres (default: 10)")
+    sweep.add_argument("--workers", type=_positive, default=os.cpu_count() or 1, metavar="N",
+                       help="local worker processes (default: one per CPU)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run on the Dask cluster of this scheduler (tcp://host:port)")
+    sweep.add_argument("--out", metavar="DIR", default="epiplan-sweep",
+                       help="folder for the results (default: epiplan-sweep)")
+    sweep.add_argument("--resume", action="store_true",
+                       help="finish the sweep in --out, keeping the missions done")
+    sweep.add_argument("--no-plots", action="store_true", help="write no figures")
     commands.add_parser("demo", help="one short mission per method, with pictures",
                         description="One short mission per method on a small map, a table of "
                                     f"their results and pictures in ./{DEMO_OUT}/.")
@@ -101,6 +132,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "simulate":
             return _simulate(args)
+        if args.command == "sweep":
+            return _sweep(args)
         return _demo()
     except EpiplanError as error:
         sys.stderr.write(f"epiplan {args.command}: {error}\n")
@@ -111,17 +144,18 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from epiplan.planner.config import TeamConfig, config_from_mapping, load_config
+    from epiplan.planner.config import TeamConfig, config_from_mapping
     from epiplan.sim.recording import MissionRecorder
-    from epiplan.sim.scenarios import load_scenario, mission_scenario
+    from epiplan.sim.scenarios import MapSettings, load_scenario, load_settings, mission_scenario
 
     overrides: dict[str, Any] = {}
     if args.robots is not None:
         overrides["robots"] = args.robots
     if args.comm_range is not None:
         overrides["communication_range"] = args.comm_range
+    map_settings = MapSettings()
     if args.config:
-        config = load_config(args.config, **overrides)
+        config, map_settings = load_settings(args.config, **overrides)
     else:
         config = config_from_mapping({}, "options", **overrides) if overrides else TeamConfig()
     if args.scenario:
@@ -130,7 +164,7 @@ def _simulate(args: argparse.Namespace) -> int:
             config = config_from_mapping({**config.to_dict(), "robots": len(scenario.starts)})
     else:
         scenario = mission_scenario(args.seed, config.robots, args.failures,
-                                    config.behaviour_speeds)
+                                    config.behaviour_speeds, map_settings)
     recorder = MissionRecorder(scenario, config, out=None if args.no_plots else args.out,
                                animate=args.animate and not args.no_plots, trace=args.trace,
                                dump_models=args.dump_models)
@@ -139,6 +173,65 @@ def _simulate(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_dict()))
     else:
         print(_summary(result, recorder.written))
+    return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from epiplan.experiments.grid import Sweep
+    from epiplan.experiments.report import claims, write_report
+    from epiplan.experiments.runner import read_results, run_sweep
+    from epiplan.planner.config import TeamConfig
+    from epiplan.sim.scenarios import MapSettings, load_settings
+
+    config, table = TeamConfig(), {}
+    if args.config:
+        config, settings = load_settings(args.config)
+        defaults = asdict(MapSettings())
+        table = {k: v for k, v in asdict(settings).items() if defaults[k] != v}
+    sweep = Sweep(maps=args.maps, seed=args.seed, methods=tuple(args.methods),
+                  failures=tuple(args.failures), robots=tuple(args.robots),
+                  comm_ranges=tuple(args.comm_range), config=config,
+                  map_settings=tuple(sorted(table.items())), config_path=args.config)
+    total = len(sweep.missions())
+    from tqdm import tqdm
+
+    bars: list[Any] = []
+
+    def start(outcome: Any) -> None:
+        bars.append(tqdm(total=total, initial=outcome.earlier, unit="mission",
+                         dynamic_ncols=True, file=sys.stderr))
+
+    def advance(row: dict[str, Any]) -> None:
+        bars[0].set_postfix_str(f"map {row['map']} {row['method']} {row['failures']}f: "
+                                f"{row['mission_time']:g} s", refresh=False)
+        bars[0].update()
+
+    try:
+        outcome = run_sweep(sweep, args.out, workers=args.workers, scheduler=args.scheduler,
+                            resume=args.resume, on_start=start, on_mission=advance)
+    finally:
+        for bar in bars:
+            bar.close()
+    out = Path(args.out)
+    if outcome.interrupted:
+        sys.stderr.write(f"epiplan sweep: {outcome.interrupted}: {outcome.finished} of "
+                         f"{total} missions are in {out / 'results.csv'}; run the same command "
+                         "with --resume to finish the rest\n")
+        return 130 if outcome.interrupted == "interrupted" else 2
+    rows = read_results(out / "results.csv")
+    print(f"{total} missions ({outcome.ran} run now, {outcome.earlier} found done) in "
+          f"{out / 'results.csv'}")
+    groups: dict[tuple, list] = {}
+    for row in rows:
+        groups.setdefault((row["robots"], row["comm_range"], row["failures"]), []).append(row)
+    for (robots, comm_range, failures), group in sorted(groups.items()):
+        for claim in claims(group):
+            if claim.holds is not None:
+                verdict = "holds" if claim.holds else "does not hold"
+                print(f"{robots} robots, {comm_range:g} m, {failures} failure(s): {claim.text}: "
+                      f"{verdict} ({claim.evidence})")
+    for path in write_report(out, rows, goal=config.coverage_goal, figures=not args.no_plots):
+        print(f"wrote {path}")
     return 0
 
 

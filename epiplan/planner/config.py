@@ -26,7 +26,8 @@ import tomllib
 
 from epiplan.errors import EpiplanError
 
-__all__ = ["ConfigError", "METHODS", "TeamConfig", "config_from_mapping", "load_config"]
+__all__ = ["ConfigError", "METHODS", "TeamConfig", "config_from_mapping", "load_config",
+           "read_config_file"]
 
 METHODS = ("epistemic", "connected", "ideal")
 _CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight"),
@@ -165,6 +166,12 @@ def load_config(path: str | Path, **overrides: Any) -> TeamConfig:
 
     Unknown keys, values of the wrong kind and unreadable files raise :class:`ConfigError`
     naming the file (and the key)."""
+    return config_from_mapping(read_config_file(path), str(path), **overrides)
+
+
+def read_config_file(path: str | Path) -> dict[str, Any]:
+    """The table of a TOML (``.toml``) or JSON configuration file, unchecked; an unreadable or
+    malformed file raises :class:`ConfigError` naming it."""
     source = Path(path)
     try:
         text = source.read_text(encoding="utf-8")
@@ -177,7 +184,7 @@ def load_config(path: str | Path, **overrides: Any) -> TeamConfig:
         raise ConfigError(f"{source}: not valid {kind} ({error})") from None
     if not isinstance(values, dict):
         raise ConfigError(f"{source}: the configuration must be a table of keys")
-    return config_from_mapping(values, str(source), **overrides)
+    return values
 
 
 def config_from_mapping(values: dict[str, Any], where: str = "configuration",

@@ -28,7 +28,7 @@ import json
 import math
 import os
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -36,11 +36,12 @@ import numpy as np
 import shapely
 
 from epiplan.errors import EpiplanError
+from epiplan.planner.config import TeamConfig, config_from_mapping, read_config_file
 from epiplan.sim.world import World, WorldError
 
 __all__ = ["MapSettings", "MissionScenario", "Scenario", "ScenarioError", "ScheduledFailure",
-           "load_scenario", "mission_scenario", "random_scenario", "save_scenario",
-           "scenario_to_dict"]
+           "load_scenario", "load_settings", "map_settings_from", "mission_scenario",
+           "random_scenario", "save_scenario", "scenario_to_dict"]
 
 FAILURE_WINDOW = (10.0, 150.0)  # s: failures happen within this window of mission time
 
@@ -396,3 +397,43 @@ def load_scenario(path: str | Path) -> MissionScenario:
     except json.JSONDecodeError as error:
         raise ScenarioError(f"{source}: not valid JSON ({error})") from None
     return scenario_from_dict(data, str(source))
+
+
+def map_settings_from(table: Any, where: str) -> MapSettings:
+    """``MapSettings`` from a mapping of its field names (a configuration file's ``[map]``
+    table); a mistake raises :class:`ScenarioError` naming ``where`` and the key."""
+    if not isinstance(table, dict):
+        raise ScenarioError(f"{where}: map: a table of map settings, not {table!r}")
+    known = {f.name: f for f in fields(MapSettings)}
+    values = {}
+    for key, value in table.items():
+        if key not in known:
+            raise ScenarioError(f"{where}: map: unknown key {key!r} (known: "
+                                f"{', '.join(sorted(known))})")
+        default = known[key].default
+        if key == "start_center":
+            ok = value is None or (isinstance(value, list | tuple) and len(value) == 2 and all(
+                isinstance(v, int | float) and not isinstance(v, bool) for v in value))
+            value = None if value is None else tuple(float(v) for v in value) if ok else value
+        elif isinstance(default, int):
+            ok = isinstance(value, int) and not isinstance(value, bool)
+        else:
+            ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(
+                value)
+            value = float(value) if ok else value
+        if not ok:
+            raise ScenarioError(f"{where}: map: {key}: not a valid value: {value!r}")
+        values[key] = value
+    try:
+        return MapSettings(**values)
+    except WorldError as error:
+        raise ScenarioError(f"{where}: map: {error}") from None
+
+
+def load_settings(path: str | Path, **overrides: Any) -> tuple[TeamConfig, MapSettings]:
+    """The team configuration (then ``overrides``) and the map settings of a configuration file:
+    its flat keys are ``TeamConfig`` fields, its optional ``[map]`` table ``MapSettings``
+    fields (the maps ``epiplan simulate`` and ``epiplan sweep`` draw)."""
+    values = read_config_file(path)
+    table = values.pop("map", {})
+    return config_from_mapping(values, str(path), **overrides), map_settings_from(table, str(path))

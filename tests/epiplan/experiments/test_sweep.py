@@ -1,0 +1,148 @@
+"""epiplan sweep on toy maps: the table, the summary and figures, paired seeds, workers and a
+Dask cluster giving the same table, interruption and --resume, and refusals."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import shlex
+
+import pytest
+
+from epiplan.cli import main
+from epiplan.experiments.grid import Sweep, SweepError, map_seed
+from epiplan.experiments.runner import COLUMNS, read_results, run_sweep
+from epiplan.sim.scenarios import load_settings
+
+TOY = """time_limit = 120.0
+[map]
+width = 14.0
+height = 14.0
+min_obstacles = 1
+max_obstacles = 2
+min_tasks = 1
+max_tasks = 1
+max_obstacle_size = 1.5
+start_margin = 3.0
+task_start_distance = 3.0
+"""
+
+
+@pytest.fixture
+def toy(tmp_path):
+    path = tmp_path / "toy.toml"
+    path.write_text(TOY)
+    return path
+
+
+def toy_sweep(path, **changes) -> Sweep:
+    config, settings = load_settings(path)
+    table = {k: v for k, v in dataclasses.asdict(settings).items()
+             if dataclasses.asdict(type(settings)())[k] != v}
+    values = {"maps": 2, "failures": (0,), "config": config,
+              "map_settings": tuple(sorted(table.items())), "config_path": str(path)}
+    return Sweep(**{**values, **changes})
+
+
+def without_wall(rows):
+    return sorted((tuple((k, v) for k, v in row.items() if k != "wall_seconds")
+                   for row in rows), key=repr)
+
+
+def test_the_cli_writes_the_table_the_summary_and_the_figures(toy, tmp_path, capsys):
+    out = tmp_path / "sweep"
+    assert main(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
+                 "--workers", "2", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "6 missions (6 run now, 0 found done)" in printed
+    assert "epistemic beats connected: " in printed and "epistemic close to ideal" in printed
+    with open(out / "results.csv", newline="") as handle:
+        reader = csv.DictReader(handle)
+        assert tuple(reader.fieldnames) == COLUMNS
+        rows = list(reader)
+    assert len(rows) == 6 and {r["method"] for r in rows} == {"epistemic", "connected", "ideal"}
+    summary = (out / "summary.md").read_text()
+    assert "| epistemic | 2 | " in summary and "one-sided Wilcoxon p = " in summary
+    for picture in ("comparison.png", "coverage.png"):
+        assert (out / picture).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_methods_share_each_map_and_a_row_runs_again_alone(toy, tmp_path, capsys):
+    sweep = toy_sweep(toy, maps=1, methods=("epistemic",))
+    seeds: dict[int, set[int]] = {}
+    for mission in Sweep(maps=3).missions():  # every method, failure scenario: one seed a map
+        seeds.setdefault(mission.map, set()).add(mission.seed)
+    assert [len(s) for s in seeds.values()] == [1, 1, 1] and len(set.union(*seeds.values())) == 3
+    assert seeds[0] == {map_seed(0, 0)} and map_seed(0, 0) != map_seed(1, 0)
+    run_sweep(sweep, tmp_path / "one", workers=1)
+    row = read_results(tmp_path / "one" / "results.csv")[0]
+    command = sweep.missions()[0].simulate_command(str(toy))
+    assert main([*shlex.split(command)[1:], "--json", "--no-plots"]) == 0
+    alone = json.loads(capsys.readouterr().out)
+    assert alone["mission_time"] == row["mission_time"] and alone["seed"] == row["seed"]
+
+
+def test_workers_do_not_change_the_table(toy, tmp_path):
+    sweep = toy_sweep(toy, maps=1)
+    run_sweep(sweep, tmp_path / "one", workers=1)
+    run_sweep(sweep, tmp_path / "two", workers=2)
+    assert without_wall(read_results(tmp_path / "one" / "results.csv")) == without_wall(
+        read_results(tmp_path / "two" / "results.csv"))
+
+
+def test_an_interrupted_sweep_keeps_its_missions_and_resume_finishes_it(toy, tmp_path, capsys):
+    sweep = toy_sweep(toy, methods=("epistemic", "ideal"))
+    out = tmp_path / "sweep"
+    seen = []
+
+    def interrupt_after_two(row):
+        seen.append(row)
+        if len(seen) == 2:
+            raise KeyboardInterrupt
+
+    outcome = run_sweep(sweep, out, workers=1, on_mission=interrupt_after_two)
+    assert outcome.interrupted == "interrupted" and outcome.finished == 2
+    assert len(read_results(out / "results.csv")) == 2
+    assert main(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0", "--methods",
+                 "epistemic", "ideal", "--out", str(out), "--workers", "1"]) == 2
+    assert "holds a sweep already; --resume finishes it" in capsys.readouterr().err
+    again = run_sweep(sweep, out, workers=1, resume=True)
+    assert (again.earlier, again.ran, again.interrupted) == (2, 2, None)
+    run_sweep(sweep, tmp_path / "fresh", workers=1)
+    assert without_wall(read_results(out / "results.csv")) == without_wall(
+        read_results(tmp_path / "fresh" / "results.csv"))
+    with pytest.raises(SweepError, match=r"holds a different sweep .*seed"):
+        run_sweep(dataclasses.replace(sweep, seed=5), out, resume=True)
+
+
+def test_a_local_dask_cluster_gives_the_local_table(toy, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    sweep = toy_sweep(toy, maps=1, methods=("epistemic", "ideal"))
+    run_sweep(sweep, tmp_path / "local", workers=1)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  protocol="tcp", host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        outcome = run_sweep(sweep, tmp_path / "dask", scheduler=cluster.scheduler_address)
+    assert outcome.ran == 2
+    assert without_wall(read_results(tmp_path / "local" / "results.csv")) == without_wall(
+        read_results(tmp_path / "dask" / "results.csv"))
+
+
+def exit_status(arguments) -> int:
+    try:
+        return main(arguments)
+    except SystemExit as stop:  # a usage mistake, reported by argparse
+        return int(stop.code)
+
+
+@pytest.mark.parametrize(("arguments", "message"), [
+    (["--failures", "3"], "failures: 3 robots cannot fail in a team of 2"),
+    (["--maps", "0"], "argument --maps: must be >= 1"),
+    (["--resume"], "no sweep to resume here"),
+])
+def test_bad_sweeps_get_one_line_and_exit_2(tmp_path, capsys, arguments, message):
+    assert exit_status(["sweep", "--out", str(tmp_path / "x"), *arguments]) == 2
+    error = capsys.readouterr().err
+    assert message in error and len(error.strip().splitlines()) == 1
+    assert not (tmp_path / "x" / "results.csv").exists()
