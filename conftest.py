@@ -11,6 +11,7 @@ ROOT = Path(__file__).resolve().parent
 
 NEEDS = {
     "del_core/testing": "hypothesis",  # testing extra
+    "del_core/symbolic": "dd",  # symbolic extra
     "epiplan/testing.py": "hypothesis",  # testing extra
     "epiplan/sim": "shapely",  # planner extra
     "epiplan/sim/env.py": "pettingzoo",  # planner extra

@@ -119,15 +119,24 @@ _EXPORTS = {
     "to_latex": "del_core.syntax.latex",
     "parse": "del_core.syntax.parser",
     "to_text": "del_core.syntax.printer",
+    "MAX_WORLDS": "del_core.budget",
+    "ModelTooLargeError": "del_core.budget",
+    "BeliefStructure": "del_core.symbolic",
+    "KnowledgeStructure": "del_core.symbolic",
+    "SymbolicChecker": "del_core.symbolic",
+    "to_explicit": "del_core.symbolic.translation",
+    "to_symbolic": "del_core.symbolic.translation",
 }
 
 __all__ = [
+    "MAX_WORLDS",
     "And",
     "Announcement",
     "AnnouncementDual",
     "Atom",
     "AtomicFormula",
     "Believes",
+    "BeliefStructure",
     "Bottom",
     "Checker",
     "CommonBelief",
@@ -145,11 +154,13 @@ __all__ = [
     "FormulaTypeError",
     "Iff",
     "Implies",
+    "KnowledgeStructure",
     "KripkeModel",
     "Knows",
     "KnowsWhether",
     "ModelError",
     "ModelFile",
+    "ModelTooLargeError",
     "Not",
     "NotAnAtomError",
     "Observes",
@@ -158,6 +169,7 @@ __all__ = [
     "Predicate",
     "Relation",
     "SparseRelation",
+    "SymbolicChecker",
     "Top",
     "UnknownAgentError",
     "UpdateError",
@@ -216,12 +228,15 @@ __all__ = [
     "subformulas",
     "to_latex",
     "to_networkx",
+    "to_explicit",
+    "to_symbolic",
     "to_text",
     "without_false_atoms",
     "worlds_where",
 ]
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
+    from del_core.budget import MAX_WORLDS, ModelTooLargeError
     from del_core.convert import from_networkx, to_networkx
     from del_core.errors import (
         DelError,
@@ -285,6 +300,8 @@ if TYPE_CHECKING:  # the same names, for type checkers and editors
     from del_core.semantics.explain import Explanation, explain
     from del_core.semantics.revision import contradicted_agents, revise_beliefs
     from del_core.semantics.update import announce, product_update, product_with_origins
+    from del_core.symbolic import BeliefStructure, KnowledgeStructure, SymbolicChecker
+    from del_core.symbolic.translation import to_explicit, to_symbolic
     from del_core.syntax.analysis import (
         agents,
         atom_keys,

@@ -1,9 +1,10 @@
 """The classic DEL puzzles as parametrised library modules, shared by tests, benchmarks and
 docs: muddy children, Sally-Anne, Russian cards, consecutive numbers, drinking logicians, sum
-and product, and the paper's three-robot consensus example."""
+and product, dining cryptographers, and the paper's three-robot consensus example."""
 
 from del_core.examples import (
     consecutive_numbers,
+    dining_cryptographers,
     drinking_logicians,
     muddy_children,
     robots,
@@ -14,6 +15,7 @@ from del_core.examples import (
 
 __all__ = [
     "consecutive_numbers",
+    "dining_cryptographers",
     "drinking_logicians",
     "muddy_children",
     "robots",

@@ -15,18 +15,29 @@ atoms ``beer1`` .. ``beern``; logician i observes ``beer{i}`` only. The question
 ["l1: I don't know", "l2: I don't know", 'l3: Yes']
 >>> [str(a) for a in answers(3, thirsty=[1, 3])]
 ["l1: I don't know", 'l2: No', 'l3: No']
+
+As a knowledge structure (:func:`knowledge_structure`, the symbolic backend), the same answers
+come for any number of logicians:
+
+>>> said = answers(60, symbolic=True)
+>>> [a.text for a in said].count(DONT_KNOW), said[-1].text
+(59, 'Yes')
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from del_core.errors import ModelError
 from del_core.models.builders import from_observations
 from del_core.models.kripke import KripkeModel
 from del_core.semantics.update import announce
 from del_core.syntax.formula import And, Atom, Formula, Knows, KnowsWhether, Not
+
+if TYPE_CHECKING:
+    from del_core.symbolic.structures import KnowledgeStructure
 
 __all__ = [
     "YES",
@@ -40,6 +51,7 @@ __all__ = [
     "answer_formula",
     "Answer",
     "answers",
+    "knowledge_structure",
 ]
 
 YES, NO, DONT_KNOW = "Yes", "No", "I don't know"
@@ -131,7 +143,7 @@ class Answer:
 
     index: int
     text: str
-    model: KripkeModel
+    model: KripkeModel | KnowledgeStructure
 
     @property
     def speaker(self) -> str:
@@ -142,18 +154,44 @@ class Answer:
         return f"{self.speaker}: {self.text}"
 
 
-def answers(n: int = 3, thirsty: Iterable[int] | str | None = None) -> list[Answer]:
+def knowledge_structure(n: int = 3, thirsty: Iterable[int] | str | None = None
+                        ) -> KnowledgeStructure:
+    """The wishes as a knowledge structure: vocabulary ``beer1`` .. ``beern``, law ``true``,
+    logician i observing ``beer{i}``, the actual state where exactly ``thirsty`` want beer.
+
+    >>> knowledge_structure(2, thirsty=[2]).check("K_l2 beer2 & !Kw_l1 beer2")
+    True
+    """
+    from del_core.symbolic.structures import KnowledgeStructure
+
+    chosen = thirsty_set(thirsty, n)
+    atoms = [wants_beer(i).name for i in range(1, n + 1)]
+    sees = {logician(i): [wants_beer(i).name] for i in range(1, n + 1)}
+    return KnowledgeStructure(atoms, "true", sees, actual=[wants_beer(i).name for i in chosen])
+
+
+def answers(n: int = 3, thirsty: Iterable[int] | str | None = None, *,
+            symbolic: bool = False) -> list[Answer]:
     """Each logician in turn answers the question truthfully ("Yes" if she knows everyone
     wants beer, "No" if she knows not, "I don't know" otherwise); every answer is announced.
+    With ``symbolic`` the model is a knowledge structure (:func:`knowledge_structure`).
 
     >>> [str(a) for a in answers(2, thirsty="01")]
     ['l1: No', 'l2: No']
     """
-    model = initial_model(n, thirsty)
+    if symbolic:
+        from del_core.symbolic.transformers import announce as announce_symbolically
+
+        return _answers(n, knowledge_structure(n, thirsty), announce_symbolically)
+    return _answers(n, initial_model(n, thirsty), announce)
+
+
+def _answers(n: int, model: KripkeModel | KnowledgeStructure, announce_to_all: object
+             ) -> list[Answer]:
     said: list[Answer] = []
     for index in range(1, n + 1):
         text = next(option for option in (YES, NO, DONT_KNOW)
                     if model.check(answer_formula(index, option, n)))
-        model = announce(model, answer_formula(index, text, n))
+        model = announce_to_all(model, answer_formula(index, text, n))  # type: ignore[operator]
         said.append(Answer(index, text, model))
     return said

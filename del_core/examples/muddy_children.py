@@ -27,19 +27,33 @@ knows" ``!Kw_c0 m0 & !Kw_c1 m1 & ...`` (:func:`nobody_knows`) and "every muddy c
 (True, True)
 >>> str(nobody_knows(3))
 '!Kw_c0 m0 & !Kw_c1 m1 & !Kw_c2 m2'
+
+The same puzzle as a knowledge structure (the symbolic backend, ``pip install
+'epiplan[symbolic]'``): vocabulary ``m0`` .. ``m{n-1}``, law ``true``, child i observing every
+atom but ``m_i`` (:func:`knowledge_structure`, :func:`symbolic_protocol`); it scales to n = 100
+children, where the explicit model would need 2^100 worlds.
+
+>>> rounds = list(symbolic_protocol(40, muddy=range(3)))
+>>> len(rounds), rounds[-1].check(muddy_children_know(range(3), 40))
+(3, True)
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from del_core.budget import check_worlds
 from del_core.errors import ModelError, UpdateError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition
 from del_core.semantics.update import announce
 from del_core.syntax.formula import And, Atom, Formula, Knows, KnowsWhether, Not, Or
+
+if TYPE_CHECKING:
+    from del_core.symbolic.structures import KnowledgeStructure
 
 __all__ = [
     "child",
@@ -51,6 +65,8 @@ __all__ = [
     "nobody_knows",
     "muddy_children_know",
     "protocol",
+    "knowledge_structure",
+    "symbolic_protocol",
 ]
 
 Muddy = Iterable[int] | str | None
@@ -126,6 +142,7 @@ def initial_model(n: int, muddy: Muddy = None) -> KripkeModel:
     (8, 'w110', Partition(blocks=[[0, 1], [2, 3], [4, 5], [6, 7]]))
     """
     chosen = muddy_set(muddy, n)
+    check_worlds(2 ** n, f"muddy children (n = {n})")
     worlds = np.arange(1 << n, dtype=np.int64)
     shifts = n - 1 - np.arange(n)
     valuation = ((worlds[:, None] >> shifts) & 1).astype(bool)
@@ -198,4 +215,40 @@ def protocol(n: int, muddy: Muddy = None) -> Iterator[KripkeModel]:
         try:
             model = announce(model, nobody)
         except UpdateError:  # somebody knows: "nobody knows" cannot be announced
+            return
+
+
+def knowledge_structure(n: int, muddy: Muddy = None) -> KnowledgeStructure:
+    """The model before the father speaks, as a knowledge structure: vocabulary
+    ``m0`` .. ``m{n-1}``, law ``true``, child i observing every atom but ``m_i``, the actual
+    state the one where exactly ``muddy`` are muddy (default: every child).
+
+    >>> structure = knowledge_structure(3, muddy="110")
+    >>> structure.n_worlds, structure.observables["c0"], structure.check("K_c0 m1")
+    (8, ('m1', 'm2'), True)
+    """
+    from del_core.symbolic.structures import KnowledgeStructure
+
+    chosen = muddy_set(muddy, n)
+    atoms = [muddy_atom(i).name for i in range(n)]
+    observables = {child(i): [a for k, a in enumerate(atoms) if k != i] for i in range(n)}
+    return KnowledgeStructure(atoms, "true", observables, actual=[atoms[i] for i in chosen])
+
+
+def symbolic_protocol(n: int, muddy: Muddy = None) -> Iterator[KnowledgeStructure]:
+    """:func:`protocol` on knowledge structures: the structure after the father's
+    announcement, then after each public "nobody knows", as long as nobody knows."""
+    from del_core.symbolic.transformers import announce as announce_symbolically
+
+    chosen = muddy_set(muddy, n)
+    if not chosen:
+        raise ModelError("muddy children: the father's announcement is false when no child "
+                         "is muddy")
+    nobody = nobody_knows(n)
+    structure = announce_symbolically(knowledge_structure(n, chosen), at_least_one_muddy(n))
+    while True:
+        yield structure
+        try:
+            structure = announce_symbolically(structure, nobody)
+        except UpdateError:
             return

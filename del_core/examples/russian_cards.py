@@ -36,12 +36,21 @@ are safe (:func:`safe_announcements`).
 (20, True)
 >>> after.check(CommonKnowledge(PLAYERS, carol_ignorant(7)))
 True
+
+As a knowledge structure (:func:`knowledge_structure`, the symbolic backend): the vocabulary is
+the 21 atoms, the law says every card has one holder and every hand its size, and each player
+observes their own ``has`` atoms.
+
+>>> structure = knowledge_structure()
+>>> structure.n_worlds, is_safe(CLASSIC_ANNOUNCEMENT, structure)
+(140, True)
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Sequence
 from itertools import combinations
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -59,6 +68,9 @@ from del_core.syntax.formula import (
     Or,
     Predicate,
 )
+
+if TYPE_CHECKING:
+    from del_core.symbolic.structures import KnowledgeStructure
 
 __all__ = [
     "ALICE",
@@ -83,6 +95,7 @@ __all__ = [
     "is_safe",
     "candidate_announcements",
     "safe_announcements",
+    "knowledge_structure",
 ]
 
 ALICE, BOB, CAROL = "alice", "bob", "carol"
@@ -259,20 +272,59 @@ def _sizes(model: KripkeModel) -> tuple[int, int, int]:
     return int(counts[0]), int(counts[1]), int(counts[2])
 
 
-def is_safe(hands: Iterable[Iterable[int] | str], model: KripkeModel | None = None) -> bool:
+def is_safe(hands: Iterable[Iterable[int] | str],
+            model: KripkeModel | KnowledgeStructure | None = None) -> bool:
     """Whether Alice's announcement of ``hands`` is true at the model's deal (default: the
-    classic one) and leaves :func:`safety` true there.
+    classic one) and leaves :func:`safety` true there; ``model`` may be a Kripke model or a
+    knowledge structure (:func:`knowledge_structure`).
 
     >>> is_safe(CLASSIC_ANNOUNCEMENT), is_safe(["012", "345", "346", "356", "456"])
     (True, False)
     """
     base = initial_model() if model is None else model
+    if isinstance(base, KripkeModel):
+        update, n_cards = announce, sum(_sizes(base))
+    else:
+        from del_core.symbolic.transformers import announce as update
+
+        n_cards = len(base.vocabulary) // 3
     try:
-        after = announce(base, alice_announces(hands))
+        after = update(base, alice_announces(hands))
     except UpdateError:
         return False
-    return after.check(safety(sum(_sizes(base))))
+    return after.check(safety(n_cards))
 
+
+def knowledge_structure(deal: Iterable[Iterable[int] | str] = CLASSIC_DEAL
+                        ) -> KnowledgeStructure:
+    """Every deal with the hand sizes of ``deal`` as a knowledge structure: the atoms
+    ``has(player,card)``, a law saying each card has exactly one holder and each player a hand
+    of their size, each player observing their own atoms; the actual state is ``deal``.
+
+    >>> knowledge_structure(["01", "2", "3"]).n_worlds
+    12
+    """
+    from del_core.symbolic.structures import KnowledgeStructure
+
+    actual = _check_deal(deal)
+    sizes = tuple(len(hand) for hand in actual)
+    n_cards = sum(sizes)
+    cards = range(n_cards)
+    one_holder = [
+        _disjunction([has(player, card) for player in PLAYERS]) for card in cards
+    ] + [Not(And((has(first, card), has(second, card))))
+         for card in cards for first, second in combinations(PLAYERS, 2)]
+    hand_sizes = [
+        _disjunction([_conjunction([has(player, card) if card in hand else Not(has(player, card))
+                                    for card in cards])
+                      for hand in combinations(cards, size)])
+        for player, size in zip(PLAYERS, sizes, strict=True)
+    ]
+    atoms = [has(player, card).key for player in PLAYERS for card in cards]
+    observables = {player: [has(player, card).key for card in cards] for player in PLAYERS}
+    true = [has(player, card).key for player, hand in zip(PLAYERS, actual, strict=True)
+            for card in hand]
+    return KnowledgeStructure(atoms, And((*one_holder, *hand_sizes)), observables, actual=true)
 
 def _compatible(first: Hand, second: Hand, limit: int) -> bool:
     return len(set(first) & set(second)) < limit

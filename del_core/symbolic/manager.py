@@ -1,0 +1,79 @@
+"""The one BDD manager of the process and the names of its variables.
+
+Every structure shares one CUDD manager (``dd.cudd``), so equal functions are equal nodes across
+structures, announcements and updates, and CUDD's caches serve them all. Each variable is
+declared together with its primed twin, right below it (``p``, ``p'``): the relations of belief
+structures pair each variable with its twin, and a relation over interleaved copies stays small.
+Dynamic reordering is off: the order of declaration is the order of the vocabulary, which keeps
+related atoms together, and reordering costs more than it saves on the structures built here.
+
+Variables that are not atoms of the language (an update's event bits, the old value of an atom
+that an update changes) have names beginning with ``#``, which no atom key can.
+
+>>> bdd = manager()
+>>> declare(["p", "q"])
+>>> primed("p"), bdd.level_of_var("p") + 1 == bdd.level_of_var("p'")
+("p'", True)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from itertools import count
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from dd.cudd import BDD, Function
+
+__all__ = ["declare", "fresh_names", "manager", "primed", "state_cube"]
+
+_MANAGER: list[Any] = []
+_FRESH = count()
+
+#: CUDD's memory and cache sizes: generous, so the computed table keeps what repeated
+#: quantifications reuse (the defaults thrash on laws of a few thousand nodes).
+_MEMORY = 1 << 30
+_CACHE = 1 << 18
+
+
+def manager() -> BDD:
+    """The process's BDD manager, made on first use (reordering off)."""
+    if not _MANAGER:
+        from dd import cudd
+
+        bdd = cudd.BDD(memory_estimate=_MEMORY, initial_cache_size=_CACHE)
+        bdd.configure(reordering=False)
+        _MANAGER.append(bdd)
+    return _MANAGER[0]
+
+
+def primed(name: str) -> str:
+    """The name of a variable's primed twin (the successor state's copy in a relation)."""
+    return name + "'"
+
+
+def declare(names: Iterable[str]) -> None:
+    """Declare each variable not yet known, in the order given, each followed by its twin."""
+    bdd = manager()
+    known = bdd.vars
+    for name in names:
+        if name not in known:
+            bdd.declare(name, primed(name))
+
+
+def fresh_names(role: str, size: int) -> tuple[str, ...]:
+    """``size`` new variable names for an update's bits (``#3.e0``, ``#3.e1``), declared."""
+    stamp = next(_FRESH)
+    names = tuple(f"#{stamp}.{role}{index}" for index in range(size))
+    declare(names)
+    return names
+
+
+def state_cube(values: Mapping[str, bool]) -> Function:
+    """The conjunction of the literals that fix each named variable to its value."""
+    bdd = manager()
+    result = bdd.true
+    for name, value in values.items():
+        variable = bdd.var(name)
+        result &= variable if value else ~variable
+    return result
