@@ -7,10 +7,11 @@ per checker), by an iterative post-order walk with an explicit stack, so formula
 levels deep are fine and a formula that repeats a sub-formula builds its BDD once:
 
 - atoms are variables (false when the structure does not have them), connectives are BDD
-  operations, n-ary ``&`` and ``|`` are folded in a balanced tree;
+  operations;
 - ``K_a``, ``B_a``, ``D_G`` are the structure's boxes (quantification over the unobserved
-  variables, or over primed twins through a relation), ``Kw_a φ`` is ``K_a φ | K_a !φ``,
-  ``E_G`` a conjunction;
+  variables, or over primed twins through a relation), ``Kw_a φ`` is ``K_a φ | K_a !φ``
+  (for an atom on a knowledge structure one quantification of the law), ``E_G`` a
+  conjunction;
 - ``C_G φ`` and ``CB_G φ`` are greatest fixed points: X = ∧_{a∈G} □_a(φ ∧ X), from X = ⊤;
 - ``[!φ]ψ`` is φ → ψ evaluated on the structure with law θ ∧ φ, ``<!φ>ψ`` φ ∧ ψ there;
 - ``[E:e]ψ`` evaluates ψ on the product with the event model E
@@ -68,16 +69,15 @@ __all__ = ["SymbolicChecker", "boolean_function"]
 _DYNAMIC = (Announcement, AnnouncementDual, EventUpdate, EventUpdateDual)
 
 
-def _balanced(items: list[Function], combine: Callable[[Function, Function], Function]
-              ) -> Function:
-    """Fold with ``combine`` pairwise, level by level: intermediate BDDs stay smaller than in
-    a left fold, which drags one growing operand through every step."""
-    while len(items) > 1:
-        paired = [combine(items[k], items[k + 1]) for k in range(0, len(items) - 1, 2)]
-        if len(items) % 2:
-            paired.append(items[-1])
-        items = paired
-    return items[0]
+def _fold(items: Iterable[Function], combine: Callable[[Function, Function], Function]
+          ) -> Function:
+    """Combine left to right (on muddy children this beats a balanced tree: the running
+    conjunction of "nobody knows" stays as small as the law, pairs of operands do not)."""
+    iterator = iter(items)
+    result = next(iterator)
+    for item in iterator:
+        result = combine(result, item)
+    return result
 
 
 def _connective(node: Formula, memo: Mapping[Formula, Function]) -> Function | None:
@@ -91,9 +91,9 @@ def _connective(node: Formula, memo: Mapping[Formula, Function]) -> Function | N
         case Not(operand=operand):
             return ~memo[operand]
         case And(operands=operands):
-            return _balanced([memo[o] for o in operands], lambda x, y: x & y)
+            return _fold([memo[o] for o in operands], lambda x, y: x & y)
         case Or(operands=operands):
-            return _balanced([memo[o] for o in operands], lambda x, y: x | y)
+            return _fold([memo[o] for o in operands], lambda x, y: x | y)
         case Implies(left=left, right=right):
             return ~memo[left] | memo[right]
         case Iff(left=left, right=right):
@@ -255,11 +255,13 @@ class SymbolicChecker:
                 return structure.knows(agent, memo[operand])
             case Believes(agent=agent, operand=operand):
                 return structure.believes(agent, memo[operand])
+            case KnowsWhether(agent=agent, operand=AtomicFormula() as atom) if (
+                    atom.key in structure.variables):
+                return structure.knows_whether_variable(agent, atom.key)
             case KnowsWhether(agent=agent, operand=operand):
-                return (structure.knows(agent, memo[operand])
-                        | structure.knows(agent, ~memo[operand]))
+                return structure.knows_whether(agent, memo[operand])
             case EverybodyKnows(group=group, operand=operand):
-                return _balanced([structure.knows(agent, memo[operand]) for agent in group],
+                return _fold([structure.knows(agent, memo[operand]) for agent in group],
                                  lambda x, y: x & y)
             case DistributedKnowledge(group=group, operand=operand):
                 return structure.distributed(group, memo[operand])
@@ -280,9 +282,9 @@ class SymbolicChecker:
                 after = inner._memo[operand]
                 if isinstance(node, EventUpdate):
                     parts = [~product.precondition(e) | product.back(after, e) for e in chosen]
-                    return _balanced(parts, lambda x, y: x & y)
+                    return _fold(parts, lambda x, y: x & y)
                 parts = [product.precondition(e) & product.back(after, e) for e in chosen]
-                return _balanced(parts, lambda x, y: x | y)
+                return _fold(parts, lambda x, y: x | y)
         raise DelError(f"the symbolic checker cannot evaluate a {type(node).__name__} formula")
 
     def _inner(self, node: Formula) -> SymbolicChecker:
@@ -316,7 +318,7 @@ def _greatest_fixed_point(box: Callable[[str, Function], Function], group: tuple
     current = manager().true
     while True:
         step = operand & current
-        following = _balanced([box(agent, step) for agent in group], lambda x, y: x & y)
+        following = _fold([box(agent, step) for agent in group], lambda x, y: x & y)
         if following == current:
             return current
         current = following

@@ -83,6 +83,7 @@ class Structure:
     designated: Function
     belief: Mapping[str, Function]
     _cache: dict[Any, Any] = field(init=False, repr=False, default_factory=dict)
+    _frame: dict[Any, Any] = field(init=False, repr=False, default_factory=dict)
 
     # -- sizes and states -------------------------------------------------------------------
 
@@ -151,15 +152,36 @@ class Structure:
     # -- what the checker asks ---------------------------------------------------------------
 
     def _primes(self) -> dict[str, str]:
-        return self._cached("primes", lambda: {v: primed(v) for v in self.variables})
-
-    def _unprimes(self) -> dict[str, str]:
-        return self._cached("unprimes", lambda: {primed(v): v for v in self.variables})
+        return self._framed("primes", lambda: {v: primed(v) for v in self.variables})
 
     def _cached(self, key: object, build: Any) -> Any:
+        """What this structure derives from its law (¬θ, θ' ∧ Ω_a), built once."""
         if key not in self._cache:
             self._cache[key] = build()
         return self._cache[key]
+
+    def _framed(self, key: object, build: Any) -> Any:
+        """What does not depend on the law (quantified variables, relations), built once and
+        shared with the structures that announcements make from this one."""
+        if key not in self._frame:
+            self._frame[key] = build()
+        return self._frame[key]
+
+    def _with_law(self, law: Function, designated: Function) -> Structure:
+        """This structure with another law and designated states (nothing re-validated: the
+        law only shrinks), sharing the law-independent derivations."""
+        copy = object.__new__(type(self))
+        for name in self.__dataclass_fields__:
+            object.__setattr__(copy, name, getattr(self, name))
+        object.__setattr__(copy, "law", law)
+        object.__setattr__(copy, "designated", designated)
+        object.__setattr__(copy, "_cache", {})
+        return copy
+
+    def restricted(self, holds: Function) -> Structure:
+        """The structure after publicly announcing a formula with extension ``holds``: the law
+        becomes θ ∧ φ, the designated states those where φ holds (possibly none)."""
+        return self._with_law(self.law & holds, self.designated & holds)
 
     def check_agent(self, agent: str) -> None:
         """An ``UnknownAgentError`` naming the agent unless the structure has it."""
@@ -175,12 +197,21 @@ class Structure:
         bdd = manager()
         reach = self._cached(("reach", key),
                              lambda: bdd.let(self._primes(), self.law) & relation)
-        twins = self._cached("twins", lambda: set(self._primes().values()))
+        twins = self._framed("twins", lambda: set(self._primes().values()))
         return ~and_exists(reach, bdd.let(self._primes(), ~operand), twins)
 
     def knows(self, agent: str, operand: Function) -> Function:
         """``K_a φ`` over the knowledge relation."""
         raise NotImplementedError
+
+    def knows_whether(self, agent: str, operand: Function) -> Function:
+        """``Kw_a φ`` = ``K_a φ | K_a !φ``."""
+        return self.knows(agent, operand) | self.knows(agent, ~operand)
+
+    def knows_whether_variable(self, agent: str, name: str) -> Function:
+        """``Kw_a p`` for a variable p of the structure (``knows_whether`` unless a subclass
+        knows a shortcut)."""
+        return self.knows_whether(agent, manager().var(name))
 
     def believes(self, agent: str, operand: Function) -> Function:
         """``B_a φ``: over a's belief relation where it has one, else ``K_a φ``."""
@@ -203,11 +234,6 @@ class Structure:
         self.check_agent(agent)
         relation = self.belief.get(agent)
         return relation if relation is not None else self.knowledge_relation(agent)
-
-    def restricted(self, holds: Function) -> Structure:
-        """The structure after publicly announcing a formula with extension ``holds``: the law
-        becomes θ ∧ φ, the designated states those where φ holds (possibly none)."""
-        raise NotImplementedError
 
     # -- checking (facades over del_core.symbolic.checker) -----------------------------------
 
@@ -318,6 +344,7 @@ class KnowledgeStructure(Structure):
         object.__setattr__(self, "designated", _designated(actual, designated, variables, theta))
         object.__setattr__(self, "belief", _belief_relations(belief, agents))
         object.__setattr__(self, "_cache", {})
+        object.__setattr__(self, "_frame", {})
 
     def _unobserved(self, agents: Iterable[str]) -> frozenset[str]:
         seen: set[str] = set()
@@ -330,10 +357,23 @@ class KnowledgeStructure(Structure):
         from dd.cudd import or_forall
 
         self.check_agent(agent)
-        outside = self._cached(("unobserved", agent), lambda: self._unobserved([agent]))
+        outside = self._framed(("unobserved", agent), lambda: self._unobserved([agent]))
         if not outside:
             return operand
         return or_forall(self._cached("not law", lambda: ~self.law), operand, outside)
+
+    def knows_whether_variable(self, agent: str, name: str) -> Function:
+        """``Kw_a p`` for a variable p: true where a observes p, else ¬∀p ∃Y θ with Y the
+        other variables a does not observe (¬K_a p is ∃Y θ|p=0, ¬K_a ¬p is ∃Y θ|p=1), one
+        quantification instead of two and a disjunction."""
+        self.check_agent(agent)
+        bdd = manager()
+        outside = self._framed(("unobserved", agent), lambda: self._unobserved([agent]))
+        if name not in outside:
+            return bdd.true
+        rest = outside - {name}
+        seen = bdd.exist(rest, self.law) if rest else self.law
+        return ~bdd.forall([name], seen)
 
     def distributed(self, group: tuple[str, ...], operand: Function) -> Function:
         """``D_G φ`` = ∀(V \\ ∪_{a∈G} O_a)(¬θ ∨ φ): the group observes the union."""
@@ -341,7 +381,7 @@ class KnowledgeStructure(Structure):
 
         for agent in group:
             self.check_agent(agent)
-        outside = self._cached(("unobserved", group), lambda: self._unobserved(group))
+        outside = self._framed(("unobserved", group), lambda: self._unobserved(group))
         if not outside:
             return operand
         return or_forall(self._cached("not law", lambda: ~self.law), operand, outside)
@@ -357,14 +397,7 @@ class KnowledgeStructure(Structure):
                 relation &= bdd.var(name).equiv(bdd.var(primed(name)))
             return relation
 
-        return self._cached(("relation", agent), build)
-
-    def restricted(self, holds: Function) -> KnowledgeStructure:
-        law = self.law & holds
-        if law == manager().false:
-            raise ModelError("the announcement leaves no world")
-        return KnowledgeStructure(self.vocabulary, law, self.observables, hidden=self.hidden,
-                                  designated=self.designated & holds, belief=self.belief)
+        return self._framed(("relation", agent), build)
 
 
 @dataclass(frozen=True, eq=False, init=False, repr=False)
@@ -407,6 +440,7 @@ class BeliefStructure(Structure):
         object.__setattr__(self, "designated", _designated(actual, designated, variables, theta))
         object.__setattr__(self, "belief", _belief_relations(beliefs, agents))
         object.__setattr__(self, "_cache", {})
+        object.__setattr__(self, "_frame", {})
 
     def knows(self, agent: str, operand: Function) -> Function:
         """``K_a φ`` = ∀V'(θ' ∧ Ω_a → φ')."""
@@ -424,19 +458,12 @@ class BeliefStructure(Structure):
                 relation &= self.relations[agent]
             return relation
 
-        meet = self._cached(("meet", group), build)
+        meet = self._framed(("meet", group), build)
         return self.relation_box(meet, ("distributed", group), operand)
 
     def knowledge_relation(self, agent: str) -> Function:
         self.check_agent(agent)
         return self.relations[agent]
-
-    def restricted(self, holds: Function) -> BeliefStructure:
-        law = self.law & holds
-        if law == manager().false:
-            raise ModelError("the announcement leaves no world")
-        return BeliefStructure(self.vocabulary, law, self.relations, hidden=self.hidden,
-                               designated=self.designated & holds, belief=self.belief)
 
 
 def _relation_function(value: Formula | str | Function, twins: tuple[str, ...],
