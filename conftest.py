@@ -12,6 +12,10 @@ ROOT = Path(__file__).resolve().parent
 NEEDS = {
     "del_core/testing": "hypothesis",  # testing extra
     "del_core/symbolic": "dd",  # symbolic extra
+    "del_core/io/structures.py": "dd",  # symbolic extra: the examples build structures
+    "del_core/io/smcdel.py": "dd",  # symbolic extra
+    "del_core/cli_symbolic.py": "dd",  # symbolic extra
+    "tests/del_core/symbolic": "dd",  # symbolic extra
     "epiplan/testing.py": "hypothesis",  # testing extra
     "epiplan/sim": "shapely",  # planner extra
     "epiplan/sim/env.py": "pettingzoo",  # planner extra

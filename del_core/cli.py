@@ -92,6 +92,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--save-model", metavar="OUT.json", help="write the final model")
     parser.add_argument("--render", metavar="OUT", help="draw the final model (.dot, .svg, "
                         ".png)")
+    parser.add_argument("--backend", choices=("explicit", "symbolic", "auto"), default="auto",
+                        help="world by world, or a knowledge structure on BDDs (auto: the "
+                        "file's own form)")
     parser.set_defaults(steps=[])
     return parser
 
@@ -133,6 +136,7 @@ class Plan:
     steps: tuple[tuple[str, StepKind, object], ...]  # (label, kind, payload)
     formulas: tuple[Formula, ...]
     texts: tuple[str, ...]
+    queries: tuple[object, ...] = ()  # of SMCDEL input (del_core.cli_symbolic)
 
     def formula_label(self, index: int) -> str:
         """How error messages name formula ``index`` (0-based): its number and its text."""
@@ -140,9 +144,9 @@ class Plan:
 
 
 def _load_plan(args: argparse.Namespace) -> Plan:
-    from del_core.io import load_model_file
+    from del_core.cli_symbolic import load_input
 
-    loaded = load_model_file(args.model)
+    loaded = load_input(args.model, args.backend)
     event_models: dict[str, EventModel] = dict(loaded.event_models)
     for entry in args.events:
         name, separator, path = entry.partition("=")
@@ -176,7 +180,8 @@ def _load_plan(args: argparse.Namespace) -> Plan:
         _parse_formula(text, f"formula {index} ({text!r})")
         for index, text in enumerate(args.formulas, start=1)
     )
-    return Plan(loaded.model, event_models, tuple(steps), formulas, tuple(args.formulas))
+    return Plan(loaded.model, event_models, tuple(steps), formulas, tuple(args.formulas),  # type: ignore[arg-type]
+                loaded.queries)
 
 
 # -- running ----------------------------------------------------------------------------------
@@ -321,7 +326,7 @@ def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: Tex
             record: dict[str, object] = {
                 "formula": str(answer.formula),
                 "holds": answer.holds,
-                "worlds": list(answer.worlds),
+                "worlds": list(answer.worlds) if answer.worlds is not None else None,
             }
             if args.explain:
                 record["explanation"] = (
@@ -425,6 +430,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.minimize and plan.steps and _mentions_distributed_knowledge(plan.formulas):
             print(f"{PROGRAM}: warning: --minimize can change the answers of D_ formulas "
                   "(distributed knowledge is not invariant under bisimulation)", file=sys.stderr)
+        from del_core.models.kripke import KripkeModel
+
+        if not isinstance(plan.model, KripkeModel):  # a structure: the symbolic backend
+            from del_core.cli_symbolic import run_symbolic
+
+            return run_symbolic(plan, args, plan.queries, sys.stdout)  # type: ignore[arg-type]
         model, gone = _apply_steps(plan, args.minimize, args.world)
         answers = _evaluate(model, plan, args, gone)
         _write_outputs(model, plan.event_models, args)

@@ -88,6 +88,11 @@ class Structure:
     # -- sizes and states -------------------------------------------------------------------
 
     @property
+    def atoms(self) -> tuple[str, ...]:
+        """The vocabulary (the name Kripke models give their atoms)."""
+        return self.vocabulary
+
+    @property
     def variables(self) -> tuple[str, ...]:
         """The vocabulary, then the hidden variables."""
         return self.vocabulary + self.hidden
@@ -306,8 +311,9 @@ class KnowledgeStructure(Structure):
     ``vocabulary`` lists the atoms (valuation keys: ``p``, ``track(A1,p11_2)``, ``A1@A2``),
     ``law`` is a Boolean formula over them (or a BDD), ``observables`` maps each agent to the
     atoms it observes, and ``actual`` lists the atoms true in the designated state (default:
-    every state is designated). ``hidden``, ``designated`` and ``belief`` are for structures
-    that updates and translations build.
+    every state is designated). ``belief`` optionally gives agents a relation for ``B_a``, as
+    for :class:`BeliefStructure`. ``hidden`` and ``designated`` are for structures that
+    updates and translations build.
 
     >>> coin = KnowledgeStructure(["p"], "true", {"a": [], "b": ["p"]}, actual=["p"])
     >>> coin.check("K_b p & !K_a p & K_a (K_b p | K_b !p)")
@@ -320,7 +326,7 @@ class KnowledgeStructure(Structure):
                  observables: Mapping[str, Iterable[str]],
                  actual: Iterable[str] | None = None, *, hidden: Iterable[str] = (),
                  designated: Function | None = None,
-                 belief: Mapping[str, Function] | None = None) -> None:
+                 belief: Mapping[str, Formula | str | Function] | None = None) -> None:
         atoms = _atom_keys(vocabulary, "vocabulary")
         secret = _unique(hidden, "hidden")
         variables = atoms + secret
@@ -342,7 +348,10 @@ class KnowledgeStructure(Structure):
         object.__setattr__(self, "law", theta)
         object.__setattr__(self, "observables", MappingProxyType(observed))
         object.__setattr__(self, "designated", _designated(actual, designated, variables, theta))
-        object.__setattr__(self, "belief", _belief_relations(belief, agents))
+        twins = variables + tuple(primed(name) for name in variables)
+        beliefs = {agent: _relation_function(value, twins, f"belief.{agent}")
+                   for agent, value in (belief or {}).items()}
+        object.__setattr__(self, "belief", _belief_relations(beliefs, agents))
         object.__setattr__(self, "_cache", {})
         object.__setattr__(self, "_frame", {})
 

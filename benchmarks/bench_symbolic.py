@@ -1,0 +1,173 @@
+"""The symbolic backend against the explicit one and against a naive BDD translation.
+
+Muddy children, the full protocol with every child muddy: the father's announcement, n - 1
+rounds of "nobody knows whether", then the check that every child knows. Measured side by side
+in one run, in-process, medians of repeats:
+
+* explicit: ``del_core.examples.muddy_children.protocol`` (2^n worlds; only where it fits);
+* symbolic: ``symbolic_protocol`` (knowledge structures, ``del_core.symbolic``);
+* naive: a direct ``dd.cudd`` translation of the same idea, written here (K_i φ as
+  ∀(V \\ O_i)(θ → φ), Kw as two of them, announcements as θ ∧ φ), with reordering off and on;
+* symbolic with CUDD's dynamic reordering switched on.
+
+Then dining cryptographers (n = 50: structure, announcements, the anonymity check) and whole
+``del-check`` processes on a knowledge-structure file (start-up included).
+
+Run: ``python benchmarks/bench_symbolic.py [n ...]`` (default 10 14 18 20 40 60 100; the
+explicit backend up to n = 20).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from timing import median_seconds
+
+from del_core.examples import dining_cryptographers, muddy_children
+from del_core.symbolic.manager import manager
+
+EXPLICIT_UP_TO = 20
+
+
+def explicit_protocol(n: int) -> int:
+    rounds = list(muddy_children.protocol(n))
+    assert rounds[-1].check(muddy_children.muddy_children_know(None, n))
+    return len(rounds)
+
+
+def symbolic_protocol(n: int) -> int:
+    rounds = list(muddy_children.symbolic_protocol(n))
+    assert rounds[-1].check(muddy_children.muddy_children_know(None, n))
+    return len(rounds)
+
+
+def naive_protocol(n: int, reordering: bool) -> int:
+    """The direct translation: a fresh manager, formulas evaluated operator by operator."""
+    from dd import cudd
+
+    bdd = cudd.BDD()
+    bdd.configure(reordering=reordering)
+    names = [f"m{i}" for i in range(n)]
+    bdd.declare(*names)
+    atoms = [bdd.var(name) for name in names]
+    law = bdd.false
+    for atom in atoms:
+        law |= atom
+    actual = dict.fromkeys(names, True)
+    rounds = 1
+    while True:
+        nobody = bdd.true
+        for name, atom in zip(names, atoms, strict=True):
+            knows = bdd.forall([name], law.implies(atom))
+            knows_not = bdd.forall([name], law.implies(~atom))
+            nobody &= ~(knows | knows_not)
+        if bdd.let(actual, nobody) != bdd.true:
+            return rounds
+        law &= nobody
+        rounds += 1
+
+
+def with_reordering(action):
+    def run():
+        manager().configure(reordering=True)
+        try:
+            return action()
+        finally:
+            manager().configure(reordering=False)
+    return run
+
+
+def repeats_for(n: int) -> int:
+    return 5 if n <= 40 else 3
+
+
+def muddy_table(sizes: list[int]) -> None:
+    print("Muddy children, full protocol, every child muddy (seconds, medians)")
+    print(f"{'n':>4} {'explicit':>9} {'symbolic':>9} {'naive':>9} {'naive+reord':>12} "
+          f"{'sym+reord':>10} {'naive/sym':>10} {'expl/sym':>9}")
+    for n in sizes:
+        repeats = repeats_for(n)
+        assert symbolic_protocol(n) == naive_protocol(n, False) == n
+        symbolic = median_seconds(lambda n=n: symbolic_protocol(n), repeats)
+        naive = median_seconds(lambda n=n: naive_protocol(n, False), repeats)
+        reordered = median_seconds(lambda n=n: naive_protocol(n, True), 1 if n > 60 else repeats)
+        symbolic_reordered = median_seconds(with_reordering(lambda n=n: symbolic_protocol(n)),
+                                            1 if n > 60 else repeats)
+        explicit = (median_seconds(lambda n=n: explicit_protocol(n), 1 if n > 12 else repeats)
+                    if n <= EXPLICIT_UP_TO else None)
+        shown = f"{explicit:9.3f}" if explicit is not None else f"{'-':>9}"
+        ratio = f"{explicit / symbolic:9.1f}" if explicit is not None else f"{'-':>9}"
+        print(f"{n:>4} {shown} {symbolic:9.3f} {naive:9.3f} {reordered:12.3f} "
+              f"{symbolic_reordered:10.3f} {naive / symbolic:10.1f} {ratio}", flush=True)
+
+
+def dining_table(sizes: list[int]) -> None:
+    print("\nDining cryptographers: structure, every announcement, the anonymity check "
+          "(seconds, medians)")
+    for n in sizes:
+        def run(n=n):
+            structure = dining_cryptographers.knowledge_structure(n, payer=n // 2, heads={1, 2})
+            after = dining_cryptographers.announce_all(structure)
+            assert after.check(dining_cryptographers.anonymity(n))
+        print(f"{n:>4} {median_seconds(run, 3):9.3f}", flush=True)
+
+
+def structure_file(n: int, folder: Path) -> Path:
+    atoms = [f"m{i}" for i in range(n)]
+    path = folder / f"muddy{n}.json"
+    path.write_text(json.dumps({
+        "format": "knowledge-structure",
+        "agents": [f"c{i}" for i in range(n)],
+        "vocabulary": atoms,
+        "law": "true",
+        "observables": {f"c{i}": [a for k, a in enumerate(atoms) if k != i] for i in range(n)},
+        "actual": atoms,
+    }))
+    return path
+
+
+def del_check_table(sizes: list[int]) -> None:
+    command = shutil.which("del-check")
+    if command is None:
+        print("\ndel-check is not installed: whole-process timings skipped")
+        return
+    print("\ndel-check on a knowledge-structure file, the whole protocol as --announce steps "
+          "(seconds, medians, start-up included)")
+    start = time.perf_counter()
+    subprocess.run([command, "--help"], capture_output=True, check=True)
+    print(f"start-up (del-check --help): {time.perf_counter() - start:.3f} s")
+    with tempfile.TemporaryDirectory() as folder:
+        for n in sizes:
+            path = structure_file(n, Path(folder))
+            father = " | ".join(f"m{i}" for i in range(n))
+            nobody = " & ".join(f"!Kw_c{i} m{i}" for i in range(n))
+            everyone = " & ".join(f"K_c{i} m{i}" for i in range(n))
+            rounds = [arg for _ in range(n - 1) for arg in ("--announce", nobody)]
+            arguments = [command, str(path), "--announce", father, *rounds, everyone]
+
+            def run(arguments=arguments):
+                result = subprocess.run(arguments, capture_output=True, text=True, check=False)
+                if result.stdout != "true\n":
+                    raise SystemExit(f"del-check: {result.stdout}{result.stderr}")
+
+            process = median_seconds(run, repeats_for(n))
+            in_process = median_seconds(lambda n=n: symbolic_protocol(n), repeats_for(n))
+            print(f"{n:>4} {process:9.3f}   (in-process {in_process:.3f}, "
+                  f"difference {process - in_process:+.3f})", flush=True)
+
+
+def main(sizes: list[int]) -> None:
+    manager()  # the manager's start-up is not part of any measurement
+    muddy_table(sizes)
+    dining_table([10, 20, 50])
+    del_check_table([n for n in sizes if n >= 40])
+
+
+if __name__ == "__main__":
+    main([int(arg) for arg in sys.argv[1:]] or [10, 14, 18, 20, 40, 60, 100])
