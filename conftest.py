@@ -16,6 +16,7 @@ NEEDS = {
     "del_core/io/smcdel.py": "dd",  # symbolic extra
     "del_core/cli_symbolic.py": "dd",  # symbolic extra
     "tests/del_core/symbolic": "dd",  # symbolic extra
+    "tests/del_core/cli/test_symbolic_backend.py": "dd",  # symbolic extra
     "epiplan/testing.py": "hypothesis",  # testing extra
     "epiplan/sim": "shapely",  # planner extra
     "epiplan/sim/env.py": "pettingzoo",  # planner extra

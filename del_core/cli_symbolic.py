@@ -152,7 +152,7 @@ def _query_lines(structure: Structure, plan: Plan, queries: tuple[Query, ...]
 def run_symbolic(plan: Plan, args: argparse.Namespace, queries: tuple[Query, ...],
                  out: TextIO) -> int:
     """Everything ``del-check`` does, on a structure; returns the exit status."""
-    from del_core import cli
+    import del_core.cli as cli
     from del_core.symbolic.checker import SymbolicChecker
     from del_core.symbolic.manager import manager, state_cube
 

@@ -22,6 +22,7 @@ RULES = [
     ("del_core/syntax", ("del_core.models", "del_core.semantics", *TOP)),
     ("del_core/models", ("del_core.semantics", *TOP)),
     ("del_core/semantics", TOP),
+    ("del_core/symbolic", TOP),
     ("del_core/semantics/product.py", ("del_core.semantics",)),
     ("del_core/semantics/closure.py", ("del_core.semantics",)),
     ("del_core/semantics/operators.py", ("del_core.semantics.checker", "del_core.semantics.update",

@@ -144,8 +144,9 @@ def _observables(n: int) -> dict[str, list[str]]:
 
 
 def _atoms(n: int) -> list[str]:
-    return [NSA.name, *(paid(i).name for i in range(1, n + 1)),
-            *(coin(i).name for i in range(1, n + 1))]
+    """``nsa``, then each cryptographer's ``paid`` atom beside its coin: the order of the
+    structure's variables, which keeps each announcement's atoms together in the BDDs."""
+    return [NSA.name, *(name for i in range(1, n + 1) for name in (paid(i).name, coin(i).name))]
 
 
 def _actual(payer: int | None, heads: set[int]) -> list[str]:
