@@ -27,6 +27,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
+from del_core.budget import MAX_WORLDS, check_worlds
 from del_core.errors import DelError, ModelError
 from del_core.models.frames import equivalence_partition
 from del_core.models.kripke import KripkeModel
@@ -36,9 +37,9 @@ from del_core.syntax.parser import atom_key
 
 __all__ = ["from_observations", "from_indistinguishability", "MAX_OBSERVATION_ATOMS"]
 
-#: ``from_observations`` enumerates at most 2^MAX_OBSERVATION_ATOMS worlds by itself; beyond
-#: that, pass the worlds wanted.
-MAX_OBSERVATION_ATOMS = 26
+#: ``from_observations`` enumerates at most 2^MAX_OBSERVATION_ATOMS worlds by itself (the world
+#: budget of ``del_core.budget``); beyond that, pass the worlds wanted.
+MAX_OBSERVATION_ATOMS = MAX_WORLDS.bit_length() - 1
 
 
 def _atom_key(text: str, where: str) -> str:
@@ -63,9 +64,8 @@ def _check_agents(agents: Iterable[str]) -> tuple[str, ...]:
 
 def _all_valuations(n_atoms: int) -> np.ndarray:
     """Every valuation over n atoms, in binary order with the first atom as the highest bit."""
-    if n_atoms > MAX_OBSERVATION_ATOMS:
-        raise ModelError(f"{n_atoms} atoms make 2^{n_atoms} worlds, more than this builder "
-                         f"enumerates (2^{MAX_OBSERVATION_ATOMS}); pass worlds= explicitly")
+    check_worlds(2 ** n_atoms, f"from_observations over {n_atoms} atoms (pass worlds= "
+                 "explicitly)")
     shifts = np.arange(n_atoms - 1, -1, -1, dtype=np.int64)
     return ((np.arange(2 ** n_atoms, dtype=np.int64)[:, None] >> shifts) & 1).astype(bool)
 
