@@ -133,7 +133,8 @@ def structure_file(n: int, folder: Path) -> Path:
 
 
 def del_check_table(sizes: list[int]) -> None:
-    command = shutil.which("del-check")
+    beside = Path(sys.executable).with_name("del-check")  # this environment's command first
+    command = str(beside) if beside.exists() else shutil.which("del-check")
     if command is None:
         print("\ndel-check is not installed: whole-process timings skipped")
         return
@@ -142,6 +143,11 @@ def del_check_table(sizes: list[int]) -> None:
     start = time.perf_counter()
     subprocess.run([command, "--help"], capture_output=True, check=True)
     print(f"start-up (del-check --help): {time.perf_counter() - start:.3f} s")
+    imports = [sys.executable, "-c", "import del_core.cli, del_core.cli_symbolic, "
+               "del_core.io.structures, del_core.symbolic.transformers, del_core.syntax.parser"]
+    loading = median_seconds(lambda: subprocess.run(imports, check=True), 3)
+    print(f"a process that imports what a structure file needs (dd, numpy, lark): "
+          f"{loading:.3f} s")
     with tempfile.TemporaryDirectory() as folder:
         for n in sizes:
             path = structure_file(n, Path(folder))

@@ -115,6 +115,7 @@ def _apply_steps(plan: Plan) -> Structure:
 def _query_lines(structure: Structure, plan: Plan, queries: tuple[Query, ...]
                  ) -> tuple[list[str], list[dict[str, object]], bool]:
     """The answer of each SMCDEL query: true/false, or the worlds of ``WHERE?``."""
+    from del_core.cli import UsageError
     from del_core.symbolic.checker import SymbolicChecker
 
     checker = SymbolicChecker(structure, plan.event_models)
@@ -135,9 +136,9 @@ def _query_lines(structure: Structure, plan: Plan, queries: tuple[Query, ...]
                 continue
             holds = (checker.holds_at(query.state, query.formula) if query.kind == "TRUE?"
                      else checker.valid(query.formula))
+        except UsageError:
+            raise
         except DelError as error:
-            if type(error).__name__ == "UsageError":
-                raise
             raise _usage_error(f"{where}: {error}") from None
         every &= holds
         lines.append("true" if holds else "false")
@@ -157,10 +158,10 @@ def run_symbolic(plan: Plan, args: argparse.Namespace, queries: tuple[Query, ...
     from del_core.symbolic.manager import manager, state_cube
 
     if args.minimize:  # contraction is explicit: list the worlds from the start
-        explicit = replace(plan, model=_listable(plan.model, "--minimize"))
-        model, gone = cli._apply_steps(explicit, True, args.world)
         if queries:
             raise _usage_error("--minimize: SMCDEL queries are answered on structures only")
+        explicit = replace(plan, model=_listable(plan.model, "--minimize"))
+        model, gone = cli._apply_steps(explicit, True, args.world)
         answers = cli._evaluate(model, explicit, args, gone)
         cli._write_outputs(model, plan.event_models, args)
         cli._print_answers(answers, args, out)

@@ -23,6 +23,7 @@ from del_core.symbolic.structures import (  # noqa: E402
     Structure,
 )
 from del_core.symbolic.transformers import announce, transform, update  # noqa: E402
+from del_core.symbolic.translation import to_explicit, to_symbolic, translate  # noqa: E402
 
 __all__ = [
     "BeliefStructure",
@@ -30,6 +31,9 @@ __all__ = [
     "Structure",
     "SymbolicChecker",
     "announce",
+    "to_explicit",
+    "to_symbolic",
     "transform",
+    "translate",
     "update",
 ]

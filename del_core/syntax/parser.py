@@ -254,6 +254,13 @@ def parse(text: str) -> Formula:
     """
     if not isinstance(text, str):
         raise FormulaTypeError(f"parse() takes formula text (str), not {type(text).__name__}")
+    return _parse_text(text)
+
+
+@functools.lru_cache(maxsize=256)
+def _parse_text(text: str) -> Formula:
+    """:func:`parse`, remembering the most recent texts: formulas are immutable values, and a
+    command line that announces one text a hundred times parses it once."""
     try:
         return _parser().parse(text)
     except _InvalidName as error:
