@@ -146,3 +146,17 @@ def test_bad_sweeps_get_one_line_and_exit_2(tmp_path, capsys, arguments, message
     error = capsys.readouterr().err
     assert message in error and len(error.strip().splitlines()) == 1
     assert not (tmp_path / "x" / "results.csv").exists()
+
+
+def test_the_hardest_failure_search_reports_a_mission_it_ran(toy):
+    pytest.importorskip("hypothesis")
+    from epiplan.experiments.hardest import hardest_failure
+    from epiplan.sim.mission import run_mission
+    from epiplan.sim.scenarios import MissionScenario, mission_scenario
+
+    config, settings = load_settings(toy)
+    found = hardest_failure(config, 3, "epistemic", missions=3, settings=settings)
+    assert found.missions == 3 and 10.0 <= found.failure.time <= 150.0
+    again = run_mission(config, MissionScenario(
+        mission_scenario(3, 2, 0, config.behaviour_speeds, settings).map, (found.failure,)))
+    assert again.mission_time == found.mission_time
