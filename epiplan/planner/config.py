@@ -9,7 +9,7 @@ the field names below) and names the file and key of any mistake.
 
 >>> TeamConfig().behaviour_speeds, TeamConfig().communication_range
 ((2.0, 1.0, 0.5), 10.0)
->>> TeamConfig(robots=3).particle_speeds((2.0, 1.0, 0.5))
+>>> TeamConfig(robots=3, particle_speed_factor=0.9).particle_speeds((2.0, 1.0, 0.5))
 (1.8, 0.9, 0.45)
 """
 
@@ -77,7 +77,7 @@ class TeamConfig:
     task_weight: float = 3.0  # ours: beta_4 while a task is queued (beta_1 = 0 then), as beta_1
     rendezvous_threshold: float = 40.0  # ours: tau; the authors' 5 s suits their 15 m maps only
     # -- particles and consensus ------------------------------------------------------------------
-    particle_speed_factor: float = 0.9  # ours: kappa, particles at kappa v_b so robots catch up
+    particle_speed_factor: float = 1.0  # ours: kappa; calibrated (1.0 beat 0.9 and 0.8)
     meeting_distance_factor: float = 1.5  # authors: anchor particles meet within 1.5 x lidar
     presence_fraction: float = 0.25  # ours: present within a quarter of the communication range
     gap_reading: str = "paper"  # ours: "paper" (one GAP per particle) or "behaviour"
