@@ -74,7 +74,8 @@ def hardest_failure(config: TeamConfig, seed: int, method: str = "epistemic",
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Print the hardest failure found on each of the first ``--maps`` maps."""
+    """Print the hardest failure found on each of the first ``--maps`` maps, and the other
+    methods' mission times under that same failure."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--maps", type=int, default=5)
@@ -82,14 +83,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--method", default="epistemic")
     parser.add_argument("--robots", type=int, default=2)
     args = parser.parse_args(argv)
+    from epiplan.sim.mission import run_mission
+
     config = TeamConfig(robots=args.robots)
-    print("map  seed        robot  time s  speed cap  mission s  complete  missions")
+    others = [m for m in ("epistemic", "connected", "ideal") if m != args.method]
+    print(f"map  seed        robot  time s  speed cap  {args.method + ' s':>12}  complete  "
+          f"missions  " + "  ".join(f"{m + ' s':>11}" for m in others))
     for index in range(args.maps):
         seed = map_seed(args.seed, index)
         found = hardest_failure(config, seed, args.method, args.missions)
+        scenario = mission_scenario(seed, config.robots, 0, config.behaviour_speeds)
+        scenario = MissionScenario(scenario.map, (found.failure,))
+        times = [run_mission(config, scenario, m).mission_time for m in others]
         print(f"{index:<4} {seed:<11} A{found.failure.robot:<5} {found.failure.time:>6g} "
-              f"{found.failure.speed_cap:>10g} {found.mission_time:>10g} "
-              f"{str(found.complete).lower():>9} {found.missions:>9}", flush=True)
+              f"{found.failure.speed_cap:>10g} {found.mission_time:>12g} "
+              f"{str(found.complete).lower():>9} {found.missions:>9}  "
+              + "  ".join(f"{t:>11g}" for t in times), flush=True)
     return 0
 
 
