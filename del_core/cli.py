@@ -8,6 +8,7 @@ never leaves partial results: the output is all the answers or one message on st
 from __future__ import annotations
 
 import argparse
+import io
 import os
 import sys
 from collections.abc import Callable, Mapping, Sequence
@@ -16,7 +17,9 @@ from enum import Enum
 from typing import TYPE_CHECKING, TextIO
 
 from del_core._version import __version__
-from del_core.errors import DelError, FormulaSyntaxError
+from del_core.budget import Budget
+from del_core.errors import BudgetError, DelError, FormulaSyntaxError, InputTooLargeError
+from del_core.messages import quoted, quoted_list, shortened
 from del_core.syntax.formula import Formula, is_name
 
 if TYPE_CHECKING:  # the models (and numpy with them) load when a model file is read
@@ -57,6 +60,33 @@ class _OrderedStep(argparse.Action):
         namespace.steps = steps
 
 
+_SIZE_UNITS = {"": 1, "K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
+
+#: The default of --max-input-size, as the help and docs/cli.md write it.
+DEFAULT_MAX_INPUT_SIZE = "256M"
+
+
+def _input_size(text: str) -> int:
+    """The value of --max-input-size: bytes, or a number with K, M, G or T (powers of 1024,
+    ``KiB`` or ``KB`` written out allowed)."""
+    number = text.strip().upper().removesuffix("B").removesuffix("I")
+    unit = number[-1:] if number[-1:] in _SIZE_UNITS else ""
+    digits = number[:len(number) - len(unit)].strip().replace("_", "")
+    if not digits.isdigit() or int(digits) == 0:
+        raise argparse.ArgumentTypeError(f"expected a size in bytes, such as 300M or 2G, not "
+                                         f"{quoted(text)}")
+    return int(digits) * _SIZE_UNITS[unit]
+
+
+def _world_count(text: str) -> int:
+    """The value of --max-worlds: a positive whole number (``10_000_000`` allowed)."""
+    digits = text.strip().replace("_", "").replace(",", "")
+    if not digits.isdigit() or int(digits) == 0:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number of worlds, not "
+                                         f"{quoted(text)}")
+    return int(digits)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``del-check`` (see docs/cli.md)."""
     parser = argparse.ArgumentParser(
@@ -92,6 +122,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--save-model", metavar="OUT.json", help="write the final model")
     parser.add_argument("--render", metavar="OUT", help="draw the final model (.dot, .svg, "
                         ".png)")
+    parser.add_argument("--max-input-size", metavar="SIZE", type=_input_size,
+                        default=_input_size(DEFAULT_MAX_INPUT_SIZE),
+                        help="read no input (MODEL, --update, --events, standard input) larger "
+                        f"than SIZE bytes; K, M, G allowed (default {DEFAULT_MAX_INPUT_SIZE})")
+    parser.add_argument("--max-worlds", metavar="N", type=_world_count,
+                        default=Budget().max_worlds,
+                        help="build no model larger than N worlds, 20 N relation entries or "
+                        f"100 N valuation entries (default {Budget().max_worlds:,})")
     parser.set_defaults(steps=[])
     return parser
 
@@ -99,13 +137,15 @@ def build_parser() -> argparse.ArgumentParser:
 # -- loading ----------------------------------------------------------------------------------
 
 
-def _parse_formula(text: str, where: str) -> Formula:
+def _parse_formula(text: str, label: Callable[[int | None], str]) -> Formula:
+    """The formula; a syntax error names it by ``label``, its text shortened around the
+    error."""
     from del_core.syntax.parser import parse
 
     try:
         return parse(text)
     except FormulaSyntaxError as error:
-        raise UsageError(f"{where}: {error}") from None
+        raise UsageError(f"{label(error.offset)}: {error}") from None
 
 
 def _split_update(text: str, label: str) -> tuple[str, str | None]:
@@ -118,10 +158,19 @@ def _split_update(text: str, label: str) -> tuple[str, str | None]:
     return path, event
 
 
-def _load_event_file(path: str) -> EventModel:
+#: How many characters of a file name messages show (a longer text is no file name anyway).
+_PATH_WIDTH = 240
+
+
+def _shown_path(path: str) -> str:
+    """A file name as messages show it: whole, unless it is longer than any file name."""
+    return shortened(path, width=_PATH_WIDTH)
+
+
+def _load_event_file(path: str, max_input_size: int) -> EventModel:
     from del_core.io import load_event_model
 
-    return load_event_model(path)
+    return load_event_model(path, name=_shown_path(path), max_input_size=max_input_size)
 
 
 @dataclass(frozen=True)
@@ -133,39 +182,50 @@ class Plan:
     steps: tuple[tuple[str, StepKind, object], ...]  # (label, kind, payload)
     formulas: tuple[Formula, ...]
     texts: tuple[str, ...]
+    budget: Budget
 
     def formula_label(self, index: int) -> str:
         """How error messages name formula ``index`` (0-based): its number and its text."""
-        return f"formula {index + 1} ({self.texts[index]!r})"
+        return _formula_label(index + 1, self.texts[index])
+
+
+def _formula_label(number: int, text: str, at: int | None = None) -> str:
+    """``formula 2 ('K_a p')``: a long text shortened (around ``at``, where it is wrong)."""
+    return f"formula {number} ({quoted(text, at=at)})"
 
 
 def _load_plan(args: argparse.Namespace) -> Plan:
     from del_core.io import load_model_file
 
-    loaded = load_model_file(args.model)
+    budget = Budget(max_worlds=args.max_worlds)
+    loaded = load_model_file(args.model, name=None if args.model == "-" else
+                             _shown_path(args.model), max_input_size=args.max_input_size,
+                             budget=budget)
     event_models: dict[str, EventModel] = dict(loaded.event_models)
     for entry in args.events:
         name, separator, path = entry.partition("=")
         if not separator or not name or not path:
-            raise UsageError(f"--events {entry!r}: expected NAME=FILE")
+            raise UsageError(f"--events {quoted(entry)}: expected NAME=FILE")
         if not is_name(name):
-            raise UsageError(f"--events {entry!r}: invalid event model name {name!r} (names are "
-                             "[A-Za-z][A-Za-z0-9_]*, not a keyword, not beginning with a modal "
-                             "prefix, as in formulas [NAME:e])")
-        event_model = _load_event_file(path)
+            raise UsageError(f"--events {quoted(entry)}: invalid event model name "
+                             f"{quoted(name)} (names are [A-Za-z][A-Za-z0-9_]*, not a keyword, "
+                             "not beginning with a modal prefix, as in formulas [NAME:e])")
+        event_model = _load_event_file(path, args.max_input_size)
         difference = event_model.agents_difference(loaded.model.agents)
         if difference:
-            raise UsageError(f"--events {entry!r}: {difference}")
+            raise UsageError(f"--events {quoted(entry)}: {difference}")
         event_models[name] = event_model
     steps: list[tuple[str, StepKind, object]] = []
     for index, step in enumerate(args.steps, start=1):
         if step.kind is StepKind.ANNOUNCE:
-            label = f"--announce {step.text!r} (step {index})"
-            steps.append((label, StepKind.ANNOUNCE, _parse_formula(step.text, label)))
+            label = f"--announce {quoted(step.text)} (step {index})"
+            steps.append((label, StepKind.ANNOUNCE, _parse_formula(
+                step.text, lambda at, i=index, t=step.text:
+                f"--announce {quoted(t, at=at)} (step {i})")))
         else:
-            label = f"--update {step.text} (step {index})"
+            label = f"--update {_shown_path(step.text)} (step {index})"
             path, event = _split_update(step.text, label)
-            event_model = _load_event_file(path)
+            event_model = _load_event_file(path, args.max_input_size)
             if event is not None:
                 try:
                     event_model.event(event)
@@ -173,10 +233,11 @@ def _load_plan(args: argparse.Namespace) -> Plan:
                     raise UsageError(f"{label}: {error}") from None
             steps.append((label, StepKind.UPDATE, (event_model, event)))
     formulas = tuple(
-        _parse_formula(text, f"formula {index} ({text!r})")
+        _parse_formula(text, lambda at, i=index, t=text: _formula_label(i, t, at))
         for index, text in enumerate(args.formulas, start=1)
     )
-    return Plan(loaded.model, event_models, tuple(steps), formulas, tuple(args.formulas))
+    return Plan(loaded.model, event_models, tuple(steps), formulas, tuple(args.formulas),
+                budget)
 
 
 # -- running ----------------------------------------------------------------------------------
@@ -198,13 +259,14 @@ def _apply_steps(plan: Plan, minimize: bool, world: str | None = None
         try:
             if kind is StepKind.ANNOUNCE:
                 assert isinstance(payload, Formula)
-                model = announce(model, payload, event_models=plan.event_models)
+                model = announce(model, payload, event_models=plan.event_models,
+                                 budget=plan.budget)
             else:
                 event_model, event = payload  # type: ignore[misc]
                 model = product_update(model, event_model, event=event,
-                                       event_models=plan.event_models)
+                                       event_models=plan.event_models, budget=plan.budget)
         except DelError as error:
-            raise UsageError(f"{label}: {error}") from None
+            raise UsageError(f"{label}: {_described(error)}") from None
         after_step = model
         if minimize:
             model = contract(model)
@@ -253,15 +315,15 @@ def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace,
     if args.world is not None:
         if args.world not in model.world_names:
             if gone is not None:
-                raise UsageError(f"--world {args.world!r}: not in the final model ({gone})")
+                raise UsageError(f"--world {quoted(args.world)}: not in the final model ({gone})")
             where = "the final model" if plan.steps else "the model"
-            raise UsageError(f"--world {args.world!r}: no such world in {where}")
+            raise UsageError(f"--world {quoted(args.world)}: no such world in {where}")
         points = np.array([model.world(args.world)])
     else:
         points = np.array(model.designated, dtype=np.int64)
         if points.size == 0:
             raise UsageError("the final model has no designated world")
-    checker = Checker(model, event_models=plan.event_models)
+    checker = Checker(model, event_models=plan.event_models, budget=plan.budget)
     answers: list[Answer] = []
     for index, formula in enumerate(plan.formulas):
         try:
@@ -276,7 +338,7 @@ def _evaluate(model: KripkeModel, plan: Plan, args: argparse.Namespace,
                 explanation = explain(model, failing, formula, event_models=plan.event_models,
                                       checker=checker)
         except DelError as error:
-            raise UsageError(f"{plan.formula_label(index)}: {error}") from None
+            raise UsageError(f"{plan.formula_label(index)}: {_described(error)}") from None
         answers.append(Answer(formula, holds, worlds, explanation))
     return answers
 
@@ -285,7 +347,9 @@ def _write_outputs(model: KripkeModel, event_models: Mapping[str, EventModel],
                    args: argparse.Namespace) -> None:
     """Write the saved model and the picture together or not at all: both are made in memory
     first, then written through temporary files that replace the targets only once both are
-    complete (``--save-model -`` writes the model to standard output instead).
+    complete and both targets were checked (regular files or new ones, not the same file
+    twice), the first put back if the second still fails (``--save-model -`` writes the model
+    to standard output instead).
 
     The saved file carries the event models formulas could name (MODEL's ``event_models`` and
     ``--events``), so it answers formulas as this command did."""
@@ -304,14 +368,22 @@ def _write_outputs(model: KripkeModel, event_models: Mapping[str, EventModel],
     if files:
         from del_core.files import write_files_atomically
 
-        try:
-            write_files_atomically(files)
-        except OSError as error:
-            target = error.filename if error.filename is not None else files[0][0]
-            raise UsageError(f"{target}: cannot write the file: {error.strerror or error}"
-                             ) from None
+        write_files_atomically(files)
     if args.save_model == "-" and model_text is not None:
-        sys.stdout.write(model_text)
+        _write_standard_output(model_text)
+
+
+def _write_standard_output(text: str) -> None:
+    """Write ``text`` to standard output and flush it, so that a failure (a full disk, a
+    closed pipe) is an error that says "standard output" while the program can still say it."""
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except OSError as error:
+        if sys.stdout is sys.__stdout__:  # what is still buffered cannot fail again at exit
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        raise UsageError(f"cannot write to standard output: {error.strerror or error}"
+                         ) from None
 
 
 def _print_answers(answers: Sequence[Answer], args: argparse.Namespace, out: TextIO) -> None:
@@ -363,7 +435,7 @@ def _unknown_atom_warnings(plan: Plan) -> list[str]:
     for label, formula in labelled:
         unknown = sorted(atom_keys(formula) - known)
         if unknown:
-            named = ", ".join(map(repr, unknown))
+            named = quoted_list(unknown)
             verb = "does" if len(unknown) == 1 else "do"
             warnings.append(f"{PROGRAM}: warning: {label}: {_plural('atom', unknown)} {named} "
                             f"{verb} not occur in the model, so "
@@ -381,12 +453,24 @@ def _mentions_distributed_knowledge(formulas: Sequence[Formula]) -> bool:
     return any(isinstance(node, DistributedKnowledge) for f in formulas for node in f.walk())
 
 
+def _described(error: DelError) -> str:
+    """The error's message, with the option that lifts the limit when it is one."""
+    if isinstance(error, InputTooLargeError):
+        return f"{error} (--max-input-size raises the limit)"
+    if isinstance(error, BudgetError):
+        per_world = {"relation entries": Budget.RELATION_ENTRIES_PER_WORLD,
+                     "valuation entries": Budget.VALUATION_ENTRIES_PER_WORLD}.get(error.measure)
+        scale = f": N worlds allow {per_world} N {error.measure}" if per_world else ""
+        return f"{error} (--max-worlds N raises the budget{scale})"
+    return str(error)
+
+
 def _guarded(run: Callable[[], int]) -> int:
     """Turn every failure into a one-line message and exit status 2 (never a traceback)."""
     try:
         return run()
     except (DelError, OSError) as error:
-        message = str(error)
+        message = _described(error) if isinstance(error, DelError) else str(error)
         if isinstance(error, OSError) and error.filename is not None:
             message = f"{error.filename}: {error.strerror or error}"
         print(f"{PROGRAM}: {message}", file=sys.stderr)
@@ -428,7 +512,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         model, gone = _apply_steps(plan, args.minimize, args.world)
         answers = _evaluate(model, plan, args, gone)
         _write_outputs(model, plan.event_models, args)
-        _print_answers(answers, args, sys.stdout)
+        printed = io.StringIO()
+        _print_answers(answers, args, printed)
+        if printed.getvalue():
+            _write_standard_output(printed.getvalue())
         return 0 if all(answer.holds for answer in answers) else 1
 
     return _guarded(run)

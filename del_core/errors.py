@@ -3,15 +3,20 @@
 from __future__ import annotations
 
 __all__ = [
+    "BudgetError",
     "DelError",
     "FormulaError",
     "FormulaSyntaxError",
     "FormulaTypeError",
+    "InputTooLargeError",
     "ModelError",
     "NotAnAtomError",
+    "OutputError",
     "UnknownAgentError",
     "UpdateError",
 ]
+
+from del_core.messages import escaped
 
 
 class DelError(Exception):
@@ -40,7 +45,8 @@ class FormulaSyntaxError(DelError, ValueError):
     Carries the 1-based ``line`` and ``column`` of the offending character, the offending
     line of text with a caret under it (``context``) and a ``reason`` in words. Lines are
     separated by ``\\n`` only; a line longer than 80 characters is shown as a window around
-    the column, with ``...`` where it is cut.
+    the column, with ``...`` where it is cut, and characters that do not print (an escape
+    sequence, a carriage return) as their escapes, the caret still under the character.
 
     >>> error = FormulaSyntaxError("expected a formula after '&'", "p &", 1, 4)
     >>> print(error)
@@ -66,6 +72,12 @@ class FormulaSyntaxError(DelError, ValueError):
         column = offset - (text.rfind("\n", 0, offset) + 1) + 1
         return cls(reason, text, line, column)
 
+    @property
+    def offset(self) -> int:
+        """The 0-based index in ``text`` of the offending character."""
+        lines = self.text.split("\n")
+        return sum(len(row) + 1 for row in lines[:self.line - 1]) + self.column - 1
+
 
 _CONTEXT_WIDTH = 80
 
@@ -82,8 +94,9 @@ def _caret_context(text: str, line: int, column: int) -> str:
         tail = "..." if end < len(shown) else ""
         shown = head + shown[start:end] + tail
         index = index - start + len(head)
-    padding = "".join("\t" if character == "\t" else " " for character in shown[:index])
-    return f"{shown}\n{padding}{' ' * (index - len(padding))}^"
+    padding = "".join("\t" if character == "\t" else " " * len(escaped(character))
+                      for character in shown[:index])
+    return f"{escaped(shown)}\n{padding}{' ' * (index - len(shown[:index]))}^"
 
 
 class NotAnAtomError(FormulaSyntaxError):
@@ -105,3 +118,41 @@ class UnknownAgentError(DelError, KeyError):
 class UpdateError(DelError, ValueError):
     """A product update or announcement cannot be applied (no designated world survives, or the
     event model's agents differ from the model's)."""
+
+
+class InputTooLargeError(ModelError):
+    """An input (a model file, standard input) is larger than the limit it is read with;
+    ``limit`` is that limit in bytes."""
+
+    def __init__(self, message: str, limit: int) -> None:
+        super().__init__(message)
+        self.limit = limit
+
+
+class BudgetError(DelError, ValueError):
+    """A model would outgrow the size budget (:class:`del_core.budget.Budget`): ``step`` is
+    what would build it, ``measure`` what is counted (``worlds``, ``relation entries``, ...),
+    ``size`` how many there would be and ``limit`` how many the budget allows. Raised before
+    anything that large is built, so it costs no memory.
+
+    >>> print(BudgetError("the product update", "worlds", 40_000_000, 10_000_000))
+    the product update would have 40,000,000 worlds: over the size budget of 10,000,000 worlds
+    """
+
+    def __init__(self, step: str, measure: str, size: int, limit: int, detail: str = "") -> None:
+        self.step = step
+        self.measure = measure
+        self.size = size
+        self.limit = limit
+        super().__init__(f"{step} would have {detail or f'{size:,} {measure}'}: over the size "
+                         f"budget of {limit:,} {measure}")
+
+
+class OutputError(DelError):
+    """A file cannot be written (nothing was written or changed); ``filename`` is the path the
+    caller gave, never a temporary file, and the message starts with it."""
+
+    def __init__(self, filename: str, reason: str) -> None:
+        self.filename = filename
+        self.reason = reason
+        super().__init__(f"{filename}: cannot write the file: {reason}")

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from del_core.errors import DelError
+from del_core.errors import DelError, OutputError
 from del_core.extras import require
 from del_core.files import write_atomically
 from del_core.models.events import EventModel
@@ -351,8 +351,8 @@ def render(model: KripkeModel | EventModel, path: str | os.PathLike[str]) -> Pat
     data = picture(model, target)
     try:
         write_atomically(target, data)
-    except OSError as error:
-        raise RenderError(f"{target}: cannot write the file: {error.strerror or error}") from None
+    except OutputError as error:
+        raise RenderError(str(error)) from None
     return target
 
 

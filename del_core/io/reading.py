@@ -11,7 +11,16 @@ from typing import Any
 
 import numpy as np
 
-from del_core.io.sources import Source, _collection_paused, _decode, _read_text, _source_name
+from del_core.budget import Budget
+from del_core.errors import DelError
+from del_core.io.sources import (
+    MAX_INPUT_SIZE,
+    Source,
+    _collection_paused,
+    _decode,
+    _read_text,
+    _source_name,
+)
 from del_core.io.validation import (
     _EVENT_KEYS,
     _EVENT_MODEL_KEYS,
@@ -24,15 +33,18 @@ from del_core.io.validation import (
     _check_strings,
     _child,
     _first_repeat,
+    _Flat,
     _flatten,
     _indices,
     _item,
     _Reader,
 )
+from del_core.messages import quoted
 from del_core.models.events import EventModel, agents_difference
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.syntax.formula import Formula, Top, is_name
+from del_core.syntax.parser import atom_key
 
 __all__ = [
     "ModelFile",
@@ -69,38 +81,39 @@ def _read_agents(reader: _Reader, value: object, path: str) -> tuple[str, ...]:
         place = _item(path, position)
         reader.string(agent, place, "a string (an agent name)")
         if not is_name(agent):
-            raise reader.error(place, f"invalid agent name {agent!r} (names are "
+            raise reader.error(place, f"invalid agent name {quoted(agent)} (names are "
                                "[A-Za-z][A-Za-z0-9_]*, not a keyword, not beginning with K_, "
                                "B_, Kw_, E_, C_, D_ or CB_)")
         if agent in seen:
-            raise reader.error(place, f"duplicate agent {agent!r} (also at "
+            raise reader.error(place, f"duplicate agent {quoted(agent)} (also at "
                                f"{_item(path, seen[agent])})")
         seen[agent] = position
     return tuple(agents)
 
 
-def _read_worlds(reader: _Reader, value: object, path: str
+def _read_worlds(reader: _Reader, value: object, path: str, budget: Budget
                  ) -> tuple[tuple[str, ...], tuple[str, ...], np.ndarray]:
-    """World names, atom keys (sorted) and the valuation matrix."""
+    """World names, atom keys (sorted) and the valuation matrix, once the budget allows it."""
     worlds = reader.object(value, path, "an object (world name -> atoms true there)")
     if not worlds:
         raise reader.error(path, "empty; a model needs at least one world")
     names = tuple(worlds)
+    _check_budget(reader, budget, path, worlds=len(names))
     if not all(map(_WORLD_NAME.fullmatch, names)):
         bad = next(name for name in names if not _WORLD_NAME.fullmatch(name))
         reason = "is empty" if not bad else "contains white space"
-        raise reader.error(path, f"world name {bad!r} {reason} (a world name is any non-empty "
-                           "string without white space)")
+        raise reader.error(path, f"world name {quoted(bad)} {reason} (a world name is any "
+                           "non-empty string without white space)")
     if _SURROGATE.search("".join(names)):
         bad = next(name for name in names if _SURROGATE.search(name))
-        raise reader.error(path, f"world name {bad!r} is not valid Unicode text (it holds a lone "
-                           "surrogate, which has no UTF-8 encoding)")
+        raise reader.error(path, f"world name {quoted(bad)} is not valid Unicode text (it holds "
+                           "a lone surrogate, which has no UTF-8 encoding)")
     flat = _flatten(reader, list(worlds.values()), lambda world: _child(path, names[world]),
                     "an array (the atoms true there)")
     _check_strings(reader, flat, "a string (an atom)")
-    key_of = {text: reader.atom_key(text, flat.path(flat.items.index(text)))
-              for text in dict.fromkeys(flat.items)}
+    key_of = _atom_keys(reader, flat)
     atoms = tuple(sorted(set(key_of.values())))
+    _check_budget(reader, budget, path, worlds=len(names), atoms=len(atoms))
     column_of_key = {key: column for column, key in enumerate(atoms)}
     column_of = {text: column_of_key[key] for text, key in key_of.items()}
     columns = np.fromiter(map(column_of.__getitem__, flat.items), dtype=np.int64,
@@ -109,11 +122,42 @@ def _read_worlds(reader: _Reader, value: object, path: str
     repeat = _first_repeat(rows * max(len(atoms), 1) + columns)
     if repeat is not None:
         later, earlier = repeat
-        raise reader.error(flat.path(later), f"atom {atoms[columns[later]]!r} listed twice "
+        raise reader.error(flat.path(later), f"atom {quoted(atoms[columns[later]])} listed twice "
                            f"(also at {flat.path(earlier)})")
     valuation = np.zeros((len(names), len(atoms)), dtype=bool)
     valuation[rows, columns] = True
     return names, atoms, valuation
+
+
+def _atom_keys(reader: _Reader, flat: _Flat) -> dict[str, str]:
+    """The valuation key of each distinct atom text, in one pass (the place of a text in the
+    file is looked up only when it does not parse)."""
+    key_of: dict[str, str] = {}
+    for text in dict.fromkeys(flat.items):
+        try:
+            key_of[text] = atom_key(text)
+        except DelError:
+            reader.atom_key(text, flat.path(flat.items.index(text)))  # raises, with its place
+            raise
+    return key_of
+
+
+def _check_budget(reader: _Reader, budget: Budget, path: str, *, worlds: int, atoms: int = 0,
+                  relation_entries: int = 0) -> None:
+    """Refuse, before building it, a model the budget does not allow."""
+    budget.check(f"{reader.source}: {path}: the model", worlds=worlds, atoms=atoms,
+                 relation_entries=relation_entries)
+
+
+def _relation_entries(value: object) -> int:
+    """How many entries the relation given by a decoded ``{"partition": ...}`` or
+    ``{"edges": ...}`` will store: its edges, or one per world for a partition (0 for what is
+    not a relation: validating it names the problem)."""
+    if isinstance(value, Mapping) and isinstance(value.get("edges"), list):
+        return len(value["edges"])
+    if isinstance(value, Mapping) and isinstance(value.get("partition"), list):
+        return sum(len(block) for block in value["partition"] if isinstance(block, list))
+    return 0
 
 
 def _read_partition(reader: _Reader, value: object, path: str, index: Mapping[str, int],
@@ -130,15 +174,15 @@ def _read_partition(reader: _Reader, value: object, path: str, index: Mapping[st
         later, earlier = repeat
         name = flat.items[later]
         if flat.owner(later) == flat.owner(earlier):
-            reason = f"{kind} {name!r} listed twice in one block"
+            reason = f"{kind} {quoted(name)} listed twice in one block"
         else:
-            reason = f"{kind} {name!r} is in two blocks"
+            reason = f"{kind} {quoted(name)} is in two blocks"
         raise reader.error(flat.path(later), f"{reason} (also at {flat.path(earlier)})")
     if members.size < len(index):
         covered = np.zeros(len(index), dtype=bool)
         covered[members] = True
         missing = list(index)[int(np.flatnonzero(~covered)[0])]
-        raise reader.error(path, f"{kind} {missing!r} is in no block (the blocks must cover "
+        raise reader.error(path, f"{kind} {quoted(missing)} is in no block (the blocks must cover "
                            f"every {kind} exactly once)")
     labels = np.empty(len(index), dtype=np.int64)
     labels[members] = np.repeat(np.arange(len(blocks), dtype=np.int64), flat.lengths)
@@ -192,11 +236,11 @@ def _read_relations(reader: _Reader, value: object, path: str, agents: Sequence[
     relations = reader.object(value, path, "an object (agent -> relation)")
     for agent in relations:
         if agent not in agents:
-            raise reader.error(_child(path, agent), f"unknown agent {agent!r}")
+            raise reader.error(_child(path, agent), f"unknown agent {quoted(agent)}")
     if required:
         for agent in agents:
             if agent not in relations:
-                raise reader.error(path, f"agent {agent!r} has no relation")
+                raise reader.error(path, f"agent {quoted(agent)} has no relation")
     return {agent: _read_relation(reader, relations[agent], _child(path, agent), index, kind)
             for agent in agents if agent in relations}
 
@@ -211,9 +255,9 @@ def _read_designated(reader: _Reader, value: object, path: str, index: Mapping[s
         place = _item(path, position)
         reader.string(name, place, f"a string (a {kind} name)")
         if name not in index:
-            raise reader.error(place, f"unknown {kind} {name!r}")
+            raise reader.error(place, f"unknown {kind} {quoted(name)}")
         if index[name] in chosen:
-            raise reader.error(place, f"{kind} {name!r} listed twice (also at "
+            raise reader.error(place, f"{kind} {quoted(name)} listed twice (also at "
                                f"{_item(path, chosen[index[name]])})")
         chosen[index[name]] = position
     return tuple(chosen)
@@ -232,8 +276,8 @@ def _read_event(reader: _Reader, value: object, path: str
         for text, formula in post.items():
             key = reader.atom_key(text, _child(post_path, text), "postcondition atom")
             if key in written:
-                raise reader.error(post_path, f"atom {key!r} assigned twice (as {written[key]!r} "
-                                   f"and {text!r})")
+                raise reader.error(post_path, f"atom {quoted(key)} assigned twice (as "
+                                   f"{quoted(written[key])} and {quoted(text)})")
             written[key] = text
             postcondition[key] = reader.formula(formula, _child(post_path, text))
     return precondition, postcondition
@@ -258,7 +302,7 @@ def _read_event_model(reader: _Reader, value: object, path: str,
         raise reader.error(events_path, "empty; an event model needs at least one event")
     for name in events:
         if not is_name(name):
-            raise reader.error(events_path, f"invalid event name {name!r} (event names are "
+            raise reader.error(events_path, f"invalid event name {quoted(name)} (event names are "
                                "[A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
     read = [_read_event(reader, events[name], _child(events_path, name)) for name in events]
     index = {name: position for position, name in enumerate(events)}
@@ -281,7 +325,7 @@ def _read_event_model(reader: _Reader, value: object, path: str,
     )
 
 
-def _read_model_file(reader: _Reader, value: object) -> ModelFile:
+def _read_model_file(reader: _Reader, value: object, budget: Budget) -> ModelFile:
     data = reader.object(value, "", "a JSON object (a Kripke model)")
     if "events" in data and "worlds" not in data:
         raise reader.error("", "this is an event model, not a Kripke model (it has 'events' "
@@ -289,7 +333,11 @@ def _read_model_file(reader: _Reader, value: object) -> ModelFile:
                            "with load_event_model")
     reader.keys(data, "", _MODEL_KEYS, _MODEL_REQUIRED)
     agents = _read_agents(reader, data["agents"], "agents")
-    names, atoms, valuation = _read_worlds(reader, data["worlds"], "worlds")
+    names, atoms, valuation = _read_worlds(reader, data["worlds"], "worlds", budget)
+    given = [relation for key in ("relations", "beliefs") if isinstance(data.get(key), Mapping)
+             for relation in data[key].values()]
+    _check_budget(reader, budget, "relations", worlds=len(names), atoms=len(atoms),
+                  relation_entries=sum(map(_relation_entries, given)))
     index = {name: position for position, name in enumerate(names)}
     knowledge = _read_relations(reader, data["relations"], "relations", agents, index, "world",
                                 required=True)
@@ -304,8 +352,8 @@ def _read_model_file(reader: _Reader, value: object) -> ModelFile:
                                 "an object (name -> event model)")
         for name, entry in entries.items():
             if not is_name(name):
-                raise reader.error("event_models", f"invalid event model name {name!r} (names "
-                                   "are [A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
+                raise reader.error("event_models", f"invalid event model name {quoted(name)} "
+                                   "(names are [A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
             event_models[name] = _read_event_model(reader, entry, _child("event_models", name),
                                                    agents)
     model = KripkeModel(agents=agents, world_names=names, atoms=atoms, valuation=valuation,
@@ -313,44 +361,56 @@ def _read_model_file(reader: _Reader, value: object) -> ModelFile:
     return ModelFile(model, event_models)
 
 
-def load_model_file(source: Source, *, name: str | None = None) -> ModelFile:
+def load_model_file(source: Source, *, name: str | None = None,
+                    max_input_size: int = MAX_INPUT_SIZE, budget: Budget | None = None
+                    ) -> ModelFile:
     """Read a model file: its Kripke model and the event models of its ``event_models`` entry.
 
     ``source`` is a path, an open file or ``"-"`` (standard input); ``name`` is how errors
     name the file (default: the path as given, ``<stdin>`` for ``"-"``). Raises ``ModelError``
-    naming the file, the place inside it and what is wrong.
+    naming the file, the place inside it and what is wrong: an ``InputTooLargeError`` for an
+    input of more than ``max_input_size`` bytes, which is read no further. A model larger than
+    ``budget`` (default: ``Budget()``) is a ``BudgetError``, raised before it is built.
     """
     display = _source_name(source, name)
-    text = _read_text(source, display)
+    text = _read_text(source, display, max_input_size)
     with _collection_paused():
         data = _decode(text, display)
-        loaded = _read_model_file(_Reader(display), data)
+        loaded = _read_model_file(_Reader(display), data, budget or Budget())
         del data  # freed by reference counting, before the collector would walk it
     return loaded
 
 
-def load_model(source: Source, *, name: str | None = None) -> KripkeModel:
+def load_model(source: Source, *, name: str | None = None,
+               max_input_size: int = MAX_INPUT_SIZE, budget: Budget | None = None
+               ) -> KripkeModel:
     """Read the Kripke model of a model file (its event models are validated, then dropped);
-    ``source`` and ``name`` as for ``load_model_file``."""
-    return load_model_file(source, name=name).model
+    the arguments as for ``load_model_file``."""
+    return load_model_file(source, name=name, max_input_size=max_input_size,
+                           budget=budget).model
 
 
-def load_event_model(source: Source, *, name: str | None = None) -> EventModel:
-    """Read an event-model file (``docs/models.md``, "Event model"); errors as for models."""
+def load_event_model(source: Source, *, name: str | None = None,
+                     max_input_size: int = MAX_INPUT_SIZE) -> EventModel:
+    """Read an event-model file (``docs/models.md``, "Event model"); errors and the size limit
+    as for models."""
     display = _source_name(source, name)
-    return _read_event_model(_Reader(display), _decode(_read_text(source, display), display), "")
+    text = _read_text(source, display, max_input_size)
+    return _read_event_model(_Reader(display), _decode(text, display), "")
 
 
-def model_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> ModelFile:
+def model_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
+                         budget: Budget | None = None) -> ModelFile:
     """Validate a decoded model file (a dict as ``json.load`` gives) and build its models;
-    errors name ``source`` as the file."""
+    errors name ``source`` as the file; ``budget`` as for ``load_model_file``."""
     with _collection_paused():
-        return _read_model_file(_Reader(source), data)
+        return _read_model_file(_Reader(source), data, budget or Budget())
 
 
-def model_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> KripkeModel:
+def model_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
+                    budget: Budget | None = None) -> KripkeModel:
     """The Kripke model of a decoded model file (see ``model_file_from_dict``)."""
-    return model_file_from_dict(data, source=source).model
+    return model_file_from_dict(data, source=source, budget=budget).model
 
 
 def event_model_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> EventModel:

@@ -1,27 +1,43 @@
 """Where model files come from: a path, an open file (text or binary) or ``-`` for standard
-input, read as text and decoded as JSON (repeated keys marked, large integers kept exact)."""
+input, read as text and decoded as JSON (repeated keys marked, large integers kept exact).
+
+Every input is read with a size limit (``MAX_INPUT_SIZE`` unless the caller gives another), so
+a link to ``/dev/zero`` or an endless pipe stops at the limit instead of filling memory;
+devices and folders are refused before they are opened, and a named pipe is opened without
+waiting for a writer, so one that nothing writes to is an error at once instead of a hang."""
 
 from __future__ import annotations
 
 import gc
 import json
 import os
+import stat
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from pathlib import Path
-from typing import IO
+from typing import IO, AnyStr
 
-from del_core.errors import ModelError
+from del_core.errors import InputTooLargeError, ModelError
 from del_core.io.validation import _object_from_pairs
 
-__all__ = ["Source"]
+__all__ = ["MAX_INPUT_SIZE", "Source", "size_text"]
 
 #: Where a model is read from: a path, an open file (text or binary), or ``"-"`` for stdin.
 Source = str | os.PathLike | IO[str] | IO[bytes]
 
 
 # -- reading sources -------------------------------------------------------------------------------
+
+#: The default limit on the size of one input (a model file, an event model, standard input):
+#: 256 MiB of JSON, eight times the largest model files the benchmarks write, and already a few
+#: gigabytes once decoded.
+MAX_INPUT_SIZE = 256 * 2**20
+
+_CHUNK = 2**20
+
+#: What a model cannot be read from (a folder fails as it is read: "Is a directory").
+_KINDS = {stat.S_IFCHR: "a character device", stat.S_IFBLK: "a block device",
+          stat.S_IFSOCK: "a socket"}
 
 
 def _source_name(source: Source, name: str | None) -> str:
@@ -35,18 +51,114 @@ def _source_name(source: Source, name: str | None) -> str:
     return stream_name if isinstance(stream_name, str) else "<stream>"
 
 
-def _read_text(source: Source, display: str) -> str:
-    """The text of the source, decoded as UTF-8 (a leading byte-order mark is allowed)."""
+def size_text(size: int) -> str:
+    """A byte count as people read it: ``256 MiB``, ``1.5 GiB``, ``800 bytes``.
+
+    >>> size_text(MAX_INPUT_SIZE), size_text(3 * 2**29), size_text(800)
+    ('256 MiB', '1.5 GiB', '800 bytes')
+    """
+    for unit, scale in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if size >= scale:
+            return f"{size / scale:.4g} {unit}"
+    return f"{size} bytes"
+
+
+def _too_large(display: str, limit: int, size: int | None = None) -> InputTooLargeError:
+    what = f"{size_text(size)}, more" if size is not None else "more"
+    return InputTooLargeError(f"{display}: cannot read the file: {what} than the input size "
+                              f"limit of {size_text(limit)}", limit)
+
+
+def _read_limited(read: Callable[[int], AnyStr], display: str, limit: int) -> AnyStr | bytes:
+    """Everything ``read`` gives until the end of the input, in chunks; an error as soon as it
+    gives more than ``limit`` bytes (or characters), so an endless input stops there."""
+    chunks: list[AnyStr] = []
+    total = 0
+    while True:
+        chunk = read(min(_CHUNK, limit + 1 - total))
+        if not chunk:
+            break
+        chunks.append(chunk)
+        total += len(chunk)
+        if total > limit:
+            raise _too_large(display, limit)
+    if not chunks:
+        return b""
+    return chunks[0][:0].join(chunks)
+
+
+def _unreadable_kind(mode: int) -> str | None:
+    """What a file of this mode is when it is not something to read a model from (a device,
+    a socket), else None."""
+    return _KINDS.get(stat.S_IFMT(mode))
+
+
+def _read_path(path: str | os.PathLike, display: str, limit: int) -> bytes:
+    """The bytes of a regular file or a pipe; devices and folders are refused before they are
+    opened, and a pipe is opened without waiting for a writer: a named pipe that nothing
+    writes to is an error at once, not a hang."""
+    try:
+        kind = _unreadable_kind(os.stat(path).st_mode)
+        if kind is not None:
+            raise ModelError(f"{display}: cannot read the file: it is {kind}, not a file or a "
+                             "pipe")
+        descriptor = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as error:
+        raise ModelError(f"{display}: cannot read the file: {error.strerror or error}"
+                         ) from None
+    with open(descriptor, "rb", buffering=0) as stream:
+        status = os.fstat(descriptor)
+        kind = _unreadable_kind(status.st_mode)
+        if kind is not None:  # replaced between the two looks
+            raise ModelError(f"{display}: cannot read the file: it is {kind}, not a file or "
+                             "a pipe")
+        if stat.S_ISREG(status.st_mode) and status.st_size > limit:
+            raise _too_large(display, limit, status.st_size)
+        pipe = stat.S_ISFIFO(status.st_mode)
+        if pipe:
+            os.set_blocking(descriptor, True)  # a writer is there: wait for what it writes
+        try:
+            raw = _read_limited(stream.read, display, limit)
+        except OSError as error:
+            raise ModelError(f"{display}: cannot read the file: {error.strerror or error}"
+                             ) from None
+    if pipe and not raw:
+        raise ModelError(f"{display}: cannot read the file: it is a pipe and nothing writes "
+                         "to it")
+    return raw
+
+
+def _read_standard_input(display: str, limit: int) -> str | bytes:
+    """Standard input, up to ``limit`` bytes; a device other than a terminal (``< /dev/zero``)
+    is refused."""
+    stream = sys.stdin
+    if stream is None:  # the process was started with standard input closed
+        raise ModelError(f"{display}: cannot read the file: standard input is closed")
+    try:
+        status = os.fstat(stream.fileno())
+    except (AttributeError, OSError, ValueError):
+        status = None  # a stream without a descriptor (replaced by a test, an embedding)
+    if status is not None:
+        kind = _unreadable_kind(status.st_mode)
+        if kind is not None and not stream.isatty():
+            raise ModelError(f"{display}: cannot read the file: standard input is {kind}, not "
+                             "a file, a pipe or a terminal")
+        if stat.S_ISREG(status.st_mode) and status.st_size > limit:
+            raise _too_large(display, limit, status.st_size)
+    binary = getattr(stream, "buffer", None)
+    return _read_limited((binary or stream).read, display, limit)
+
+
+def _read_text(source: Source, display: str, limit: int = MAX_INPUT_SIZE) -> str:
+    """The text of the source, decoded as UTF-8 (a leading byte-order mark is allowed), read
+    with a size limit of ``limit`` bytes."""
     try:
         if isinstance(source, str) and source == "-":
-            stream = sys.stdin
-            if stream is None:  # the process was started with standard input closed
-                raise ModelError(f"{display}: cannot read the file: standard input is closed")
-            raw: str | bytes = stream.buffer.read() if hasattr(stream, "buffer") else stream.read()
+            raw = _read_standard_input(display, limit)
         elif isinstance(source, (str, os.PathLike)):
-            raw = Path(source).read_bytes()
+            raw = _read_path(source, display, limit)
         else:
-            raw = source.read()
+            raw = _read_limited(source.read, display, limit)
     except OSError as error:
         raise ModelError(f"{display}: cannot read the file: {error.strerror or error}"
                          ) from None

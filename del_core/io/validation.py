@@ -12,7 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from del_core.errors import DelError, ModelError, NotAnAtomError
+from del_core.errors import DelError, FormulaSyntaxError, ModelError, NotAnAtomError
+from del_core.messages import QUOTED_WIDTH, escaped, quoted, shortened
 from del_core.syntax.formula import Formula
 from del_core.syntax.parser import atom_key, parse
 
@@ -27,7 +28,6 @@ _WORLD_NAME = re.compile(r"\S+")
 #: character and has no UTF-8 encoding, so a name holding one could never be written back.
 _SURROGATE = re.compile(r"[\ud800-\udfff]")
 _PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
-_SHOWN_TEXT = 60
 _ATOM_FORMS = "an atom is a name p, a predicate track(A1,p11_2) or an observation A1@A2"
 
 
@@ -36,9 +36,9 @@ _ATOM_FORMS = "an atom is a name p, a predicate track(A1,p11_2) or an observatio
 
 def _child(path: str, key: str) -> str:
     """The path of ``key`` inside the object at ``path``: ``relations.a``, ``post["A1@A2"]``."""
-    if _PLAIN_KEY.fullmatch(key):
+    if _PLAIN_KEY.fullmatch(key) and len(key) <= QUOTED_WIDTH:
         return f"{path}.{key}" if path else key
-    return f"{path}[{json.dumps(key, ensure_ascii=False)}]"
+    return f"{path}[{escaped(json.dumps(shortened(key), ensure_ascii=False))}]"
 
 
 def _item(path: str, index: int) -> str:
@@ -98,7 +98,7 @@ class _Reader:
         if not isinstance(value, Mapping):
             raise self.error(path, f"expected {what}, got {_json_type(value)}")
         if isinstance(value, _DuplicateKeyObject):
-            raise self.error(path, f"duplicate key {value.duplicate_key!r}")
+            raise self.error(path, f"duplicate key {quoted(value.duplicate_key)}")
         for key in value:
             if not isinstance(key, str):
                 raise self.error(path, f"key {key!r} is not a string")
@@ -125,16 +125,17 @@ class _Reader:
                 raise self.error(path, f"missing key {key!r}")
 
     def syntax_error(self, path: str, what: str, text: str, error: Exception) -> ModelError:
-        """A formula or atom that does not parse, with the parser's line, column and caret."""
-        shown = text if len(text) <= _SHOWN_TEXT else text[:_SHOWN_TEXT - 3] + "..."
-        return self.error(path, f"{what} {shown!r} does not parse: {error}")
+        """A formula or atom that does not parse, with the parser's line, column and caret
+        (a long text quoted around the place of the error)."""
+        at = error.offset if isinstance(error, FormulaSyntaxError) else None
+        return self.error(path, f"{what} {quoted(text, at=at)} does not parse: {error}")
 
     def atom_key(self, text: str, path: str, what: str = "atom") -> str:
         """The valuation key of an atom's text (``A2 @ A1`` -> ``A1@A2``)."""
         try:
             return atom_key(text)
         except NotAnAtomError:
-            raise self.error(path, f"{text!r} is not an atom ({_ATOM_FORMS})") from None
+            raise self.error(path, f"{quoted(text)} is not an atom ({_ATOM_FORMS})") from None
         except DelError as error:
             raise self.syntax_error(path, what, text, error) from None
 
@@ -215,5 +216,5 @@ def _indices(reader: _Reader, flat: _Flat, index: Mapping[str, int], kind: str) 
         for position, name in enumerate(flat.items):
             reader.string(name, flat.path(position), f"a string (a {kind} name)")
             if name not in index:
-                raise reader.error(flat.path(position), f"unknown {kind} {name!r}") from None
+                raise reader.error(flat.path(position), f"unknown {kind} {quoted(name)}") from None
         raise

@@ -13,7 +13,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from del_core.errors import DelError, ModelError
+from del_core.errors import DelError, ModelError, OutputError
 from del_core.files import write_atomically
 from del_core.io.sources import _collection_paused
 from del_core.io.validation import _ATOM_FORMS, _SURROGATE, _WORLD_NAME
@@ -304,7 +304,8 @@ def dumps_event_model(event_model: EventModel) -> str:
 
 def _write_atomically(text: str, target: str | os.PathLike | IO[str]) -> None:
     """Write ``text`` to a stream, or to a file through a temporary file in the same folder
-    that replaces it only when complete (an error never leaves a half-written file)."""
+    that replaces it only when complete (an error never leaves a half-written file; a link is
+    followed to the file it names; a device or a folder is refused)."""
     if not isinstance(target, (str, os.PathLike)):
         target.write(text)
         return
@@ -313,9 +314,8 @@ def _write_atomically(text: str, target: str | os.PathLike | IO[str]) -> None:
         return
     try:
         write_atomically(target, text.encode("utf-8"))
-    except OSError as error:
-        raise ModelError(f"{os.fspath(target)}: cannot write the file: "
-                         f"{error.strerror or error}") from None
+    except OutputError as error:
+        raise ModelError(str(error)) from None
 
 
 def save_model(model: KripkeModel, target: str | os.PathLike | IO[str], *,

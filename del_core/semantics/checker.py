@@ -53,6 +53,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from del_core.budget import Budget
 from del_core.errors import DelError, ModelError
 from del_core.models.events import EventModel, event_model_cycle
 from del_core.models.kripke import KripkeModel
@@ -169,7 +170,9 @@ class Checker:
     and event updates inside formulas get checkers of their own, built once and kept.
     Extensions are read-only arrays owned by the memo, which keeps one byte per world for each
     distinct sub-formula seen as long as the checker lives. ``event_models`` names the event
-    models that ``[E:e]ψ`` formulas refer to.
+    models that ``[E:e]ψ`` formulas refer to; ``budget`` (default ``Budget()``) bounds the
+    products they build: one over budget is a ``BudgetError`` naming the modality and its
+    nesting depth, raised before the product is built.
 
     >>> import numpy as np
     >>> from del_core.models.kripke import KripkeModel
@@ -183,11 +186,14 @@ class Checker:
     """
 
     def __init__(self, model: KripkeModel,
-                 event_models: Mapping[str, EventModel] | None = None) -> None:
+                 event_models: Mapping[str, EventModel] | None = None, *,
+                 budget: Budget | None = None) -> None:
         if not isinstance(model, KripkeModel):
             raise TypeError(f"expected a KripkeModel, got {type(model).__name__}")
         self._model = model
         self._event_models: Mapping[str, EventModel] = MappingProxyType(dict(event_models or {}))
+        self._budget = budget or Budget()
+        self._depth = 0  # how many announcements and updates inside a formula led here
         self._extensions: dict[Formula, np.ndarray] = {}
         self._intersections: dict[tuple[str, tuple[str, ...]], Relation] = {}
         self._closures: dict[tuple[str, tuple[str, ...]], TransitiveClosure] = {}
@@ -204,6 +210,18 @@ class Checker:
     def event_models(self) -> Mapping[str, EventModel]:
         """The event models ``[E:e]ψ`` can name, by name (read-only)."""
         return self._event_models
+
+    @property
+    def budget(self) -> Budget:
+        """The size budget the products of ``[E:e]ψ`` are checked against before they are
+        built (and that the checkers of derived models share)."""
+        return self._budget
+
+    def _derived(self, model: KripkeModel) -> Checker:
+        """A checker of a model derived inside a formula: same event models, same budget."""
+        derived = Checker(model, self._event_models, budget=self._budget)
+        derived._depth = self._depth + 1
+        return derived
 
     @property
     def computed(self) -> int:
@@ -290,8 +308,8 @@ class Checker:
         if announced not in self._restrictions:
             kept = np.flatnonzero(self.extension(announced))
             restricted = self._model.restrict(kept)
-            self._restrictions[announced] = Restriction(
-                Checker(restricted, self._event_models), readonly(kept))
+            self._restrictions[announced] = Restriction(self._derived(restricted),
+                                                        readonly(kept))
         return self._restrictions[announced]
 
     def event_model(self, name: str) -> EventModel:
@@ -335,9 +353,11 @@ class Checker:
                     "cannot use [E:e] of that event model, directly or through others")
             event_model.check_agents(self._model.agents)
             product, world_of, event_of = product_model(
-                self._model, event_model, self.preconditions(event_model), self.extension)
+                self._model, event_model, self.preconditions(event_model), self.extension,
+                budget=self._budget, step=f"[{name}] at nesting depth {self._depth + 1} (the "
+                f"product with event model {name!r})")
             self._products[name] = Product(
-                Checker(product, self._event_models), event_model,
+                self._derived(product), event_model,
                 readonly(np.asarray(world_of, dtype=np.int64)),
                 readonly(np.asarray(event_of, dtype=np.int64)))
         return self._products[name]

@@ -22,24 +22,28 @@ an evaluator of formulas on M. Vectorised: no Python loop over worlds.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 
 import numpy as np
 
+from del_core.budget import Budget
 from del_core.errors import UpdateError
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.syntax.formula import Bottom, Formula, Top
 
-__all__ = ["pair_names", "product_model", "relation_product", "updated_valuation"]
+__all__ = ["pair_names", "product_atoms", "product_model", "relation_product",
+           "updated_valuation"]
 
 Evaluate = Callable[[Formula], np.ndarray]
 """The extension over M's worlds of a formula (a postcondition), evaluated before the update."""
 
 
 def product_model(
-    model: KripkeModel, event_model: EventModel, preconditions: np.ndarray, evaluate: Evaluate
+    model: KripkeModel, event_model: EventModel, preconditions: np.ndarray, evaluate: Evaluate,
+    *, budget: Budget | None = None, step: str = "the product update",
 ) -> tuple[KripkeModel, np.ndarray, np.ndarray]:
     """M ⊗ E over the pairs (w, e) where ``preconditions[w, e]``, and each new world's origin
     (``world_of[k]`` in M, ``event_of[k]`` in E), pairs in row-major order.
@@ -47,22 +51,32 @@ def product_model(
     Relations: (w, e) R_a (v, f) iff w R_a v and e R_a f; an agent has a belief relation in the
     product when it has one in M or in E. Designated: the surviving pairs of designated worlds
     and designated events (possibly none). The agents must already agree (not checked here).
+
+    Before anything is built, the product's worlds, valuation entries and relation entries are
+    counted (from the precondition matrix, the blocks' sizes and the relations' row lengths)
+    and checked against ``budget`` (default ``Budget()``): a ``BudgetError`` names ``step``
+    and the size the product would have reached.
     """
+    budget = budget or Budget()
+    n_new = int(np.count_nonzero(preconditions))
+    atoms = product_atoms(model, event_model)
+    budget.check(step, worlds=n_new, atoms=len(atoms))
     world_of, event_of = np.nonzero(preconditions)
-
-    def multiply(world_relation: Relation, event_relation: Relation) -> Relation:
-        return relation_product(world_relation, event_relation, world_of, event_of)
-
-    knowledge = {
-        agent: multiply(model.knowledge[agent], event_model.knowledge[agent])
-        for agent in model.agents
-    }
-    belief = {
-        agent: multiply(model.belief_relation(agent), event_model.belief_relation(agent))
-        for agent in model.agents
-        if agent in model.belief or agent in event_model.belief
-    }
-    atoms, valuation = updated_valuation(model, event_model, evaluate, world_of, event_of)
+    pairs = {("knowledge", agent): (model.knowledge[agent], event_model.knowledge[agent])
+             for agent in model.agents}
+    pairs |= {("belief", agent): (model.belief_relation(agent), event_model.belief_relation(agent))
+              for agent in model.agents if agent in model.belief or agent in event_model.belief}
+    plans: dict[tuple[int, int], _RelationProduct] = {}  # one per distinct pair of relations
+    for world_relation, event_relation in pairs.values():
+        key = (id(world_relation), id(event_relation))
+        if key not in plans:
+            plans[key] = _RelationProduct(world_relation, event_relation, world_of, event_of)
+    budget.check(step, worlds=n_new, atoms=len(atoms),
+                 relation_entries=sum(plan.entries for plan in plans.values()))
+    built = {key: plan.build() for key, plan in plans.items()}
+    relation = {name: built[id(world_relation), id(event_relation)]
+                for name, (world_relation, event_relation) in pairs.items()}
+    valuation = updated_valuation(model, event_model, evaluate, world_of, event_of)[1]
     event_designated = np.zeros(event_model.n_events, dtype=bool)
     event_designated[list(event_model.designated)] = True
     designated = np.flatnonzero(model.designated_mask[world_of] & event_designated[event_of])
@@ -71,9 +85,10 @@ def product_model(
         world_names=pair_names(model, event_model, world_of, event_of),
         atoms=atoms,
         valuation=valuation,
-        knowledge=knowledge,
+        knowledge={agent: relation["knowledge", agent] for agent in model.agents},
         designated=tuple(designated.tolist()),
-        belief=belief,
+        belief={agent: relation["belief", agent] for agent in model.agents
+                if ("belief", agent) in relation},
     )
     return product, world_of, event_of
 
@@ -83,8 +98,163 @@ def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
     total = int(counts.sum())
     if total == 0:
         return np.zeros(0, dtype=np.int64)
-    offsets = np.repeat(np.cumsum(counts) - counts, counts)
-    return np.repeat(starts, counts) + (np.arange(total) - offsets)
+    ranges = np.repeat(np.asarray(starts, dtype=np.int64) - (np.cumsum(counts) - counts), counts)
+    ranges += np.arange(total)
+    return ranges
+
+
+#: How many relation entries (and successor look-ups) the kernel builds at a time: its working
+#: memory stays near 50 MB however large the product's relations are.
+_CHUNK = 2**21
+
+
+def _chunks(items: np.ndarray, weights: np.ndarray) -> list[np.ndarray]:
+    """``items`` cut into consecutive runs of about ``_CHUNK`` total weight each."""
+    if items.size == 0:
+        return []
+    cumulative = np.cumsum(weights)
+    cuts = np.searchsorted(cumulative, np.arange(_CHUNK, int(cumulative[-1]), _CHUNK),
+                           side="right")
+    return [run for run in np.split(items, np.unique(cuts)) if run.size]
+
+
+@dataclass(frozen=True)
+class _SuccessorRuns:
+    """A relation as each world's successors in runs of consecutive worlds: world w's runs are
+    ``first[r]``, ..., ``first[r] + size[r] - 1`` for r in ``low[w]:high[w]``. A partition's
+    blocks and a product's rows are few long runs, so sums over successors and the product's
+    entries cost per run and per entry, never per successor looked up one by one."""
+
+    low: np.ndarray
+    high: np.ndarray
+    first: np.ndarray
+    size: np.ndarray
+
+    @classmethod
+    def of(cls, relation: Relation) -> _SuccessorRuns:
+        if isinstance(relation, Partition):  # the rows are the blocks, shared by their worlds
+            members = np.argsort(relation.labels, kind="stable")
+            sizes = np.bincount(relation.labels)
+            starts = np.cumsum(sizes) - sizes
+            runs = cls._runs(members, starts, sizes)
+            return cls(runs.low[relation.labels], runs.high[relation.labels], runs.first,
+                       runs.size)
+        matrix = relation.to_csr()
+        return cls._runs(matrix.indices, matrix.indptr[:-1].astype(np.int64),
+                         np.diff(matrix.indptr).astype(np.int64))
+
+    @classmethod
+    def _runs(cls, indices: np.ndarray, starts: np.ndarray, counts: np.ndarray
+              ) -> _SuccessorRuns:
+        """The runs of rows given as sorted ``indices[starts[i]:][:counts[i]]`` (a chunk at a
+        time: the relation may have hundreds of millions of entries)."""
+        opens = np.ones(indices.size, dtype=bool)
+        for low in range(1, indices.size, _CHUNK):
+            high = min(low + _CHUNK, indices.size)
+            np.not_equal(indices[low:high], indices[low - 1:high - 1] + 1, out=opens[low:high])
+        opens[starts[counts > 0]] = True
+        positions = np.flatnonzero(opens)
+        size = np.diff(np.append(positions, indices.size))
+        return cls(np.searchsorted(positions, starts), np.searchsorted(positions, starts + counts),
+                   indices[positions], size)
+
+    def sums(self, values: np.ndarray) -> np.ndarray:
+        """Per world, the sum of the integer ``values`` (one per world) over its successors."""
+        running = np.zeros(values.size + 1, dtype=np.int64)
+        np.cumsum(values, out=running[1:])
+        per_run = np.zeros(self.first.size + 1, dtype=np.int64)
+        np.cumsum(running[self.first + self.size] - running[self.first], out=per_run[1:])
+        return per_run[self.high] - per_run[self.low]
+
+
+class _RelationProduct:
+    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs: its size
+    (``entries``) first, computed from block sizes and row lengths, then, when asked, the
+    relation itself.
+
+    Two partitions give the partition of (block of w, block of e) pairs (one entry per world).
+    Otherwise, the events are taken in groups that share their successors (a block of E's
+    partition, or one event of a sparse relation): a new world k = (w, e) of a group relates to
+    every new world (v, f) of each successor v of w, f a successor of e; the number of those
+    is a sum over w's successors, so every row's length is known before any entry is made, and
+    the entries are then written straight into place, a bounded chunk at a time."""
+
+    def __init__(self, world_relation: Relation, event_relation: Relation,
+                 world_of: np.ndarray, event_of: np.ndarray) -> None:
+        self._world_relation = world_relation
+        self._event_relation = event_relation
+        self._world_of = np.asarray(world_of, dtype=np.int64)
+        self._event_of = np.asarray(event_of, dtype=np.int64)
+        if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
+            # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
+            # np.unique(..., return_inverse=True), in order of their first world.
+            self._keys: np.ndarray | None = (world_relation.labels[self._world_of]
+                                             * event_relation.n_blocks
+                                             + event_relation.labels[self._event_of])
+            self.entries = len(self._world_of)
+            return
+        self._keys = None
+        self._successors = _SuccessorRuns.of(world_relation)
+        self._row_counts = np.zeros(len(self._world_of), dtype=np.int64)
+        for sources, _, _, reach in self._runs():
+            self._row_counts[sources] = reach[self._world_of[sources]]
+        self.entries = int(self._row_counts.sum())
+
+    def _runs(self) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+        """Per group of events with the same successors: the new worlds of those events
+        (``sources``), the new worlds of their successor events (``targets``, sorted), how
+        many targets each old world has, and how many each old world reaches in one step."""
+        world_of, event_of = self._world_of, self._event_of
+        n_old = self._world_relation.n_worlds
+        by_event = np.argsort(event_of, kind="stable")  # each event's new worlds, in order
+        bounds = np.searchsorted(event_of[by_event], np.arange(self._event_relation.n_worlds + 1))
+
+        def new_worlds(events: np.ndarray) -> np.ndarray:
+            runs = [by_event[bounds[e]:bounds[e + 1]] for e in events.tolist()]
+            return np.concatenate(runs) if runs else np.zeros(0, dtype=np.int64)
+
+        if isinstance(self._event_relation, Partition):
+            groups = [(block, block) for block in self._event_relation.blocks()]
+        else:
+            groups = [(np.array([e]), self._event_relation.successors(e))
+                      for e in range(self._event_relation.n_worlds)]
+        for events, successor_events in groups:
+            sources = np.sort(new_worlds(events))
+            if sources.size == 0:
+                continue
+            targets = np.sort(new_worlds(successor_events))
+            per_world = np.bincount(world_of[targets], minlength=n_old)
+            yield sources, targets, per_world, self._successors.sums(per_world)
+
+    def build(self) -> Relation:
+        if self._keys is not None:
+            return Partition(self._keys)
+        import scipy.sparse as sp
+
+        n_new = len(self._world_of)
+        indptr = np.zeros(n_new + 1, dtype=np.int64)
+        np.cumsum(self._row_counts, out=indptr[1:])
+        index_type = np.int32 if max(n_new, self.entries) < 2**31 else np.int64
+        columns = np.empty(self.entries, dtype=index_type)
+        successors, rows = self._successors, self._row_counts
+        for sources, targets, per_world, _ in self._runs():
+            first_target = np.zeros(per_world.size + 1, dtype=np.int64)
+            np.cumsum(per_world, out=first_target[1:])
+            low, high = successors.low, successors.high
+            weights = high[self._world_of[sources]] - low[self._world_of[sources]] + rows[sources]
+            for chunk in _chunks(sources, weights):
+                worlds = self._world_of[chunk]
+                runs = _ranges(low[worlds], high[worlds] - low[worlds])
+                begin = first_target[successors.first[runs]]
+                end = first_target[successors.first[runs] + successors.size[runs]]
+                picked = targets[_ranges(begin, end - begin)]
+                if chunk[-1] - chunk[0] + 1 == chunk.size:  # consecutive rows: one slice
+                    columns[indptr[chunk[0]]:indptr[chunk[-1] + 1]] = picked
+                else:
+                    columns[_ranges(indptr[chunk], rows[chunk])] = picked
+        matrix = sp.csr_matrix((np.ones(self.entries, dtype=bool), columns,
+                                indptr.astype(index_type)), shape=(n_new, n_new))
+        return SparseRelation(matrix)
 
 
 def relation_product(
@@ -93,36 +263,16 @@ def relation_product(
     world_of: np.ndarray,
     event_of: np.ndarray,
 ) -> Relation:
-    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs.
+    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs (w, e) =
+    (``world_of[k]``, ``event_of[k]``), ordered by world: the partition of (block of w, block
+    of e) pairs for two partitions, else a sparse relation with sorted rows."""
+    return _RelationProduct(world_relation, event_relation, world_of, event_of).build()
 
-    Two partitions give the partition of (block of w, block of e) pairs. Otherwise each new
-    world k = (w, e) takes every successor v of w, every new world l = (v, f) (the new worlds
-    of one old world are contiguous, since the pairs are ordered by world), and keeps l where
-    the (small, dense) event relation relates e to f: a few array operations over the edges,
-    rows and columns coming out sorted."""
-    if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
-        # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
-        # np.unique(..., return_inverse=True), in order of their first world.
-        return Partition(world_relation.labels[world_of] * event_relation.n_blocks
-                         + event_relation.labels[event_of])
-    import scipy.sparse as sp
 
-    matrix = world_relation.to_csr()
-    n_new = len(world_of)
-    first = np.searchsorted(world_of, np.arange(matrix.shape[0] + 1))
-    starts = matrix.indptr[world_of].astype(np.int64)
-    counts = matrix.indptr[world_of + 1].astype(np.int64) - starts
-    sources = np.repeat(np.arange(n_new), counts)
-    successors = matrix.indices[_ranges(starts, counts)].astype(np.int64)
-    spans = first[successors + 1] - first[successors]
-    rows = np.repeat(sources, spans)
-    columns = _ranges(first[successors], spans)
-    kept = event_relation.to_csr().toarray()[event_of[rows], event_of[columns]]
-    rows, columns = rows[kept], columns[kept]
-    indptr = np.zeros(n_new + 1, dtype=np.int64)
-    np.cumsum(np.bincount(rows, minlength=n_new), out=indptr[1:])
-    return SparseRelation(sp.csr_matrix((np.ones(rows.size, dtype=bool), columns, indptr),
-                                        shape=(n_new, n_new)))
+def product_atoms(model: KripkeModel, event_model: EventModel) -> tuple[str, ...]:
+    """The product's atoms: the model's, then the atoms only postconditions assign, sorted."""
+    return model.atoms + tuple(atom for atom in sorted(event_model.changed_atoms())
+                               if atom not in model.atoms)
 
 
 def updated_valuation(
@@ -141,7 +291,7 @@ def updated_valuation(
     surviving pairs in one step, so the cost grows with pairs times assigned atoms, never with
     worlds times events, and constant postconditions cost no evaluation at all."""
     changed = sorted(event_model.changed_atoms())
-    atoms = model.atoms + tuple(atom for atom in changed if atom not in model.atoms)
+    atoms = product_atoms(model, event_model)
     valuation = np.zeros((len(world_of), len(atoms)), dtype=bool)
     valuation[:, : len(model.atoms)] = model.valuation[world_of]
     if not changed:

@@ -38,7 +38,9 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from del_core.budget import Budget
 from del_core.errors import UpdateError
+from del_core.messages import quoted, quoted_list, shortened
 from del_core.models.event_builders import announcement_event
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
@@ -58,6 +60,7 @@ def product_with_origins(
     *,
     event_models: Mapping[str, EventModel] | None = None,
     checker: checking.Checker | None = None,
+    budget: Budget | None = None,
 ) -> tuple[KripkeModel, np.ndarray, np.ndarray]:
     """The full product M ⊗ E over every pair (w, e) with M, w ⊨ pre(e), and each new world's
     origin: ``world_of[k]``, ``event_of[k]`` are the world of M and the event of E that new world
@@ -68,7 +71,8 @@ def product_with_origins(
     event models that dynamic sub-formulas of pre- and postconditions refer to. ``checker``, a
     :class:`~del_core.semantics.checker.Checker` of ``model``, lends its memo (and its event
     models) to the pre- and postconditions, so what the caller has already evaluated is not
-    evaluated again; it excludes ``event_models``.
+    evaluated again; it excludes ``event_models``. A product larger than ``budget`` (default:
+    the checker's, else ``Budget()``) is a ``BudgetError``, raised before it is built.
 
     >>> import numpy as np
     >>> from del_core.models.kripke import KripkeModel
@@ -88,14 +92,14 @@ def product_with_origins(
     """
     event_model.check_agents(model.agents)
     if checker is None:
-        before = checking.Checker(model, event_models)
+        before = checking.Checker(model, event_models, budget=budget)
     elif checker.model is not model or event_models is not None:
         raise ValueError("the checker must be one of this model, and comes with its own "
                          "event models")
     else:
         before = checker
     return product_model(model, event_model, before.preconditions(event_model),
-                         before.extension)
+                         before.extension, budget=budget or before.budget)
 
 
 def product_update(
@@ -104,12 +108,14 @@ def product_update(
     *,
     event: str | None = None,
     event_models: Mapping[str, EventModel] | None = None,
+    budget: Budget | None = None,
 ) -> KripkeModel:
     """The public update M ⊗ E with every designated event of E, or with the one named
     ``event``: the full product, pointed at the surviving designated pairs.
 
     Raises ``UpdateError`` when no designated world survives (every designated event's
-    precondition is false at every designated world) or when the agents differ.
+    precondition is false at every designated world) or when the agents differ, and
+    ``BudgetError`` before building a product larger than ``budget`` (default ``Budget()``).
 
     >>> import numpy as np
     >>> from del_core.models.kripke import KripkeModel
@@ -124,10 +130,13 @@ def product_update(
     """
     if event is not None:
         event_model = event_model.with_designated([event])
-    product, _, _ = product_with_origins(model, event_model, event_models=event_models)
+    product, _, _ = product_with_origins(model, event_model, event_models=event_models,
+                                         budget=budget)
     if not product.designated:
-        events = ", ".join(f"{event_model.event_names[e]!r} ({event_model.preconditions[e]})"
-                           for e in event_model.designated)
+        events = ", ".join(f"{quoted(event_model.event_names[e])} "
+                           f"({shortened(str(event_model.preconditions[e]))})"
+                           for e in event_model.designated[:_NAMES_SHOWN])
+        events += ", ..." if len(event_model.designated) > _NAMES_SHOWN else ""
         which = events if len(event_model.designated) == 1 else f"each of {events}"
         raise UpdateError(f"no designated world survives: the precondition of {which} is false "
                           f"at every designated world ({_designated_names(model)})")
@@ -139,11 +148,13 @@ def announce(
     formula: Formula | str,
     *,
     event_models: Mapping[str, EventModel] | None = None,
+    budget: Budget | None = None,
 ) -> KripkeModel:
     """The public announcement of φ: the sub-model on the worlds where φ holds, names kept
     (designated: the designated worlds where φ holds).
 
-    Raises ``UpdateError`` when φ is false at every designated world.
+    Raises ``UpdateError`` when φ is false at every designated world; ``budget`` bounds the
+    products that ``[E:e]`` inside φ builds (default ``Budget()``).
 
     >>> import numpy as np
     >>> from del_core.models.kripke import KripkeModel
@@ -155,9 +166,10 @@ def announce(
     True
     """
     announced = as_formula(formula)
-    holds = checking.extension(model, announced, event_models)
+    holds = checking.Checker(model, event_models, budget=budget).extension(announced)
     if not holds[list(model.designated)].any():
-        raise UpdateError(f"cannot announce {announced}: it is false at every designated world "
+        raise UpdateError(f"cannot announce {shortened(str(announced))}: it is false at every "
+                          "designated world "
                           f"({_designated_names(model)}){_unknown_atoms_note(model, announced)}")
     return model.restrict(holds)
 
@@ -174,10 +186,10 @@ def _unknown_atoms_note(model: KripkeModel, formula: Formula) -> str:
     if not unknown:
         return ""
     return (f"; the model never mentions {'atom' if len(unknown) == 1 else 'atoms'} "
-            f"{', '.join(map(repr, unknown))}")
+            f"{quoted_list(unknown)}")
 
 
 def _designated_names(model: KripkeModel) -> str:
-    names = [model.world_names[w] for w in model.designated[:_NAMES_SHOWN]]
+    names = [shortened(model.world_names[w]) for w in model.designated[:_NAMES_SHOWN]]
     more = ", ..." if len(model.designated) > _NAMES_SHOWN else ""
     return (", ".join(names) + more) if names else "none"

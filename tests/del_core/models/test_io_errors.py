@@ -143,13 +143,13 @@ def test_dict_input_with_python_types():
         model_from_dict({**SPEC_MODEL, "designated": {"w0"}})
 
 
-def test_long_formulas_are_shortened_in_messages():
+def test_long_formulas_are_shortened_around_the_error_in_messages():
     long = "p & " * 40 + "("
     data = {**SPEC_EVENT_MODEL, "events": {"e0": {"pre": long}, "e1": {}}}
     with pytest.raises(ModelError) as caught:
         event_model_from_dict(data)
     first_line = str(caught.value).splitlines()[0]
-    assert first_line.startswith(f"<dict>: events.e0.pre: formula '{long[:57]}...' does not "
+    assert first_line.startswith(f"<dict>: events.e0.pre: formula '...{long[-60:]}' does not "
                                  "parse: line 1, column 162:")
 
 

@@ -1,0 +1,78 @@
+"""The size budget: how large a model del_core will load or build before it refuses, so that
+a model that would exhaust memory (a chain of updates whose relations explode, a file whose
+valuation would need gigabytes) fails at once, with a message naming the step and the size it
+would have reached, instead of after minutes of swapping.
+
+Sizes are counted before anything is built: worlds, relation entries (the pairs of every
+sparse relation, one entry per world for a partition, whose blocks are stored as labels) and
+valuation entries (worlds x atoms, one byte each in the valuation matrix). One ``Budget`` is
+given to whatever loads or updates models (``load_model_file``, ``product_update``,
+``Checker``) and to any other backend that needs the same kind of limit.
+
+>>> budget = Budget(max_worlds=1000)
+>>> budget
+Budget(max_worlds=1000, max_relation_entries=20000, max_valuation_entries=100000)
+>>> budget.check("the product update", worlds=800, relation_entries=640_000)
+Traceback (most recent call last):
+    ...
+del_core.errors.BudgetError: the product update would have 800 worlds and 640,000 relation ...
+"""
+
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass
+from typing import ClassVar
+
+from del_core.errors import BudgetError
+
+__all__ = ["Budget"]
+
+
+@dataclass(frozen=True)
+class Budget:
+    """At most ``max_worlds`` worlds, ``max_relation_entries`` relation entries (knowledge and
+    belief relations together) and ``max_valuation_entries`` valuation entries in any one model.
+
+    The two entry limits default to 20 and 100 per world of ``max_worlds``, so one number
+    scales the whole budget; the defaults (10 million worlds, 200 million relation entries,
+    a billion valuation entries) keep a model within a few gigabytes.
+    """
+
+    max_worlds: int = 10_000_000
+    max_relation_entries: int | None = None
+    max_valuation_entries: int | None = None
+
+    RELATION_ENTRIES_PER_WORLD: ClassVar[int] = 20
+    VALUATION_ENTRIES_PER_WORLD: ClassVar[int] = 100
+
+    def __post_init__(self) -> None:
+        defaults = {"max_relation_entries": self.RELATION_ENTRIES_PER_WORLD,
+                    "max_valuation_entries": self.VALUATION_ENTRIES_PER_WORLD}
+        for name in ("max_worlds", *defaults):
+            value = getattr(self, name)
+            if value is None and name in defaults:
+                object.__setattr__(self, name, defaults[name] * self.max_worlds)
+            elif (not isinstance(value, numbers.Integral) or isinstance(value, bool)
+                  or value < 1):
+                raise ValueError(f"Budget.{name} must be a positive integer, not {value!r}")
+
+    def check(self, step: str, *, worlds: int, atoms: int = 0, relation_entries: int = 0
+              ) -> None:
+        """Raise ``BudgetError`` when a model of ``worlds`` worlds, ``atoms`` atoms and
+        ``relation_entries`` relation entries, which ``step`` would build, is over budget."""
+        if worlds > self.max_worlds:
+            raise BudgetError(step, "worlds", worlds, self.max_worlds)
+        valuation = worlds * atoms
+        if valuation > self.max_valuation_entries:  # type: ignore[operator]  # set by then
+            raise BudgetError(step, "valuation entries", valuation, self.max_valuation_entries,
+                              f"{worlds:,} worlds x {atoms:,} atoms = {valuation:,} valuation "
+                              f"entries ({_gigabytes(valuation)} as a dense matrix)")
+        if relation_entries > self.max_relation_entries:  # type: ignore[operator]
+            raise BudgetError(step, "relation entries", relation_entries,
+                              self.max_relation_entries,
+                              f"{worlds:,} worlds and {relation_entries:,} relation entries")
+
+
+def _gigabytes(size: int) -> str:
+    return f"{size / 1e9:.1f} GB"

@@ -1,0 +1,64 @@
+"""How error messages show what a user wrote: long texts shortened to a window (around the
+place of the error when there is one) and control characters escaped, so that a message stays
+one readable line whatever the input (a 100,000-character formula, an escape sequence).
+
+>>> quoted("p & q")
+"'p & q'"
+>>> quoted("p & " * 30 + "q", width=20)
+"'p & p & ... & p & q'"
+>>> shortened("abcdefghijklmnopqrstuvwxyz", width=10, at=13)
+'...ijklmnopqr...'
+>>> quoted_list(["a", "b", "c", "d", "e", "f", "g"])
+"'a', 'b', 'c', 'd', 'e', ... (7 in all)"
+>>> escaped("p \\x1b[31m\\tq")
+'p \\\\x1b[31m\\tq'
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+__all__ = ["QUOTED_WIDTH", "escaped", "quoted", "quoted_list", "shortened"]
+
+#: How many characters of a user's text a message quotes.
+QUOTED_WIDTH = 60
+#: How many items of a list a message quotes.
+LISTED = 5
+
+_CUT = "..."
+
+
+def shortened(text: str, width: int = QUOTED_WIDTH, at: int | None = None) -> str:
+    """``text`` when it has at most ``width`` characters; otherwise ``width`` of them, with
+    ``...`` where it is cut: a window around index ``at`` when given, else its beginning and
+    its end (where a formula's shape shows)."""
+    if len(text) <= width:
+        return text
+    if at is None:
+        head = (width + 1) // 2
+        return f"{text[:head].rstrip()} {_CUT} {text[len(text) - (width - head):].lstrip()}"
+    start = max(0, min(at - width // 2, len(text) - width))
+    end = start + width
+    return (_CUT if start else "") + text[start:end] + (_CUT if end < len(text) else "")
+
+
+def quoted(text: str, width: int = QUOTED_WIDTH, at: int | None = None) -> str:
+    """``text`` shortened (as :func:`shortened`) in quotes, every character that does not print
+    written as its escape (``'\\x1b'``), as Python's ``repr`` writes it."""
+    return repr(shortened(text, width, at))
+
+
+def quoted_list(texts: Sequence[str], count: int = LISTED) -> str:
+    """The first ``count`` texts, each quoted, separated by commas, and how many there are in
+    all when that is more."""
+    shown = ", ".join(quoted(text) for text in texts[:count])
+    return shown + (f", ... ({len(texts)} in all)" if len(texts) > count else "")
+
+
+def escaped(text: str) -> str:
+    """``text`` with each character that does not print (controls, line separators, bidi
+    overrides) written as its escape, tabs kept: safe to echo to a terminal."""
+    if text.isprintable():
+        return text
+    return "".join(character if character == "\t" or character.isprintable()
+                   else repr(character)[1:-1] for character in text)
