@@ -22,14 +22,18 @@ from del_core._version import __version__ as __version__
 
 # Each public name and the module that defines it, one a line.
 _EXPORTS = {
+    "Budget": "del_core.budget",
     "from_networkx": "del_core.convert",
     "to_networkx": "del_core.convert",
+    "BudgetError": "del_core.errors",
     "DelError": "del_core.errors",
     "FormulaError": "del_core.errors",
     "FormulaSyntaxError": "del_core.errors",
     "FormulaTypeError": "del_core.errors",
+    "InputTooLargeError": "del_core.errors",
     "ModelError": "del_core.errors",
     "NotAnAtomError": "del_core.errors",
+    "OutputError": "del_core.errors",
     "UnknownAgentError": "del_core.errors",
     "UpdateError": "del_core.errors",
     "ModelFile": "del_core.io",
@@ -129,6 +133,8 @@ __all__ = [
     "AtomicFormula",
     "Believes",
     "Bottom",
+    "Budget",
+    "BudgetError",
     "Checker",
     "CommonBelief",
     "CommonKnowledge",
@@ -145,6 +151,7 @@ __all__ = [
     "FormulaTypeError",
     "Iff",
     "Implies",
+    "InputTooLargeError",
     "KripkeModel",
     "Knows",
     "KnowsWhether",
@@ -154,6 +161,7 @@ __all__ = [
     "NotAnAtomError",
     "Observes",
     "Or",
+    "OutputError",
     "Partition",
     "Predicate",
     "Relation",
@@ -222,14 +230,18 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
+    from del_core.budget import Budget
     from del_core.convert import from_networkx, to_networkx
     from del_core.errors import (
+        BudgetError,
         DelError,
         FormulaError,
         FormulaSyntaxError,
         FormulaTypeError,
+        InputTooLargeError,
         ModelError,
         NotAnAtomError,
+        OutputError,
         UnknownAgentError,
         UpdateError,
     )

@@ -7,11 +7,16 @@ whose message names the file (``<stdin>`` for ``-``), the place inside it and wh
     muddy.json: relations.a.partition[1][0]: world 'w3' is in two blocks (also at ...)
     muddy.json: line 3, column 7: malformed JSON: Expecting ',' delimiter
 
+Every input is read with a size limit (``MAX_INPUT_SIZE``, 256 MiB, unless ``max_input_size``
+says otherwise): devices are refused, a pipe that nothing writes to is an error at once, and a
+model larger than the size budget (``del_core.Budget``) is refused before it is built.
+
 Loading is vectorised where the files are large: the valuation and the relations are built by
 dictionary lookups and numpy, never by Python work per world beyond one lookup, so a file of
 2^16 worlds with 16 partitions (30 MB) loads in under a second. Saving writes deterministic,
 readable JSON (one world, one block or one edge per line) through a temporary file in the target
-folder that replaces the target only once it is complete. Nothing is ever evaluated or
+folder that replaces the target only once it is complete (a link is followed to the file it
+names; a device or a folder is refused). Nothing is ever evaluated or
 unpickled: atoms and formulas go through the formula parser.
 
 The package reads in three steps, one module each: ``sources`` (a path, an open file or ``-``,
@@ -46,6 +51,7 @@ _EXPORTS = {
     "load_model_file": "reading",
     "model_file_from_dict": "reading",
     "model_from_dict": "reading",
+    "MAX_INPUT_SIZE": "sources",
     "Source": "sources",
     "dumps_event_model": "writing",
     "dumps_model": "writing",
@@ -65,7 +71,7 @@ if TYPE_CHECKING:
         model_file_from_dict,
         model_from_dict,
     )
-    from del_core.io.sources import Source
+    from del_core.io.sources import MAX_INPUT_SIZE, Source
     from del_core.io.writing import (
         dumps_event_model,
         dumps_model,
@@ -76,6 +82,7 @@ if TYPE_CHECKING:
     )
 
 __all__ = [
+    "MAX_INPUT_SIZE",
     "ModelFile",
     "Source",
     "load_model_file",

@@ -22,7 +22,7 @@ an evaluator of formulas on M. Vectorised: no Python loop over worlds.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,10 +67,12 @@ def product_model(
     pairs |= {("belief", agent): (model.belief_relation(agent), event_model.belief_relation(agent))
               for agent in model.agents if agent in model.belief or agent in event_model.belief}
     plans: dict[tuple[int, int], _RelationProduct] = {}  # one per distinct pair of relations
+    runs: dict[int, _SuccessorRuns] = {}
     for world_relation, event_relation in pairs.values():
         key = (id(world_relation), id(event_relation))
         if key not in plans:
-            plans[key] = _RelationProduct(world_relation, event_relation, world_of, event_of)
+            plans[key] = _RelationProduct(world_relation, event_relation, world_of, event_of,
+                                          runs)
     budget.check(step, worlds=n_new, atoms=len(atoms),
                  relation_entries=sum(plan.entries for plan in plans.values()))
     built = {key: plan.build() for key, plan in plans.items()}
@@ -113,6 +115,8 @@ def _chunks(items: np.ndarray, weights: np.ndarray) -> list[np.ndarray]:
     if items.size == 0:
         return []
     cumulative = np.cumsum(weights)
+    if cumulative[-1] <= _CHUNK:
+        return [items]
     cuts = np.searchsorted(cumulative, np.arange(_CHUNK, int(cumulative[-1]), _CHUNK),
                            side="right")
     return [run for run in np.split(items, np.unique(cuts)) if run.size]
@@ -158,13 +162,32 @@ class _SuccessorRuns:
         return cls(np.searchsorted(positions, starts), np.searchsorted(positions, starts + counts),
                    indices[positions], size)
 
-    def sums(self, values: np.ndarray) -> np.ndarray:
-        """Per world, the sum of the integer ``values`` (one per world) over its successors."""
-        running = np.zeros(values.size + 1, dtype=np.int64)
-        np.cumsum(values, out=running[1:])
-        per_run = np.zeros(self.first.size + 1, dtype=np.int64)
-        np.cumsum(running[self.first + self.size] - running[self.first], out=per_run[1:])
-        return per_run[self.high] - per_run[self.low]
+
+@dataclass(frozen=True)
+class _Batch:
+    """Some groups of events that share their successors (a block of E's partition, or one
+    event of a sparse relation), numbered j = 0, 1, ... in the batch: the new worlds of their
+    events (``sources``, group by group, each in order), each one's group and its number of
+    runs of successors; the new worlds of each group's successor events, sorted, laid end to
+    end (``targets``); and for each target of group j at old world v, the key j * n_old + v
+    (``keys``, ascending), where a run of old worlds finds its targets: by binary search, or
+    in ``table`` (how many keys lie below each key value) when that is cheaper."""
+
+    sources: np.ndarray
+    group: np.ndarray
+    runs: np.ndarray
+    targets: np.ndarray
+    keys: np.ndarray
+    table: np.ndarray | None
+
+    def below(self, keys: np.ndarray) -> np.ndarray:
+        """How many target keys lie below each of ``keys``: where its targets begin."""
+        return self.table[keys] if self.table is not None else np.searchsorted(self.keys, keys)
+
+
+#: A chunk of a batch's sources (positions in ``_Batch.sources``), each one's number of runs,
+#: and where each run's entries begin and end in the batch's targets.
+_Visit = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
 class _RelationProduct:
@@ -173,16 +196,17 @@ class _RelationProduct:
     relation itself.
 
     Two partitions give the partition of (block of w, block of e) pairs (one entry per world).
-    Otherwise, the events are taken in groups that share their successors (a block of E's
-    partition, or one event of a sparse relation): a new world k = (w, e) of a group relates to
-    every new world (v, f) of each successor v of w, f a successor of e; the number of those
-    is a sum over w's successors, so every row's length is known before any entry is made, and
-    the entries are then written straight into place, a bounded chunk at a time."""
+    Otherwise a new world k = (w, e) relates to the new worlds (v, f) of each run of
+    consecutive successors v of w whose event f is a successor of e; those of one run are
+    consecutive among e's targets, so a row's length is a few differences of positions, known
+    before any entry is made, and its entries are then slices written straight into place.
+    The events go in batches of groups and the rows in chunks, so the working memory stays
+    bounded whatever the sizes. ``runs`` shares the successor runs of world relations between
+    the products of one update."""
 
     def __init__(self, world_relation: Relation, event_relation: Relation,
-                 world_of: np.ndarray, event_of: np.ndarray) -> None:
-        self._world_relation = world_relation
-        self._event_relation = event_relation
+                 world_of: np.ndarray, event_of: np.ndarray,
+                 runs: dict[int, _SuccessorRuns] | None = None) -> None:
         self._world_of = np.asarray(world_of, dtype=np.int64)
         self._event_of = np.asarray(event_of, dtype=np.int64)
         if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
@@ -194,37 +218,76 @@ class _RelationProduct:
             self.entries = len(self._world_of)
             return
         self._keys = None
-        self._successors = _SuccessorRuns.of(world_relation)
+        self._n_old = world_relation.n_worlds
+        runs = {} if runs is None else runs
+        if id(world_relation) not in runs:
+            runs[id(world_relation)] = _SuccessorRuns.of(world_relation)
+        self._successors = runs[id(world_relation)]
+        self._event_relation = event_relation
         self._row_counts = np.zeros(len(self._world_of), dtype=np.int64)
-        for sources, _, _, reach in self._runs():
-            self._row_counts[sources] = reach[self._world_of[sources]]
+        self._kept: list[tuple[_Batch, list[_Visit]]] = []  # a small product's work, for build
+        for batch in self._batches():
+            visits = list(self._visits(batch, batch.runs))
+            for positions, counts, begin, end in visits:
+                self._row_counts[batch.sources[positions]] = _segment_sums(end - begin, counts)
+            if len(self._world_of) <= _CHUNK:
+                self._kept.append((batch, visits))
         self.entries = int(self._row_counts.sum())
 
-    def _runs(self) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
-        """Per group of events with the same successors: the new worlds of those events
-        (``sources``), the new worlds of their successor events (``targets``, sorted), how
-        many targets each old world has, and how many each old world reaches in one step."""
+    def _batches(self) -> Iterator[_Batch]:
         world_of, event_of = self._world_of, self._event_of
-        n_old = self._world_relation.n_worlds
-        by_event = np.argsort(event_of, kind="stable")  # each event's new worlds, in order
-        bounds = np.searchsorted(event_of[by_event], np.arange(self._event_relation.n_worlds + 1))
-
-        def new_worlds(events: np.ndarray) -> np.ndarray:
-            runs = [by_event[bounds[e]:bounds[e + 1]] for e in events.tolist()]
-            return np.concatenate(runs) if runs else np.zeros(0, dtype=np.int64)
-
-        if isinstance(self._event_relation, Partition):
-            groups = [(block, block) for block in self._event_relation.blocks()]
+        n_new, n_old, relation = len(world_of), self._n_old, self._event_relation
+        partition = isinstance(relation, Partition)
+        group_of = relation.labels[event_of] if partition else event_of
+        n_groups = relation.n_blocks if partition else relation.n_worlds
+        by_group = np.argsort(group_of, kind="stable")  # each group's new worlds, in order
+        per_group = np.bincount(group_of, minlength=n_groups)
+        group_start = np.cumsum(per_group) - per_group
+        if partition:  # a block's targets are its own new worlds
+            target_sizes = per_group
         else:
-            groups = [(np.array([e]), self._event_relation.successors(e))
-                      for e in range(self._event_relation.n_worlds)]
-        for events, successor_events in groups:
-            sources = np.sort(new_worlds(events))
-            if sources.size == 0:
-                continue
-            targets = np.sort(new_worlds(successor_events))
-            per_world = np.bincount(world_of[targets], minlength=n_old)
-            yield sources, targets, per_world, self._successors.sums(per_world)
+            matrix = relation.to_csr()
+            degrees = np.diff(matrix.indptr)
+            target_sizes = _segment_sums(per_group[matrix.indices], degrees)
+        active = np.flatnonzero(per_group)
+        for groups in _chunks(active, per_group[active] + target_sizes[active]):
+            counts = per_group[groups]
+            sources = by_group[_ranges(group_start[groups], counts)]
+            group = np.repeat(np.arange(groups.size), counts)
+            if partition:
+                targets, owner = sources, group
+            else:
+                successor = matrix.indices[_ranges(matrix.indptr[groups], degrees[groups])]
+                found = by_group[_ranges(group_start[successor], per_group[successor])]
+                pair_group = np.repeat(np.arange(groups.size), degrees[groups])
+                merged = np.repeat(pair_group, per_group[successor]) * n_new + found
+                merged.sort()
+                owner = np.repeat(np.arange(groups.size), target_sizes[groups])
+                targets = merged - owner * n_new
+            keys = owner * n_old + world_of[targets]
+            runs = self._runs_of(sources)
+            table = None
+            if groups.size * n_old <= 16 * int(runs.sum()):  # cheaper than the searches
+                table = np.zeros(groups.size * n_old + 1, dtype=np.int64)
+                np.cumsum(np.bincount(keys, minlength=groups.size * n_old), out=table[1:])
+            yield _Batch(sources, group, runs, targets, keys, table)
+
+    def _runs_of(self, sources: np.ndarray) -> np.ndarray:
+        """How many runs of successors each of the new worlds ``sources`` has."""
+        worlds = self._world_of[sources]
+        return self._successors.high[worlds] - self._successors.low[worlds]
+
+    def _visits(self, batch: _Batch, weights: np.ndarray) -> Iterator[_Visit]:
+        """The batch's sources chunk by chunk of about ``_CHUNK`` total weight (``_Visit``)."""
+        successors = self._successors
+        for positions in _chunks(np.arange(batch.sources.size), weights):
+            worlds = self._world_of[batch.sources[positions]]
+            runs = batch.runs[positions]
+            visited = _ranges(successors.low[worlds], runs)
+            first = np.repeat(batch.group[positions], runs) * self._n_old
+            first += successors.first[visited]
+            yield (positions, runs, batch.below(first),
+                   batch.below(first + successors.size[visited]))
 
     def build(self) -> Relation:
         if self._keys is not None:
@@ -232,29 +295,34 @@ class _RelationProduct:
         import scipy.sparse as sp
 
         n_new = len(self._world_of)
+        rows = self._row_counts
         indptr = np.zeros(n_new + 1, dtype=np.int64)
-        np.cumsum(self._row_counts, out=indptr[1:])
+        np.cumsum(rows, out=indptr[1:])
         index_type = np.int32 if max(n_new, self.entries) < 2**31 else np.int64
         columns = np.empty(self.entries, dtype=index_type)
-        successors, rows = self._successors, self._row_counts
-        for sources, targets, per_world, _ in self._runs():
-            first_target = np.zeros(per_world.size + 1, dtype=np.int64)
-            np.cumsum(per_world, out=first_target[1:])
-            low, high = successors.low, successors.high
-            weights = high[self._world_of[sources]] - low[self._world_of[sources]] + rows[sources]
-            for chunk in _chunks(sources, weights):
-                worlds = self._world_of[chunk]
-                runs = _ranges(low[worlds], high[worlds] - low[worlds])
-                begin = first_target[successors.first[runs]]
-                end = first_target[successors.first[runs] + successors.size[runs]]
-                picked = targets[_ranges(begin, end - begin)]
-                if chunk[-1] - chunk[0] + 1 == chunk.size:  # consecutive rows: one slice
-                    columns[indptr[chunk[0]]:indptr[chunk[-1] + 1]] = picked
+        work: Iterable[tuple[_Batch, Iterable[_Visit]]] = self._kept
+        if not self._kept or self.entries > _CHUNK:  # chunks bounded by entries as well
+            work = ((batch, self._visits(batch, batch.runs + rows[batch.sources]))
+                    for batch in self._batches())
+        for batch, visits in work:
+            for positions, _, begin, end in visits:
+                picked = batch.targets[_ranges(begin, end - begin)]
+                sources = batch.sources[positions]
+                if np.all(np.diff(sources) == 1):  # consecutive rows: one slice
+                    columns[indptr[sources[0]]:indptr[sources[-1] + 1]] = picked
                 else:
-                    columns[_ranges(indptr[chunk], rows[chunk])] = picked
+                    columns[_ranges(indptr[sources], rows[sources])] = picked
         matrix = sp.csr_matrix((np.ones(self.entries, dtype=bool), columns,
                                 indptr.astype(index_type)), shape=(n_new, n_new))
         return SparseRelation(matrix)
+
+
+def _segment_sums(values: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """The sums of consecutive segments of ``values``, ``lengths`` long each (empty ones 0)."""
+    running = np.zeros(values.size + 1, dtype=np.int64)
+    np.cumsum(values, out=running[1:])
+    ends = np.cumsum(lengths)
+    return running[ends] - running[ends - lengths]
 
 
 def relation_product(
