@@ -5,11 +5,13 @@ one readable line whatever the input (a 100,000-character formula, an escape seq
 >>> quoted("p & q")
 "'p & q'"
 >>> quoted("p & " * 30 + "q", width=20)
-"'p & p & ... & p & q'"
+"'p & p & p ... p & p & q'"
 >>> shortened("abcdefghijklmnopqrstuvwxyz", width=10, at=13)
 '...ijklmnopqr...'
 >>> quoted_list(["a", "b", "c", "d", "e", "f", "g"])
 "'a', 'b', 'c', 'd', 'e', ... (7 in all)"
+>>> listed([f"c{i}" for i in range(12)])
+'c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, ... (12 in all)'
 >>> escaped("p \\x1b[31m\\tq")
 'p \\\\x1b[31m\\tq'
 """
@@ -18,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-__all__ = ["QUOTED_WIDTH", "escaped", "quoted", "quoted_list", "shortened"]
+__all__ = ["QUOTED_WIDTH", "escaped", "listed", "quoted", "quoted_list", "shortened"]
 
 #: How many characters of a user's text a message quotes.
 QUOTED_WIDTH = 60
@@ -51,8 +53,16 @@ def quoted(text: str, width: int = QUOTED_WIDTH, at: int | None = None) -> str:
 def quoted_list(texts: Sequence[str], count: int = LISTED) -> str:
     """The first ``count`` texts, each quoted, separated by commas, and how many there are in
     all when that is more."""
-    shown = ", ".join(quoted(text) for text in texts[:count])
-    return shown + (f", ... ({len(texts)} in all)" if len(texts) > count else "")
+    return _list([quoted(text) for text in texts[:count]], len(texts))
+
+
+def listed(names: Sequence[str], count: int = 2 * LISTED) -> str:
+    """As :func:`quoted_list`, for names shown without quotes (agents, events)."""
+    return _list([escaped(shortened(name)) for name in names[:count]], len(names))
+
+
+def _list(shown: list[str], total: int) -> str:
+    return ", ".join(shown) + (f", ... ({total} in all)" if total > len(shown) else "")
 
 
 def escaped(text: str) -> str:

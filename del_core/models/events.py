@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from del_core.errors import ModelError, UnknownAgentError, UpdateError
+from del_core.messages import listed, quoted
 from del_core.models.relations import Relation, as_relation, check_relations
 from del_core.syntax.formula import EventUpdate, EventUpdateDual, Formula
 
@@ -85,8 +86,8 @@ class EventModel:
         try:
             return self._event_index[name]
         except KeyError:
-            raise ModelError(f"unknown event {name!r} (events: {', '.join(self.event_names)})"
-                             ) from None
+            raise ModelError(f"unknown event {quoted(name)} (events: "
+                             f"{listed(self.event_names)})") from None
 
     def changed_atoms(self) -> set[str]:
         """Every atom some postcondition assigns."""
@@ -117,7 +118,7 @@ class EventModel:
         try:
             return self.knowledge[agent]
         except KeyError:
-            raise UnknownAgentError(f"unknown agent {agent!r} in event model") from None
+            raise UnknownAgentError(f"unknown agent {quoted(agent)} in event model") from None
 
     def belief_relation(self, agent: str) -> Relation:
         """The relation over events for ``B_agent`` (its knowledge relation unless given)."""

@@ -27,6 +27,7 @@ from types import MappingProxyType
 import numpy as np
 
 from del_core.errors import ModelError, UnknownAgentError
+from del_core.messages import listed, quoted
 from del_core.models.relations import Relation, as_relation, check_relations, readonly
 
 __all__ = ["KripkeModel"]
@@ -113,7 +114,7 @@ class KripkeModel:
             try:
                 return self._world_index[world]
             except KeyError:
-                raise ModelError(f"unknown world {world!r}") from None
+                raise ModelError(f"unknown world {quoted(world)}") from None
         if isinstance(world, numbers.Integral) and not isinstance(world, bool):
             if 0 <= int(world) < self.n_worlds:
                 return int(world)
@@ -138,8 +139,8 @@ class KripkeModel:
         try:
             return self.knowledge[agent]
         except KeyError:
-            raise UnknownAgentError(f"unknown agent {agent!r} (the model's agents: "
-                                    f"{', '.join(self.agents)})") from None
+            raise UnknownAgentError(f"unknown agent {quoted(agent)} (the model's agents: "
+                                    f"{listed(self.agents)})") from None
 
     def belief_relation(self, agent: str) -> Relation:
         """The relation ``B_agent`` quantifies over (its knowledge relation unless given)."""

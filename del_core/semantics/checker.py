@@ -55,6 +55,7 @@ import numpy as np
 
 from del_core.budget import Budget
 from del_core.errors import DelError, ModelError
+from del_core.messages import listed, quoted
 from del_core.models.events import EventModel, event_model_cycle
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Relation, readonly
@@ -317,8 +318,8 @@ class Checker:
         try:
             return self._event_models[name]
         except KeyError:
-            known = ", ".join(sorted(self._event_models)) or "none given"
-            raise ModelError(f"unknown event model {name!r} (known event models: {known})"
+            known = listed(sorted(self._event_models)) or "none given"
+            raise ModelError(f"unknown event model {quoted(name)} (known event models: {known})"
                              ) from None
 
     def preconditions(self, event_model: EventModel) -> np.ndarray:
@@ -381,8 +382,9 @@ class Checker:
         try:
             return event_model.event(node.event)
         except ModelError:
-            raise ModelError(f"unknown event {node.event!r} of event model {node.model!r} "
-                             f"(its events: {', '.join(event_model.event_names)})") from None
+            raise ModelError(f"unknown event {quoted(node.event)} of event model "
+                             f"{quoted(node.model)} (its events: "
+                             f"{listed(event_model.event_names)})") from None
 
     # -- evaluation steps ---------------------------------------------------------------------
 
