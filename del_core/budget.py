@@ -26,7 +26,12 @@ from typing import ClassVar
 
 from del_core.errors import BudgetError
 
-__all__ = ["Budget"]
+__all__ = ["MAX_INPUT_SIZE", "Budget"]
+
+#: The default limit on the size of one input (a model file, an event model, standard input):
+#: 256 MiB of JSON, eight times the largest model files the benchmarks write, and already a few
+#: gigabytes once decoded. Inputs are read no further than their limit.
+MAX_INPUT_SIZE = 256 * 2**20
 
 
 @dataclass(frozen=True)

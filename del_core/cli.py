@@ -17,9 +17,9 @@ from enum import Enum
 from typing import TYPE_CHECKING, TextIO
 
 from del_core._version import __version__
-from del_core.budget import Budget
+from del_core.budget import MAX_INPUT_SIZE, Budget
 from del_core.errors import BudgetError, DelError, FormulaSyntaxError, InputTooLargeError
-from del_core.messages import quoted, quoted_list, shortened
+from del_core.messages import quoted, quoted_list, shortened, size_text
 from del_core.syntax.formula import Formula, is_name
 
 if TYPE_CHECKING:  # the models (and numpy with them) load when a model file is read
@@ -61,9 +61,6 @@ class _OrderedStep(argparse.Action):
 
 
 _SIZE_UNITS = {"": 1, "K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
-
-#: The default of --max-input-size, as the help and docs/cli.md write it.
-DEFAULT_MAX_INPUT_SIZE = "256M"
 
 
 def _input_size(text: str) -> int:
@@ -123,9 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--render", metavar="OUT", help="draw the final model (.dot, .svg, "
                         ".png)")
     parser.add_argument("--max-input-size", metavar="SIZE", type=_input_size,
-                        default=_input_size(DEFAULT_MAX_INPUT_SIZE),
+                        default=MAX_INPUT_SIZE,
                         help="read no input (MODEL, --update, --events, standard input) larger "
-                        f"than SIZE bytes; K, M, G allowed (default {DEFAULT_MAX_INPUT_SIZE})")
+                        f"than SIZE bytes; K, M, G allowed (default {size_text(MAX_INPUT_SIZE)})")
     parser.add_argument("--max-worlds", metavar="N", type=_world_count,
                         default=Budget().max_worlds,
                         help="build no model larger than N worlds, 20 N relation entries or "
@@ -137,15 +134,15 @@ def build_parser() -> argparse.ArgumentParser:
 # -- loading ----------------------------------------------------------------------------------
 
 
-def _parse_formula(text: str, label: Callable[[int | None], str]) -> Formula:
-    """The formula; a syntax error names it by ``label``, its text shortened around the
-    error."""
+def _parse_formula(text: str, label: str) -> Formula:
+    """The formula; a syntax error names it by ``label``, whose ``{}`` stands for the text,
+    quoted shortened around the error."""
     from del_core.syntax.parser import parse
 
     try:
         return parse(text)
     except FormulaSyntaxError as error:
-        raise UsageError(f"{label(error.offset)}: {error}") from None
+        raise UsageError(f"{label.format(quoted(text, at=error.offset))}: {error}") from None
 
 
 def _split_update(text: str, label: str) -> tuple[str, str | None]:
@@ -185,13 +182,9 @@ class Plan:
     budget: Budget
 
     def formula_label(self, index: int) -> str:
-        """How error messages name formula ``index`` (0-based): its number and its text."""
-        return _formula_label(index + 1, self.texts[index])
-
-
-def _formula_label(number: int, text: str, at: int | None = None) -> str:
-    """``formula 2 ('K_a p')``: a long text shortened (around ``at``, where it is wrong)."""
-    return f"formula {number} ({quoted(text, at=at)})"
+        """How error messages name formula ``index`` (0-based): its number and its text
+        (shortened when long)."""
+        return f"formula {index + 1} ({quoted(self.texts[index])})"
 
 
 def _load_plan(args: argparse.Namespace) -> Plan:
@@ -218,10 +211,9 @@ def _load_plan(args: argparse.Namespace) -> Plan:
     steps: list[tuple[str, StepKind, object]] = []
     for index, step in enumerate(args.steps, start=1):
         if step.kind is StepKind.ANNOUNCE:
-            label = f"--announce {quoted(step.text)} (step {index})"
-            steps.append((label, StepKind.ANNOUNCE, _parse_formula(
-                step.text, lambda at, i=index, t=step.text:
-                f"--announce {quoted(t, at=at)} (step {i})")))
+            label = f"--announce {{}} (step {index})"
+            steps.append((label.format(quoted(step.text)), StepKind.ANNOUNCE,
+                          _parse_formula(step.text, label)))
         else:
             label = f"--update {_shown_path(step.text)} (step {index})"
             path, event = _split_update(step.text, label)
@@ -233,7 +225,7 @@ def _load_plan(args: argparse.Namespace) -> Plan:
                     raise UsageError(f"{label}: {error}") from None
             steps.append((label, StepKind.UPDATE, (event_model, event)))
     formulas = tuple(
-        _parse_formula(text, lambda at, i=index, t=text: _formula_label(i, t, at))
+        _parse_formula(text, f"formula {index} ({{}})")
         for index, text in enumerate(args.formulas, start=1)
     )
     return Plan(loaded.model, event_models, tuple(steps), formulas, tuple(args.formulas),
@@ -381,7 +373,9 @@ def _write_standard_output(text: str) -> None:
         sys.stdout.flush()
     except OSError as error:
         if sys.stdout is sys.__stdout__:  # what is still buffered cannot fail again at exit
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            os.close(devnull)
         raise UsageError(f"cannot write to standard output: {error.strerror or error}"
                          ) from None
 

@@ -20,7 +20,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-__all__ = ["QUOTED_WIDTH", "escaped", "listed", "quoted", "quoted_list", "shortened"]
+__all__ = ["QUOTED_WIDTH", "escaped", "listed", "quoted", "quoted_list", "shortened",
+           "size_text"]
 
 #: How many characters of a user's text a message quotes.
 QUOTED_WIDTH = 60
@@ -63,6 +64,18 @@ def listed(names: Sequence[str], count: int = 2 * LISTED) -> str:
 
 def _list(shown: list[str], total: int) -> str:
     return ", ".join(shown) + (f", ... ({total} in all)" if total > len(shown) else "")
+
+
+def size_text(size: int) -> str:
+    """A byte count as people read it: ``256 MiB``, ``1.5 GiB``, ``800 bytes``.
+
+    >>> size_text(256 * 2**20), size_text(3 * 2**29), size_text(800)
+    ('256 MiB', '1.5 GiB', '800 bytes')
+    """
+    for unit, scale in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if size >= scale:
+            return f"{size / scale:.4g} {unit}"
+    return f"{size} bytes"
 
 
 def escaped(text: str) -> str:

@@ -17,21 +17,18 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import IO, AnyStr
 
+from del_core.budget import MAX_INPUT_SIZE
 from del_core.errors import InputTooLargeError, ModelError
 from del_core.io.validation import _object_from_pairs
+from del_core.messages import size_text
 
-__all__ = ["MAX_INPUT_SIZE", "Source", "size_text"]
+__all__ = ["MAX_INPUT_SIZE", "Source"]
 
 #: Where a model is read from: a path, an open file (text or binary), or ``"-"`` for stdin.
 Source = str | os.PathLike | IO[str] | IO[bytes]
 
 
 # -- reading sources -------------------------------------------------------------------------------
-
-#: The default limit on the size of one input (a model file, an event model, standard input):
-#: 256 MiB of JSON, eight times the largest model files the benchmarks write, and already a few
-#: gigabytes once decoded.
-MAX_INPUT_SIZE = 256 * 2**20
 
 _CHUNK = 2**20
 
@@ -49,18 +46,6 @@ def _source_name(source: Source, name: str | None) -> str:
         return os.fspath(source)
     stream_name = getattr(source, "name", None)
     return stream_name if isinstance(stream_name, str) else "<stream>"
-
-
-def size_text(size: int) -> str:
-    """A byte count as people read it: ``256 MiB``, ``1.5 GiB``, ``800 bytes``.
-
-    >>> size_text(MAX_INPUT_SIZE), size_text(3 * 2**29), size_text(800)
-    ('256 MiB', '1.5 GiB', '800 bytes')
-    """
-    for unit, scale in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
-        if size >= scale:
-            return f"{size / scale:.4g} {unit}"
-    return f"{size} bytes"
 
 
 def _too_large(display: str, limit: int, size: int | None = None) -> InputTooLargeError:

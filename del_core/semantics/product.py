@@ -225,13 +225,20 @@ class _RelationProduct:
         self._successors = runs[id(world_relation)]
         self._event_relation = event_relation
         self._row_counts = np.zeros(len(self._world_of), dtype=np.int64)
-        self._kept: list[tuple[_Batch, list[_Visit]]] = []  # a small product's work, for build
+        # A small product keeps its batches and visits for build, a large one makes them again.
+        small = len(self._world_of) <= _CHUNK
+        self._kept: list[tuple[_Batch, list[_Visit]]] | None = [] if small else None
+        kept_visits = 0
         for batch in self._batches():
-            visits = list(self._visits(batch, batch.runs))
+            visits: Iterable[_Visit] = self._visits(batch, batch.runs)
+            kept_visits += int(batch.runs.sum())
+            if self._kept is not None and kept_visits <= _CHUNK:
+                visits = list(visits)
+                self._kept.append((batch, visits))
+            else:
+                self._kept = None
             for positions, counts, begin, end in visits:
                 self._row_counts[batch.sources[positions]] = _segment_sums(end - begin, counts)
-            if len(self._world_of) <= _CHUNK:
-                self._kept.append((batch, visits))
         self.entries = int(self._row_counts.sum())
 
     def _batches(self) -> Iterator[_Batch]:
@@ -267,7 +274,7 @@ class _RelationProduct:
             keys = owner * n_old + world_of[targets]
             runs = self._runs_of(sources)
             table = None
-            if groups.size * n_old <= 16 * int(runs.sum()):  # cheaper than the searches
+            if groups.size * n_old <= min(16 * int(runs.sum()), _CHUNK):  # cheaper than search
                 table = np.zeros(groups.size * n_old + 1, dtype=np.int64)
                 np.cumsum(np.bincount(keys, minlength=groups.size * n_old), out=table[1:])
             yield _Batch(sources, group, runs, targets, keys, table)
@@ -300,8 +307,8 @@ class _RelationProduct:
         np.cumsum(rows, out=indptr[1:])
         index_type = np.int32 if max(n_new, self.entries) < 2**31 else np.int64
         columns = np.empty(self.entries, dtype=index_type)
-        work: Iterable[tuple[_Batch, Iterable[_Visit]]] = self._kept
-        if not self._kept or self.entries > _CHUNK:  # chunks bounded by entries as well
+        work: Iterable[tuple[_Batch, Iterable[_Visit]]] = self._kept or []
+        if self._kept is None or self.entries > _CHUNK:  # chunks bounded by entries as well
             work = ((batch, self._visits(batch, batch.runs + rows[batch.sources]))
                     for batch in self._batches())
         for batch, visits in work:

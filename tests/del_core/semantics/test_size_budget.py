@@ -21,7 +21,7 @@ from del_core.semantics.checker import Checker
 from del_core.semantics.update import announce, product_update, product_with_origins
 from del_core.syntax.formula import Top
 from del_core.testing.events import event_models
-from del_core.testing.models import kripke_models
+from del_core.testing.models import kripke_models, partitions, sparse_relations
 
 AGENTS = ("a", "b")
 ATOMS = ("p", "q")
@@ -127,3 +127,34 @@ def test_budget_values():
             Budget(max_worlds=wrong)
     with pytest.raises(ValueError, match="max_relation_entries must be a positive integer"):
         Budget(max_relation_entries=0)
+
+
+def _relations(size: int):
+    return st.one_of(partitions(size), sparse_relations(size))
+
+
+@st.composite
+def relation_products(draw):
+    """A world relation, an event relation and the surviving pairs (ordered by world)."""
+    n_worlds, n_events = draw(st.integers(1, 7)), draw(st.integers(1, 4))
+    surviving = draw(st.lists(st.booleans(), min_size=n_worlds * n_events,
+                              max_size=n_worlds * n_events))
+    world_of, event_of = np.nonzero(np.array(surviving).reshape(n_worlds, n_events))
+    return draw(_relations(n_worlds)), draw(_relations(n_events)), world_of, event_of
+
+
+@pytest.mark.parametrize("chunk", [1, 3, 2**21])
+@given(case=relation_products())
+def test_the_kernel_is_the_definition_in_chunks_of_any_size(chunk, case):
+    world_relation, event_relation, world_of, event_of = case
+    pairs = range(len(world_of))
+    expected = {(k, j) for k in pairs for j in pairs
+                if world_relation.to_csr()[world_of[k], world_of[j]]
+                and event_relation.to_csr()[event_of[k], event_of[j]]}
+    with pytest.MonkeyPatch.context() as patch:  # tiny chunks: every batch and chunk path
+        patch.setattr(kernel, "_CHUNK", chunk)
+        counted = kernel._RelationProduct(world_relation, event_relation, world_of, event_of)
+        product = counted.build()
+    assert {tuple(edge) for edge in np.argwhere(product.to_csr().toarray()).tolist()} == expected
+    both_partitions = isinstance(product, Partition)
+    assert counted.entries == (len(world_of) if both_partitions else len(expected))
