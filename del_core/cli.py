@@ -125,8 +125,8 @@ def build_parser() -> argparse.ArgumentParser:
                         f"than SIZE bytes; K, M, G allowed (default {size_text(MAX_INPUT_SIZE)})")
     parser.add_argument("--max-worlds", metavar="N", type=_world_count,
                         default=Budget().max_worlds,
-                        help="build no model larger than N worlds, 20 N relation entries or "
-                        f"100 N valuation entries (default {Budget().max_worlds:,})")
+                        help="load or build no model with more than N worlds, 20 N relation "
+                        f"entries or 100 N valuation entries (default {Budget().max_worlds:,})")
     parser.set_defaults(steps=[])
     return parser
 

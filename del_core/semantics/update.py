@@ -12,8 +12,10 @@ The product of a Kripke model M and an event model E (models.md, "Product update
 Nothing loops over worlds or edges in Python: preconditions form a boolean matrix P[w, e] (one
 extension per distinct formula, by one ``Checker`` whose memo the postconditions share), the
 surviving pairs are ``np.nonzero(P)``, two partitions multiply into the partition of (block of
-w, block of e) pairs, and any other pair of relations into their Kronecker product indexed by
-the surviving pairs.
+w, block of e) pairs, and any other pair of relations into their Kronecker product restricted
+to the surviving pairs, built row by row from runs of successors. The product's size is counted
+before it is built and checked against a size budget (``del_core.Budget``), so an update that
+would exhaust memory is a ``BudgetError`` at once.
 
 A public announcement of φ restricts the model to the φ-worlds and keeps their names; it is the
 update with the one-event model whose precondition is φ (``announcement_event``), up to names.
