@@ -54,6 +54,19 @@ def test_a_named_pipe_without_writer_is_an_error_at_once(tmp_path):
     assert f"{pipe}: cannot read the file: it is a pipe and nothing writes to it" in result.stderr
 
 
+def test_a_named_pipe_with_a_waiting_writer_is_read(tmp_path):
+    pipe = tmp_path / "p.json"
+    os.mkfifo(pipe)
+    with open(MUDDY, "rb") as source:  # the writer waits in open() until a reader comes
+        writer = subprocess.Popen(["sh", "-c", f"cat > '{pipe}'"], stdin=source)
+    try:
+        result = _process(str(pipe), "m0")
+    finally:
+        writer.kill()
+        writer.wait()
+    assert (result.returncode, result.stdout, result.stderr) == (0, "true\n", "")
+
+
 def test_a_pipe_that_delivers_is_read(capsys):
     text = Path(MUDDY).read_bytes()
     reading, writing = os.pipe()
