@@ -79,7 +79,7 @@ def _unreadable_kind(mode: int) -> str | None:
 
 
 def _read_path(path: str | os.PathLike, display: str, limit: int) -> bytes:
-    """The bytes of a regular file or a pipe; devices and folders are refused before they are
+    """The bytes of a regular file or a pipe; devices and sockets are refused before they are
     opened, and a pipe is opened without waiting for a writer: a named pipe that nothing
     writes to is an error at once, not a hang."""
     try:
@@ -101,7 +101,7 @@ def _read_path(path: str | os.PathLike, display: str, limit: int) -> bytes:
             raise _too_large(display, limit, status.st_size)
         pipe = stat.S_ISFIFO(status.st_mode)
         if pipe:
-            os.set_blocking(descriptor, True)  # a writer is there: wait for what it writes
+            os.set_blocking(descriptor, True)  # wait for a writer's data; none: end at once
         try:
             raw = _read_limited(stream.read, display, limit)
         except OSError as error:
