@@ -22,14 +22,18 @@ from del_core._version import __version__ as __version__
 
 # Each public name and the module that defines it, one a line.
 _EXPORTS = {
+    "Budget": "del_core.budget",
     "from_networkx": "del_core.convert",
     "to_networkx": "del_core.convert",
+    "BudgetError": "del_core.errors",
     "DelError": "del_core.errors",
     "FormulaError": "del_core.errors",
     "FormulaSyntaxError": "del_core.errors",
     "FormulaTypeError": "del_core.errors",
+    "InputTooLargeError": "del_core.errors",
     "ModelError": "del_core.errors",
     "NotAnAtomError": "del_core.errors",
+    "OutputError": "del_core.errors",
     "UnknownAgentError": "del_core.errors",
     "UpdateError": "del_core.errors",
     "ModelFile": "del_core.io",
@@ -138,6 +142,8 @@ __all__ = [
     "Believes",
     "BeliefStructure",
     "Bottom",
+    "Budget",
+    "BudgetError",
     "Checker",
     "CommonBelief",
     "CommonKnowledge",
@@ -154,6 +160,7 @@ __all__ = [
     "FormulaTypeError",
     "Iff",
     "Implies",
+    "InputTooLargeError",
     "KnowledgeStructure",
     "KripkeModel",
     "Knows",
@@ -165,6 +172,7 @@ __all__ = [
     "NotAnAtomError",
     "Observes",
     "Or",
+    "OutputError",
     "Partition",
     "Predicate",
     "Relation",
@@ -236,15 +244,18 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
-    from del_core.budget import MAX_WORLDS, ModelTooLargeError
+    from del_core.budget import MAX_WORLDS, Budget, ModelTooLargeError
     from del_core.convert import from_networkx, to_networkx
     from del_core.errors import (
+        BudgetError,
         DelError,
         FormulaError,
         FormulaSyntaxError,
         FormulaTypeError,
+        InputTooLargeError,
         ModelError,
         NotAnAtomError,
+        OutputError,
         UnknownAgentError,
         UpdateError,
     )

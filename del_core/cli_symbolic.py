@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, TextIO
 from del_core.errors import DelError
 
 if TYPE_CHECKING:
+    from del_core.budget import Budget
     from del_core.cli import Plan
     from del_core.io.smcdel import Query
     from del_core.models.events import EventModel
@@ -46,12 +47,16 @@ class LoadedInput:
     queries: tuple[Query, ...] = ()
 
 
-def load_input(source: str, backend: str) -> LoadedInput:
-    """Read MODEL in whichever form it has and translate it for the chosen backend."""
+def load_input(source: str, backend: str, *, name: str | None = None,
+               max_input_size: int | None = None, budget: Budget | None = None) -> LoadedInput:
+    """Read MODEL in whichever form it has (within the input limit and the size budget) and
+    translate it for the chosen backend."""
     from del_core.io.smcdel import SmcdelInput
+    from del_core.io.sources import MAX_INPUT_SIZE
     from del_core.io.structures import StructureFile, load_any_model_file
 
-    loaded = load_any_model_file(source)
+    loaded = load_any_model_file(source, name=name, budget=budget, max_input_size=(
+        MAX_INPUT_SIZE if max_input_size is None else max_input_size))
     if isinstance(loaded, SmcdelInput):
         result = LoadedInput(loaded.structure, {}, loaded.queries)
     elif isinstance(loaded, StructureFile):

@@ -26,9 +26,17 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
+from del_core.budget import Budget
 from del_core.errors import DelError, ModelError
 from del_core.io.reading import ModelFile, _read_agents, _read_event_model, _read_model_file
-from del_core.io.sources import Source, _collection_paused, _decode, _read_text, _source_name
+from del_core.io.sources import (
+    MAX_INPUT_SIZE,
+    Source,
+    _collection_paused,
+    _decode,
+    _read_text,
+    _source_name,
+)
 from del_core.io.validation import _child, _item, _Reader
 from del_core.models.events import EventModel
 from del_core.syntax.formula import Formula, is_name
@@ -203,11 +211,14 @@ def _is_smcdel(text: str) -> bool:
     return False
 
 
-def load_any_model_file(source: Source, *, name: str | None = None) -> object:
+def load_any_model_file(source: Source, *, name: str | None = None,
+                        max_input_size: int = MAX_INPUT_SIZE, budget: Budget | None = None
+                        ) -> object:
     """Read a Kripke-model file (a ``ModelFile``), a structure file (a ``StructureFile``) or
-    SMCDEL input (an ``SmcdelInput``), told apart by their content."""
+    SMCDEL input (an ``SmcdelInput``), told apart by their content; the limits as for
+    ``load_model_file``."""
     display = _source_name(source, name)
-    text = _read_text(source, display)
+    text = _read_text(source, display, max_input_size)
     if _is_smcdel(text):
         from del_core.io.smcdel import smcdel_from_text
 
@@ -217,6 +228,6 @@ def load_any_model_file(source: Source, *, name: str | None = None) -> object:
         reader = _Reader(display)
         if isinstance(data, Mapping) and "format" in data:
             return structure_file_from_dict(data, source=display)
-        loaded: ModelFile = _read_model_file(reader, data)
+        loaded: ModelFile = _read_model_file(reader, data, budget or Budget())
         del data
     return loaded

@@ -22,24 +22,28 @@ an evaluator of formulas on M. Vectorised: no Python loop over worlds.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
 
 import numpy as np
 
+from del_core.budget import Budget
 from del_core.errors import UpdateError
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.syntax.formula import Bottom, Formula, Top
 
-__all__ = ["pair_names", "product_model", "relation_product", "updated_valuation"]
+__all__ = ["pair_names", "product_atoms", "product_model", "relation_product",
+           "updated_valuation"]
 
 Evaluate = Callable[[Formula], np.ndarray]
 """The extension over M's worlds of a formula (a postcondition), evaluated before the update."""
 
 
 def product_model(
-    model: KripkeModel, event_model: EventModel, preconditions: np.ndarray, evaluate: Evaluate
+    model: KripkeModel, event_model: EventModel, preconditions: np.ndarray, evaluate: Evaluate,
+    *, budget: Budget | None = None, step: str = "the product update",
 ) -> tuple[KripkeModel, np.ndarray, np.ndarray]:
     """M ⊗ E over the pairs (w, e) where ``preconditions[w, e]``, and each new world's origin
     (``world_of[k]`` in M, ``event_of[k]`` in E), pairs in row-major order.
@@ -47,22 +51,34 @@ def product_model(
     Relations: (w, e) R_a (v, f) iff w R_a v and e R_a f; an agent has a belief relation in the
     product when it has one in M or in E. Designated: the surviving pairs of designated worlds
     and designated events (possibly none). The agents must already agree (not checked here).
+
+    Before anything is built, the product's worlds, valuation entries and relation entries are
+    counted (from the precondition matrix, the blocks' sizes and the relations' row lengths)
+    and checked against ``budget`` (default ``Budget()``): a ``BudgetError`` names ``step``
+    and the size the product would have reached.
     """
+    budget = budget or Budget()
+    n_new = int(np.count_nonzero(preconditions))
+    atoms = product_atoms(model, event_model)
+    budget.check(step, worlds=n_new, atoms=len(atoms))
     world_of, event_of = np.nonzero(preconditions)
-
-    def multiply(world_relation: Relation, event_relation: Relation) -> Relation:
-        return relation_product(world_relation, event_relation, world_of, event_of)
-
-    knowledge = {
-        agent: multiply(model.knowledge[agent], event_model.knowledge[agent])
-        for agent in model.agents
-    }
-    belief = {
-        agent: multiply(model.belief_relation(agent), event_model.belief_relation(agent))
-        for agent in model.agents
-        if agent in model.belief or agent in event_model.belief
-    }
-    atoms, valuation = updated_valuation(model, event_model, evaluate, world_of, event_of)
+    pairs = {("knowledge", agent): (model.knowledge[agent], event_model.knowledge[agent])
+             for agent in model.agents}
+    pairs |= {("belief", agent): (model.belief_relation(agent), event_model.belief_relation(agent))
+              for agent in model.agents if agent in model.belief or agent in event_model.belief}
+    plans: dict[tuple[int, int], _RelationProduct] = {}  # one per distinct pair of relations
+    runs: dict[int, _SuccessorRuns] = {}
+    for world_relation, event_relation in pairs.values():
+        key = (id(world_relation), id(event_relation))
+        if key not in plans:
+            plans[key] = _RelationProduct(world_relation, event_relation, world_of, event_of,
+                                          runs)
+    budget.check(step, worlds=n_new, atoms=len(atoms),
+                 relation_entries=sum(plan.entries for plan in plans.values()))
+    built = {key: plan.build() for key, plan in plans.items()}
+    relation = {name: built[id(world_relation), id(event_relation)]
+                for name, (world_relation, event_relation) in pairs.items()}
+    valuation = updated_valuation(model, event_model, evaluate, world_of, event_of)[1]
     event_designated = np.zeros(event_model.n_events, dtype=bool)
     event_designated[list(event_model.designated)] = True
     designated = np.flatnonzero(model.designated_mask[world_of] & event_designated[event_of])
@@ -71,9 +87,10 @@ def product_model(
         world_names=pair_names(model, event_model, world_of, event_of),
         atoms=atoms,
         valuation=valuation,
-        knowledge=knowledge,
+        knowledge={agent: relation["knowledge", agent] for agent in model.agents},
         designated=tuple(designated.tolist()),
-        belief=belief,
+        belief={agent: relation["belief", agent] for agent in model.agents
+                if ("belief", agent) in relation},
     )
     return product, world_of, event_of
 
@@ -83,8 +100,236 @@ def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
     total = int(counts.sum())
     if total == 0:
         return np.zeros(0, dtype=np.int64)
-    offsets = np.repeat(np.cumsum(counts) - counts, counts)
-    return np.repeat(starts, counts) + (np.arange(total) - offsets)
+    ranges = np.repeat(np.asarray(starts, dtype=np.int64) - (np.cumsum(counts) - counts), counts)
+    ranges += np.arange(total)
+    return ranges
+
+
+#: How many relation entries (and successor look-ups) the kernel builds at a time: its working
+#: memory stays near 50 MB however large the product's relations are.
+_CHUNK = 2**21
+
+
+def _chunks(items: np.ndarray, weights: np.ndarray) -> list[np.ndarray]:
+    """``items`` cut into consecutive runs of about ``_CHUNK`` total weight each."""
+    if items.size == 0:
+        return []
+    cumulative = np.cumsum(weights)
+    if cumulative[-1] <= _CHUNK:
+        return [items]
+    cuts = np.searchsorted(cumulative, np.arange(_CHUNK, int(cumulative[-1]), _CHUNK),
+                           side="right")
+    return [run for run in np.split(items, np.unique(cuts)) if run.size]
+
+
+@dataclass(frozen=True)
+class _SuccessorRuns:
+    """A relation as each world's successors in runs of consecutive worlds: world w's runs are
+    ``first[r]``, ..., ``first[r] + size[r] - 1`` for r in ``low[w]:high[w]``. A partition's
+    blocks and a product's rows are few long runs, so sums over successors and the product's
+    entries cost per run and per entry, never per successor looked up one by one."""
+
+    low: np.ndarray
+    high: np.ndarray
+    first: np.ndarray
+    size: np.ndarray
+
+    @classmethod
+    def of(cls, relation: Relation) -> _SuccessorRuns:
+        if isinstance(relation, Partition):  # the rows are the blocks, shared by their worlds
+            members = np.argsort(relation.labels, kind="stable")
+            sizes = np.bincount(relation.labels)
+            starts = np.cumsum(sizes) - sizes
+            runs = cls._runs(members, starts, sizes)
+            return cls(runs.low[relation.labels], runs.high[relation.labels], runs.first,
+                       runs.size)
+        matrix = relation.to_csr()
+        return cls._runs(matrix.indices, matrix.indptr[:-1].astype(np.int64),
+                         np.diff(matrix.indptr).astype(np.int64))
+
+    @classmethod
+    def _runs(cls, indices: np.ndarray, starts: np.ndarray, counts: np.ndarray
+              ) -> _SuccessorRuns:
+        """The runs of rows given as sorted ``indices[starts[i]:][:counts[i]]`` (a chunk at a
+        time: the relation may have hundreds of millions of entries)."""
+        opens = np.ones(indices.size, dtype=bool)
+        for low in range(1, indices.size, _CHUNK):
+            high = min(low + _CHUNK, indices.size)
+            np.not_equal(indices[low:high], indices[low - 1:high - 1] + 1, out=opens[low:high])
+        opens[starts[counts > 0]] = True
+        positions = np.flatnonzero(opens)
+        size = np.diff(np.append(positions, indices.size))
+        return cls(np.searchsorted(positions, starts), np.searchsorted(positions, starts + counts),
+                   indices[positions], size)
+
+
+@dataclass(frozen=True)
+class _Batch:
+    """Some groups of events that share their successors (a block of E's partition, or one
+    event of a sparse relation), numbered j = 0, 1, ... in the batch: the new worlds of their
+    events (``sources``, group by group, each in order), each one's group and its number of
+    runs of successors; the new worlds of each group's successor events, sorted, laid end to
+    end (``targets``); and for each target of group j at old world v, the key j * n_old + v
+    (``keys``, ascending), where a run of old worlds finds its targets: by binary search, or
+    in ``table`` (how many keys lie below each key value) when that is cheaper."""
+
+    sources: np.ndarray
+    group: np.ndarray
+    runs: np.ndarray
+    targets: np.ndarray
+    keys: np.ndarray
+    table: np.ndarray | None
+
+    def below(self, keys: np.ndarray) -> np.ndarray:
+        """How many target keys lie below each of ``keys``: where its targets begin."""
+        return self.table[keys] if self.table is not None else np.searchsorted(self.keys, keys)
+
+
+#: A chunk of a batch's sources (positions in ``_Batch.sources``), each one's number of runs,
+#: and where each run's entries begin and end in the batch's targets.
+_Visit = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+class _RelationProduct:
+    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs: its size
+    (``entries``) first, computed from block sizes and row lengths, then, when asked, the
+    relation itself.
+
+    Two partitions give the partition of (block of w, block of e) pairs (one entry per world).
+    Otherwise a new world k = (w, e) relates to the new worlds (v, f) of each run of
+    consecutive successors v of w whose event f is a successor of e; those of one run are
+    consecutive among e's targets, so a row's length is a few differences of positions, known
+    before any entry is made, and its entries are then slices written straight into place.
+    The events go in batches of groups and the rows in chunks, so the working memory stays
+    bounded whatever the sizes. ``runs`` shares the successor runs of world relations between
+    the products of one update."""
+
+    def __init__(self, world_relation: Relation, event_relation: Relation,
+                 world_of: np.ndarray, event_of: np.ndarray,
+                 runs: dict[int, _SuccessorRuns] | None = None) -> None:
+        self._world_of = np.asarray(world_of, dtype=np.int64)
+        self._event_of = np.asarray(event_of, dtype=np.int64)
+        if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
+            # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
+            # np.unique(..., return_inverse=True), in order of their first world.
+            self._keys: np.ndarray | None = (world_relation.labels[self._world_of]
+                                             * event_relation.n_blocks
+                                             + event_relation.labels[self._event_of])
+            self.entries = len(self._world_of)
+            return
+        self._keys = None
+        self._n_old = world_relation.n_worlds
+        runs = {} if runs is None else runs
+        if id(world_relation) not in runs:
+            runs[id(world_relation)] = _SuccessorRuns.of(world_relation)
+        self._successors = runs[id(world_relation)]
+        self._event_relation = event_relation
+        self._row_counts = np.zeros(len(self._world_of), dtype=np.int64)
+        # A small product keeps its batches and visits for build, a large one makes them again.
+        small = len(self._world_of) <= _CHUNK
+        self._kept: list[tuple[_Batch, list[_Visit]]] | None = [] if small else None
+        kept_visits = 0
+        for batch in self._batches():
+            visits: Iterable[_Visit] = self._visits(batch, batch.runs)
+            kept_visits += int(batch.runs.sum())
+            if self._kept is not None and kept_visits <= _CHUNK:
+                visits = list(visits)
+                self._kept.append((batch, visits))
+            else:
+                self._kept = None
+            for positions, counts, begin, end in visits:
+                self._row_counts[batch.sources[positions]] = _segment_sums(end - begin, counts)
+        self.entries = int(self._row_counts.sum())
+
+    def _batches(self) -> Iterator[_Batch]:
+        world_of, event_of = self._world_of, self._event_of
+        n_new, n_old, relation = len(world_of), self._n_old, self._event_relation
+        partition = isinstance(relation, Partition)
+        group_of = relation.labels[event_of] if partition else event_of
+        n_groups = relation.n_blocks if partition else relation.n_worlds
+        by_group = np.argsort(group_of, kind="stable")  # each group's new worlds, in order
+        per_group = np.bincount(group_of, minlength=n_groups)
+        group_start = np.cumsum(per_group) - per_group
+        if partition:  # a block's targets are its own new worlds
+            target_sizes = per_group
+        else:
+            matrix = relation.to_csr()
+            degrees = np.diff(matrix.indptr)
+            target_sizes = _segment_sums(per_group[matrix.indices], degrees)
+        active = np.flatnonzero(per_group)
+        for groups in _chunks(active, per_group[active] + target_sizes[active]):
+            counts = per_group[groups]
+            sources = by_group[_ranges(group_start[groups], counts)]
+            group = np.repeat(np.arange(groups.size), counts)
+            if partition:
+                targets, owner = sources, group
+            else:
+                successor = matrix.indices[_ranges(matrix.indptr[groups], degrees[groups])]
+                found = by_group[_ranges(group_start[successor], per_group[successor])]
+                pair_group = np.repeat(np.arange(groups.size), degrees[groups])
+                merged = np.repeat(pair_group, per_group[successor]) * n_new + found
+                merged.sort()
+                owner = np.repeat(np.arange(groups.size), target_sizes[groups])
+                targets = merged - owner * n_new
+            keys = owner * n_old + world_of[targets]
+            runs = self._runs_of(sources)
+            table = None
+            if groups.size * n_old <= min(16 * int(runs.sum()), _CHUNK):  # cheaper than search
+                table = np.zeros(groups.size * n_old + 1, dtype=np.int64)
+                np.cumsum(np.bincount(keys, minlength=groups.size * n_old), out=table[1:])
+            yield _Batch(sources, group, runs, targets, keys, table)
+
+    def _runs_of(self, sources: np.ndarray) -> np.ndarray:
+        """How many runs of successors each of the new worlds ``sources`` has."""
+        worlds = self._world_of[sources]
+        return self._successors.high[worlds] - self._successors.low[worlds]
+
+    def _visits(self, batch: _Batch, weights: np.ndarray) -> Iterator[_Visit]:
+        """The batch's sources chunk by chunk of about ``_CHUNK`` total weight (``_Visit``)."""
+        successors = self._successors
+        for positions in _chunks(np.arange(batch.sources.size), weights):
+            worlds = self._world_of[batch.sources[positions]]
+            runs = batch.runs[positions]
+            visited = _ranges(successors.low[worlds], runs)
+            first = np.repeat(batch.group[positions], runs) * self._n_old
+            first += successors.first[visited]
+            yield (positions, runs, batch.below(first),
+                   batch.below(first + successors.size[visited]))
+
+    def build(self) -> Relation:
+        if self._keys is not None:
+            return Partition(self._keys)
+        import scipy.sparse as sp
+
+        n_new = len(self._world_of)
+        rows = self._row_counts
+        indptr = np.zeros(n_new + 1, dtype=np.int64)
+        np.cumsum(rows, out=indptr[1:])
+        index_type = np.int32 if max(n_new, self.entries) < 2**31 else np.int64
+        columns = np.empty(self.entries, dtype=index_type)
+        work: Iterable[tuple[_Batch, Iterable[_Visit]]] = self._kept or []
+        if self._kept is None or self.entries > _CHUNK:  # chunks bounded by entries as well
+            work = ((batch, self._visits(batch, batch.runs + rows[batch.sources]))
+                    for batch in self._batches())
+        for batch, visits in work:
+            for positions, _, begin, end in visits:
+                picked = batch.targets[_ranges(begin, end - begin)]
+                sources = batch.sources[positions]
+                if np.all(np.diff(sources) == 1):  # consecutive rows: one slice
+                    columns[indptr[sources[0]]:indptr[sources[-1] + 1]] = picked
+                else:
+                    columns[_ranges(indptr[sources], rows[sources])] = picked
+        matrix = sp.csr_matrix((np.ones(self.entries, dtype=bool), columns,
+                                indptr.astype(index_type)), shape=(n_new, n_new))
+        return SparseRelation(matrix)
+
+
+def _segment_sums(values: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """The sums of consecutive segments of ``values``, ``lengths`` long each (empty ones 0)."""
+    running = np.zeros(values.size + 1, dtype=np.int64)
+    np.cumsum(values, out=running[1:])
+    ends = np.cumsum(lengths)
+    return running[ends] - running[ends - lengths]
 
 
 def relation_product(
@@ -93,36 +338,16 @@ def relation_product(
     world_of: np.ndarray,
     event_of: np.ndarray,
 ) -> Relation:
-    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs.
+    """The relation (w, e) R (v, f) iff w R v and e R f over the surviving pairs (w, e) =
+    (``world_of[k]``, ``event_of[k]``), ordered by world: the partition of (block of w, block
+    of e) pairs for two partitions, else a sparse relation with sorted rows."""
+    return _RelationProduct(world_relation, event_relation, world_of, event_of).build()
 
-    Two partitions give the partition of (block of w, block of e) pairs. Otherwise each new
-    world k = (w, e) takes every successor v of w, every new world l = (v, f) (the new worlds
-    of one old world are contiguous, since the pairs are ordered by world), and keeps l where
-    the (small, dense) event relation relates e to f: a few array operations over the edges,
-    rows and columns coming out sorted."""
-    if isinstance(world_relation, Partition) and isinstance(event_relation, Partition):
-        # One key per (block of w, block of e) pair; Partition numbers the distinct keys by
-        # np.unique(..., return_inverse=True), in order of their first world.
-        return Partition(world_relation.labels[world_of] * event_relation.n_blocks
-                         + event_relation.labels[event_of])
-    import scipy.sparse as sp
 
-    matrix = world_relation.to_csr()
-    n_new = len(world_of)
-    first = np.searchsorted(world_of, np.arange(matrix.shape[0] + 1))
-    starts = matrix.indptr[world_of].astype(np.int64)
-    counts = matrix.indptr[world_of + 1].astype(np.int64) - starts
-    sources = np.repeat(np.arange(n_new), counts)
-    successors = matrix.indices[_ranges(starts, counts)].astype(np.int64)
-    spans = first[successors + 1] - first[successors]
-    rows = np.repeat(sources, spans)
-    columns = _ranges(first[successors], spans)
-    kept = event_relation.to_csr().toarray()[event_of[rows], event_of[columns]]
-    rows, columns = rows[kept], columns[kept]
-    indptr = np.zeros(n_new + 1, dtype=np.int64)
-    np.cumsum(np.bincount(rows, minlength=n_new), out=indptr[1:])
-    return SparseRelation(sp.csr_matrix((np.ones(rows.size, dtype=bool), columns, indptr),
-                                        shape=(n_new, n_new)))
+def product_atoms(model: KripkeModel, event_model: EventModel) -> tuple[str, ...]:
+    """The product's atoms: the model's, then the atoms only postconditions assign, sorted."""
+    return model.atoms + tuple(atom for atom in sorted(event_model.changed_atoms())
+                               if atom not in model.atoms)
 
 
 def updated_valuation(
@@ -141,7 +366,7 @@ def updated_valuation(
     surviving pairs in one step, so the cost grows with pairs times assigned atoms, never with
     worlds times events, and constant postconditions cost no evaluation at all."""
     changed = sorted(event_model.changed_atoms())
-    atoms = model.atoms + tuple(atom for atom in changed if atom not in model.atoms)
+    atoms = product_atoms(model, event_model)
     valuation = np.zeros((len(world_of), len(atoms)), dtype=bool)
     valuation[:, : len(model.atoms)] = model.valuation[world_of]
     if not changed:

@@ -197,7 +197,7 @@ def test_explicit_backend_on_a_huge_structure_names_the_budget(capsys, tmp_path)
     path = write(tmp_path, muddy_structure(40))
     status, out, err = run(capsys, path, "m0", "--backend", "explicit")
     assert (status, out) == (2, "")
-    assert "1,099,511,627,776 worlds, over the budget" in err and "symbolic backend" in err
+    assert "1,099,511,627,776 worlds: over the size budget" in err and "symbolic backend" in err
 
 
 def test_the_installed_command_reads_structures_from_standard_input():
