@@ -82,7 +82,7 @@ class TeamConfig:
     presence_fraction: float = 0.25  # ours: present within a quarter of the communication range
     gap_reading: str = "paper"  # ours: "paper" (one GAP per particle) or "behaviour"
     frontier_pull: str = "geodesic"  # ours: F1 along grid paths ("straight": eq:gotofront)
-    rendezvous_pull: str = "geodesic"  # ours: F2 after tau along grid paths to the centroid of C
+    rendezvous_pull: str = "geodesic"  # ours: F2 after tau along grid paths to the cell C reaches
     # ("straight": eq:cooperativeBehavior, whose nearest teammate dominates: clusters can form)
     assignment_period: int = 4  # ours: the GAP is solved every 4 steps (1 s), held between
     frontier_sample: int = 200  # ours: at most this many frontier cells enter a GAP

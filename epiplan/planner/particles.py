@@ -26,8 +26,9 @@ Each step moves each particle a step of kappa v_b along the weighted sum of unit
   1 before tau; after it the authors' ramp, the weight growing as min(k 1.01^k, 5) and the
   frontier weight decaying as 3 x 0.99^k, k = (t_r - tau) / 0.1 s. A particle with no frontier
   left is attracted to its teammates at the full weight. Attraction (``rendezvous_pull =
-  "geodesic"``, the default) follows the grid path length to the meeting cell, the reachable
-  cell nearest the centroid of C_i (recomputed with the GAP, held between): with three robots
+  "geodesic"``, the default) follows the grid path length to the meeting cell, the cell the
+  particles of C_i can all reach soonest along grid paths (recomputed with the GAP, held
+  between): with three robots
   or more, the inverse-square sum of eq:cooperativeBehavior (``"straight"``) is ruled by the
   nearest teammate, so particles settle in separate clusters, and straight pulls stall behind
   obstacles.
@@ -228,16 +229,26 @@ def _share_fields(contact: Contact, shares: tuple[tuple[np.ndarray, ...], ...],
     return tuple(tuple(row) for row in fields)
 
 
-def _meeting_field(contact: Contact, beliefs: np.ndarray, config: TeamConfig) -> np.ndarray:
-    """The grid path length from every cell to the meeting cell: the reachable cell nearest the
-    centroid of the common belief set ``beliefs``."""
+def _meeting_field(contact: Contact, beliefs: np.ndarray, speeds: np.ndarray,
+                   config: TeamConfig) -> np.ndarray:
+    """The grid path length from every cell to the meeting cell: the reachable cell the
+    common-belief particles ``beliefs`` (moving at ``speeds``) can all reach soonest, by grid
+    paths on the contact's map (each particle starts from its cell, or the nearest reachable
+    cell when its own is not). A cell no particle path reaches, such as the unseen inside of
+    an obstacle, is never chosen; if no cell is reachable by all, the one reachable by most."""
     from scipy.sparse import csgraph
 
     reachable = np.flatnonzero(contact.reachable.reshape(-1))
     shape = contact.reachable.shape
     centres = cell_centers(np.stack(np.unravel_index(reachable, shape), axis=1),
                            config.map_resolution)
-    target = reachable[np.argmin(np.linalg.norm(centres - beliefs.mean(axis=0), axis=1))]
+    sources = [int(reachable[np.argmin(np.linalg.norm(centres - point, axis=1))])
+               for point in beliefs]
+    lengths = csgraph.dijkstra(contact.graph, indices=sources)
+    arrival = (lengths / np.maximum(speeds, _UNIT_FLOOR)[:, None])[:, reachable]
+    reached = np.isfinite(arrival).sum(axis=0)
+    latest = np.where(np.isfinite(arrival), arrival, 0.0).max(axis=0)
+    target = reachable[np.lexsort((latest, -reached))[0]]
     return csgraph.dijkstra(contact.graph, indices=[int(target)], min_only=True)
 
 
@@ -362,7 +373,7 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
     meeting = particles.meeting
     if (teammate_weight > 0 or no_frontier) and config.rendezvous_pull == "geodesic":
         if meeting is None or solving:
-            meeting = _meeting_field(contact, beliefs, config)
+            meeting = _meeting_field(contact, beliefs, particle_speeds[:, anchor - 1], config)
         f2 = np.array([_toward_meeting(meeting, p, beliefs, shape, config) for p in positions])
     else:
         meeting = None
