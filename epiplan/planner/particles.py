@@ -168,9 +168,8 @@ def _solve_shares(particles: Particles, frontier_cells: np.ndarray, anchor: int,
                   speeds: np.ndarray, config: TeamConfig, together: bool
                   ) -> tuple[tuple[np.ndarray, ...], ...]:
     """Every particle's share of the frontier by the configured reading of the GAP, or, for a
-    team that must stay ``together``, one common goal: the frontier cell nearest the team's
-    centre (a common region instead let the particles at its two ends pull apart, and a pair at
-    the edge of communication range stood still for good, each move filtered out)."""
+    team that must stay ``together``, one common share: the frontier cells within a lidar range
+    of the frontier cell nearest the team's centre."""
     robots, behaviours = particles.positions.shape[:2]
     empty = np.zeros(0, dtype=np.intp)
     if len(frontier_cells) == 0:
@@ -180,7 +179,8 @@ def _solve_shares(particles: Particles, frontier_cells: np.ndarray, anchor: int,
         points = cell_centers(np.stack(np.unravel_index(frontier_cells, shape), axis=1),
                               config.map_resolution)
         centre = particles.common_beliefs(anchor).mean(axis=0)
-        common = frontier_cells[[int(np.argmin(np.linalg.norm(points - centre, axis=1)))]]
+        nearest = points[np.argmin(np.linalg.norm(points - centre, axis=1))]
+        common = frontier_cells[np.linalg.norm(points - nearest, axis=1) <= config.lidar_range]
         return tuple(tuple(common for _ in range(behaviours)) for _ in range(robots))
     cells = _sample(frontier_cells, config.frontier_sample)
     points = cell_centers(np.stack(np.unravel_index(cells, shape), axis=1), config.map_resolution)
