@@ -15,7 +15,6 @@ import numpy as np
 
 from epiplan.geometry.conventions import as_pose
 from epiplan.geometry.kinematics import wrap_angle
-from epiplan.geometry.raycast import scan_cells
 from epiplan.sim.world import World, WorldError
 
 __all__ = ["LidarScan", "LidarSettings", "simulate_lidar"]
@@ -72,12 +71,6 @@ class LidarScan:
     distances: np.ndarray
     endpoints: np.ndarray
     hits: np.ndarray
-
-    def observed_cells(
-        self, shape: tuple[int, int], resolution: float = 0.5
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """The cells this scan saw, ``(miss_cells, hit_cells)``: see ``occupancy.scan_cells``."""
-        return scan_cells(self.origin, self.endpoints, self.hits, shape, resolution)
 
 
 def simulate_lidar(

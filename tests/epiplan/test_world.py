@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from epiplan.geometry.kinematics import KinematicsError, unicycle_step, wrap_angle
 from epiplan.geometry.occupancy import OccupancyGrid
+from epiplan.geometry.raycast import scan_cells
 from epiplan.sim.lidar import LidarSettings, simulate_lidar
 from epiplan.sim.scenarios import MapSettings, random_scenario
 from epiplan.sim.world import World, WorldError
@@ -143,7 +144,8 @@ def test_hit_points_lie_on_a_surface_and_the_beam_before_them_is_free(x, y, head
 def test_a_scan_marks_the_block_occupied_in_the_grid():
     grid = OccupancyGrid(20.0, 10.0)
     scan = simulate_lidar(WORLD, np.array([8.0, 5.0, 0.0]), LidarSettings(max_range=5.0))
-    misses, hits = scan.observed_cells(grid.shape, grid.resolution)
+    misses, hits = scan_cells(scan.origin, scan.endpoints, scan.hits, grid.shape,
+                              grid.resolution)
     grid.integrate_cells(hits, misses)
     occupied = grid.occupied_points()
     near_block = occupied[occupied[:, 0] > 7.0]
