@@ -9,6 +9,11 @@ Each tree edge therefore stays within range, so the graph stays connected, and t
 minimum spanning tree (which minimises the longest edge) is within range as well. Standing still
 always satisfies the rule.
 
+The filter alone can deadlock: two robots whose goals lie apart stop at the edge of their disc
+and neither may move on. So the tree hangs from robot 0 (the first robot), and a robot at the
+edge of its parent's disc follows the parent (:func:`tree_parent`, ``RobotPlanner``): the root
+is never held back for long, and the team moves as a chain led by it.
+
 >>> import numpy as np
 >>> violation = tree_violation(0, np.array([[0.0, 0.0], [9.0, 0.0]]), 10.0, 1.0)
 >>> (violation(np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])) <= 0).tolist()
@@ -22,20 +27,38 @@ from collections.abc import Callable
 import networkx as nx
 import numpy as np
 
-__all__ = ["tree_neighbours", "tree_violation"]
+__all__ = ["tree_neighbours", "tree_parent", "tree_violation"]
 
 
-def tree_neighbours(robot: int, positions: np.ndarray) -> list[int]:
-    """Robot ``robot``'s neighbours (indices into ``positions``) in the team's minimum spanning
-    tree by distance (Kruskal's, ties broken by index, so every robot computes the same tree)."""
+def _team_tree(positions: np.ndarray) -> nx.Graph:
+    """The team's minimum spanning tree by distance (Kruskal's, ties broken by index, so every
+    robot computes the same tree)."""
     graph = nx.Graph()
     count = len(positions)
     graph.add_nodes_from(range(count))
     for i in range(count):
         for j in range(i + 1, count):
             graph.add_edge(i, j, weight=float(np.linalg.norm(positions[i] - positions[j])))
-    tree = nx.minimum_spanning_tree(graph, algorithm="kruskal")
-    return sorted(tree.neighbors(robot))
+    return nx.minimum_spanning_tree(graph, algorithm="kruskal")
+
+
+def tree_neighbours(robot: int, positions: np.ndarray) -> list[int]:
+    """Robot ``robot``'s neighbours (indices into ``positions``) in the team's minimum spanning
+    tree."""
+    return sorted(_team_tree(positions).neighbors(robot))
+
+
+def tree_parent(robot: int, positions: np.ndarray) -> int | None:
+    """Robot ``robot``'s parent in the team's minimum spanning tree hung from robot 0: its
+    neighbour on the tree path to robot 0 (None for robot 0 itself).
+
+    >>> line = np.array([[0.0, 0.0], [9.0, 0.0], [18.0, 0.0]])
+    >>> tree_parent(2, line), tree_parent(1, line), tree_parent(0, line)
+    (1, 0, None)
+    """
+    if robot == 0:
+        return None
+    return nx.shortest_path(_team_tree(positions), robot, 0)[1]
 
 
 def tree_violation(robot: int, positions: np.ndarray, communication_range: float,

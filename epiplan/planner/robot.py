@@ -42,7 +42,7 @@ from epiplan.geometry.astar import (
 from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
 from epiplan.geometry.tracking import TrackingSettings, track_particle
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
-from epiplan.planner.connectivity import tree_violation
+from epiplan.planner.connectivity import tree_parent, tree_violation
 from epiplan.planner.contact import Contact
 from epiplan.planner.messages import Command, Message, Observation, SeenTask
 from epiplan.planner.particles import ParticleCache, Particles, advance, reset
@@ -55,6 +55,7 @@ _BODY_MARGIN = 0.1  # m kept between the robot's body and that disc
 _PATH_STEPS = 40  # an A* detour is followed at most this many steps before replanning
 _PATH_MARGIN = 0.05  # m: A* cells keep this beyond the controller's obstacle radius
 _CONNECTIVITY_MARGIN = 0.5  # m the connected baseline keeps inside the communication range
+_TETHER_BAND = 1.0  # m: within this of its parent's disc edge, a connected robot follows it
 
 
 class RobotPlanner:
@@ -285,6 +286,12 @@ class RobotPlanner:
             goal = self._ahead(self.tracked_particle())
         else:
             goal = self.tracked_particle()
+        positions = None
+        if self.method == "connected" and everyone:
+            ordered = sorted([self._sent, *messages], key=lambda m: m.sender)
+            positions = np.array([m.pose[:2] for m in ordered])
+            positions[self.robot - 1] = self.pose[:2]
+            goal = self._tethered(goal, positions)
         target = self._steer(goal)
         self.target = target
         obstacles = np.concatenate([self.grid.cell_centers(self._obstacle_mask()),
@@ -297,14 +304,23 @@ class RobotPlanner:
             follow_turn_samples=self.config.tracking_follow_turns,
             obstacle_radius=self._keep_off)
         constraint = None
-        if self.method == "connected" and everyone:
-            ordered = sorted([self._sent, *messages], key=lambda m: m.sender)
-            positions = np.array([m.pose[:2] for m in ordered])
-            positions[self.robot - 1] = self.pose[:2]
+        if positions is not None:
             constraint = tree_violation(self.robot - 1, positions,
                                         self.config.communication_range, _CONNECTIVITY_MARGIN)
         command = track_particle(self.pose, target, obstacles, settings, constraint)
         return Command(command.linear_speed, command.turn_rate)
+
+    def _tethered(self, goal: np.ndarray, positions: np.ndarray) -> np.ndarray:
+        """The connected baseline's goal: the robot's own, or its tree parent's position once
+        the robot stands at the edge of the parent's disc (so the team cannot deadlock there;
+        see ``connectivity``)."""
+        parent = tree_parent(self.robot - 1, positions)
+        if parent is None:
+            return goal
+        reach = self.config.communication_range - _CONNECTIVITY_MARGIN - _TETHER_BAND
+        if np.linalg.norm(positions[parent] - self.pose[:2]) < reach:
+            return goal
+        return positions[parent]
 
     def _auctioned_task(self) -> Task | None:
         """The first task the last contact's auction gave this robot that is not done."""
