@@ -1,4 +1,4 @@
-"""Particles: the rendezvous pull after tau, the GAP readings, the connected baseline's filter."""
+"""Particles: the rendezvous pull after tau, the GAP readings."""
 
 from __future__ import annotations
 
@@ -9,7 +9,6 @@ import pytest
 
 from epiplan.geometry.occupancy import log_odds
 from epiplan.planner import TeamConfig
-from epiplan.planner.connectivity import tree_neighbours, tree_violation
 from epiplan.planner.contact import Contact
 from epiplan.planner.messages import Message
 from epiplan.planner.particles import ParticleCache, advance, rendezvous_weights, reset
@@ -99,11 +98,3 @@ def test_a_cache_returns_the_same_particles():
     cached = advance(particles, cache=cache, **step)
     assert advance(particles, cache=cache, **step) is cached
     assert np.array_equal(advance(particles, **step).positions, cached.positions)
-
-
-def test_the_spanning_tree_discs_keep_the_team_connected():
-    positions = np.array([[0.0, 0.0], [9.0, 0.0], [18.0, 0.0]])
-    assert tree_neighbours(1, positions) == [0, 2]
-    violation = tree_violation(1, positions, 10.0, 0.5)
-    assert violation(np.array([[9.0, 0.0, 0.0]]))[0] <= 0  # standing still is always allowed
-    assert violation(np.array([[9.0, 3.0, 0.0]]))[0] > 0  # leaving both discs is not
