@@ -79,6 +79,9 @@ class TeamConfig:
     # -- particles and consensus ------------------------------------------------------------------
     particle_speed_factor: float = 1.0  # ours: kappa; calibrated (1.0 beat 0.9 and 0.8)
     meeting_distance_factor: float = 1.5  # authors: anchor particles meet within 1.5 x lidar
+    meeting_range_fraction: float = 0.75  # ours: and within 3/4 of the communication range, the
+    # authors' 7.5 m of 10 m: particles see each other as robots would (paper), so a meeting
+    # puts robots at their particles within range (at 5 m, 7.5 m meetings passed unheard)
     presence_fraction: float = 0.25  # ours: present within a quarter of the communication range
     gap_reading: str = "paper"  # ours: "paper" (one GAP per particle) or "behaviour"
     frontier_pull: str = "geodesic"  # ours: F1 along grid paths ("straight": eq:gotofront)
@@ -138,8 +141,10 @@ class TeamConfig:
 
     @property
     def meeting_distance(self) -> float:
-        """How close the anchor particles must all be for a meeting a_0 (1.5 x lidar range)."""
-        return self.meeting_distance_factor * self.lidar_range
+        """How close the anchor particles must all be for a meeting a_0: 1.5 x lidar range, at
+        most 3/4 of the communication range."""
+        return min(self.meeting_distance_factor * self.lidar_range,
+                   self.meeting_range_fraction * self.communication_range)
 
     @property
     def presence_distance(self) -> float:

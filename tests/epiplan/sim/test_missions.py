@@ -115,3 +115,15 @@ def test_the_planner_never_holds_the_ground_truth():
 def test_a_mission_that_cannot_finish_is_incomplete_at_the_time_limit():
     result, _ = run(small(0, 0), "epistemic", dataclasses.replace(CONFIG, time_limit=5.0))
     assert not result.complete and result.mission_time == 5.0 and result.coverage < 0.99
+
+
+def test_particles_do_not_meet_where_their_robots_cannot_hear_each_other():
+    """At a 5 m range the authors' 7.5 m meeting distance fired at the very separation, robots
+    present but out of range: the team concluded failures that never happened and spent every
+    anchor within a second. Meetings are now within 3/4 of the range."""
+    config = dataclasses.replace(CONFIG, communication_range=5.0, time_limit=8.0)
+    _, records = run(small(0, 1), "epistemic", config)
+    separated = [r.time for r in records if any("separation" in e for e in r.events)]
+    meetings = [r.time for r in records if any("meeting" in e for e in r.events)]
+    assert separated and meetings == []
+    assert config.meeting_distance == 3.75 and CONFIG.meeting_distance == 7.5
