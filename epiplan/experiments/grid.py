@@ -24,7 +24,7 @@ import numpy as np
 from epiplan.errors import EpiplanError
 from epiplan.planner.config import METHODS, TeamConfig
 
-__all__ = ["Mission", "Sweep", "SweepError", "map_seed"]
+__all__ = ["Mission", "Sweep", "SweepError", "map_seed", "row_key"]
 
 
 class SweepError(EpiplanError):
@@ -39,6 +39,13 @@ def map_seed(root: int, index: int) -> int:
     """
     sequence = np.random.SeedSequence(root, spawn_key=(index,))
     return int(sequence.generate_state(1, dtype=np.uint32)[0])
+
+
+def row_key(row: Any) -> tuple[int, str, int, int, float]:
+    """A ``results.csv`` row's mission key (:attr:`Mission.key`), which ``coverage.jsonl``
+    keys its curves by."""
+    return (int(row["map"]), str(row["method"]), int(row["failures"]), int(row["robots"]),
+            float(row["comm_range"]))
 
 
 @dataclass(frozen=True)

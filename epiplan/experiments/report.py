@@ -8,6 +8,10 @@ speed x robots)), and the paper's two claims tested on the paired maps: the epis
 at 5 %), and it is *close to ideal* (its median within 1.1 x the ideal one). An incomplete
 mission counts with the time limit as its time (a lower bound on its true time).
 
+Where the coverage curves are at hand, "where the time goes" splits each method's missions
+into the time to reach the coverage goal and the time after it (the team finishing its tasks
+and meeting), so a gap to the ideal method shows whether exploring or gathering costs it.
+
 >>> rows = [{"map": k, "method": m, "failures": 0, "robots": 2, "comm_range": 10.0,
 ...          "mission_time": t, "complete": True, "bound": 50.0}
 ...         for k in range(3) for m, t in (("epistemic", 100 + k), ("ideal", 95 + k))]
@@ -27,8 +31,10 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Claim", "claims", "save_comparison", "save_coverage_curves", "summary_markdown",
-           "write_report"]
+from epiplan.experiments.grid import row_key
+
+__all__ = ["Claim", "claims", "coverage_split", "save_comparison", "save_coverage_curves",
+           "summary_markdown", "write_report"]
 
 SIGNIFICANCE = 0.05  # the paired test's level
 CLOSE_TO_IDEAL = 1.1  # "close": the median within this multiple of the ideal median
@@ -92,8 +98,38 @@ def claims(rows: Sequence[Mapping[str, Any]]) -> list[Claim]:
     return found
 
 
-def summary_markdown(rows: Sequence[Mapping[str, Any]], title: str = "Sweep summary") -> str:
-    """``summary.md``: a table per scenario and the claims tested on it (module docstring)."""
+def coverage_split(curve: Sequence[Sequence[float]], mission_time: float,
+                   goal: float) -> tuple[float, float]:
+    """A mission's (time to reach coverage ``goal``, time after it) from its coverage curve of
+    ``(time, coverage)`` points; a mission that never reaches the goal spent all its time
+    exploring.
+
+    >>> coverage_split([(0.0, 0.1), (10.0, 0.5), (20.0, 0.995), (30.0, 1.0)], 32.5, 0.99)
+    (20.0, 12.5)
+    """
+    reached = next((t for t, covered in curve if covered >= goal), mission_time)
+    return float(reached), float(mission_time - reached)
+
+
+def _split_lines(group: Sequence[Mapping[str, Any]], curves: Mapping[tuple, Sequence],
+                 goal: float, methods: Sequence[str]) -> list[str]:
+    """The "where the time goes" table of one scenario (module docstring)."""
+    lines = ["| method | to coverage goal s (median) | after it s (median) |",
+             "| --- | --- | --- |"]
+    for method in methods:
+        splits = [coverage_split(curve, float(r["mission_time"]), goal) for r in group
+                  if r["method"] == method and (curve := curves.get(row_key(r))) is not None]
+        if splits:
+            lines.append(f"| {method} | {statistics.median(s[0] for s in splits):g} | "
+                         f"{statistics.median(s[1] for s in splits):g} |")
+    return lines if len(lines) > 2 else []
+
+
+def summary_markdown(rows: Sequence[Mapping[str, Any]], title: str = "Sweep summary",
+                     curves: Mapping[tuple, Sequence] | None = None,
+                     goal: float | None = None) -> str:
+    """``summary.md``: a table per scenario and the claims tested on it, and with ``curves``
+    (keyed as in ``coverage.jsonl``) and ``goal`` where the time goes (module docstring)."""
     lines = [f"# {title}", ""]
     for (robots, comm_range, failures), group in _groups(rows).items():
         lines += [f"## {robots} robots, {comm_range:g} m range, {failures} failure(s)", "",
@@ -115,6 +151,8 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]], title: str = "Sweep summ
         lines.append("")
         lines += [claim.line() for claim in claims(group)]
         lines.append("")
+        if curves and goal is not None and (split := _split_lines(group, curves, goal, methods)):
+            lines += ["Where the time goes:", "", *split, ""]
     return "\n".join(lines)
 
 
@@ -189,19 +227,20 @@ def write_report(out: str | os.PathLike[str], rows: Sequence[Mapping[str, Any]],
     written."""
     folder = Path(out)
     written = []
-    summary = folder / "summary.md"
-    summary.write_text(summary_markdown(rows) + "\n", encoding="utf-8")
-    written.append(summary)
-    if not figures:
-        return written
-    save_comparison(rows, folder / "comparison.png")
-    written.append(folder / "comparison.png")
     curves: dict[tuple, list] = {}
     curve_file = folder / "coverage.jsonl"
     if curve_file.exists():
         for line in curve_file.read_text(encoding="utf-8").splitlines():
             entry = json.loads(line)
             curves[tuple(entry["key"])] = entry["curve"]
+    summary = folder / "summary.md"
+    summary.write_text(summary_markdown(rows, curves=curves, goal=goal) + "\n",
+                       encoding="utf-8")
+    written.append(summary)
+    if not figures:
+        return written
+    save_comparison(rows, folder / "comparison.png")
+    written.append(folder / "comparison.png")
     if curves:
         save_coverage_curves(curves, folder / "coverage.png", goal)
         written.append(folder / "coverage.png")

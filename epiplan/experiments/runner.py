@@ -18,7 +18,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from epiplan.experiments.grid import Mission, Sweep, SweepError
+from epiplan.experiments.grid import Mission, Sweep, SweepError, row_key
 
 __all__ = ["COLUMNS", "SweepOutcome", "read_results", "run_mission_row", "run_sweep"]
 
@@ -90,10 +90,6 @@ def _typed(row: dict[str, str], path: Any) -> dict[str, Any]:
         return values
     except (KeyError, ValueError, TypeError) as error:
         raise SweepError(f"{os.fspath(path)}: a row is malformed ({error}): {row}") from None
-
-
-def _key(row: dict[str, Any]) -> tuple[int, str, int, int, float]:
-    return row["map"], row["method"], row["failures"], row["robots"], float(row["comm_range"])
 
 
 def _prepare(sweep: Sweep, out: Path, resume: bool) -> list[dict[str, Any]]:
@@ -180,7 +176,7 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1,
     if workers < 1:
         raise SweepError(f"workers: at least 1, not {workers}")
     done = _prepare(sweep, folder, resume)
-    finished = {_key(row) for row in done}
+    finished = {row_key(row) for row in done}
     todo = [m for m in sweep.missions() if m.key not in finished]
     outcome = SweepOutcome(len(sweep.missions()), len(sweep.missions()) - len(todo))
     if on_start is not None:
@@ -199,7 +195,7 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1,
             for row, curve in completed:
                 writer.writerow(_format(row))
                 results.flush()
-                curves.write(json.dumps({"key": list(_key(row)), "curve": curve}) + "\n")
+                curves.write(json.dumps({"key": list(row_key(row)), "curve": curve}) + "\n")
                 curves.flush()
                 outcome.ran += 1
                 if on_mission is not None:

@@ -64,6 +64,7 @@ def test_the_cli_writes_the_table_the_summary_and_the_figures(toy, tmp_path, cap
     assert len(rows) == 6 and {r["method"] for r in rows} == {"epistemic", "connected", "ideal"}
     summary = (out / "summary.md").read_text()
     assert "| epistemic | 2 | " in summary and "one-sided Wilcoxon p = " in summary
+    assert "Where the time goes:" in summary and "| to coverage goal s (median) |" in summary
     for picture in ("comparison.png", "coverage.png"):
         assert (out / picture).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
