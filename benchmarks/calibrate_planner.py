@@ -1,8 +1,7 @@
 """Calibration of the planner's free choices on seeds kept apart from any reported result.
 
-For each setting tried (the rendezvous pull, the GAP reading and the particle speed factor
-kappa), the
-epistemic method runs the paper's 2-robot missions on the calibration seeds (100 onward by
+For each setting tried (the rendezvous pull, the GAP reading, the particle speed factor kappa
+and the rendezvous threshold tau), the epistemic method runs the paper's 2-robot missions on the calibration seeds (100 onward by
 default; reported results use other seeds) and the script prints the median mission time, its
 quartiles, the missions completed and the paired median difference to the current default
 (each mission's time is listed first; * marks a mission incomplete at the time limit). The
@@ -27,6 +26,7 @@ SETTINGS = {
     "rendezvous_pull": ("geodesic", "straight"),
     "gap_reading": ("paper", "behaviour"),
     "particle_speed_factor": (0.8, 0.9, 1.0),
+    "rendezvous_threshold": (20.0, 40.0, 80.0),
 }
 
 
