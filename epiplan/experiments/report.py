@@ -8,6 +8,8 @@ speed x robots)), and the paper's two claims tested on the paired maps: the epis
 at 5 %), and it is *close to ideal* (its median within 1.1 x the ideal one). An incomplete
 mission counts with the time limit as its time (a lower bound on its true time).
 
+The maps to look at follow: those where the epistemic method is slower than the connected one,
+each with the ``epiplan simulate`` command that runs its epistemic mission again with pictures.
 Where the coverage curves are at hand, "where the time goes" splits each method's missions
 into the time to reach the coverage goal and the time after it (the team finishing its tasks
 and meeting), so a gap to the ideal method shows whether exploring or gathering costs it.
@@ -31,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from epiplan.experiments.grid import row_key
+from epiplan.experiments.grid import Mission, row_key
 
 __all__ = ["Claim", "claims", "coverage_split", "save_comparison", "save_coverage_curves",
            "summary_markdown", "write_report"]
@@ -125,6 +127,26 @@ def _split_lines(group: Sequence[Mapping[str, Any]], curves: Mapping[tuple, Sequ
     return lines if len(lines) > 2 else []
 
 
+def _losses(group: Sequence[Mapping[str, Any]]) -> list[str]:
+    """The maps of one scenario where epistemic is slower than connected (module docstring)."""
+    epistemic = {int(r["map"]): r for r in group if r["method"] == "epistemic"}
+    connected, ideal = _times(group, "connected"), _times(group, "ideal")
+    lost = sorted(k for k, r in epistemic.items()
+                  if k in connected and float(r["mission_time"]) > connected[k])
+    if not lost:
+        return []
+    lines = ["Maps where epistemic is slower than connected:", "",
+             "| map | epistemic s | connected s | ideal s | run it again |",
+             "| --- | --- | --- | --- | --- |"]
+    for k in lost:
+        row = epistemic[k]
+        command = Mission(k, int(row["seed"]), "epistemic", int(row["failures"]),
+                          int(row["robots"]), float(row["comm_range"])).simulate_command()
+        lines.append(f"| {k} | {float(row['mission_time']):g} | {connected[k]:g} | "
+                     f"{ideal.get(k, float('nan')):g} | `{command}` |")
+    return [*lines, ""]
+
+
 def summary_markdown(rows: Sequence[Mapping[str, Any]], title: str = "Sweep summary",
                      curves: Mapping[tuple, Sequence] | None = None,
                      goal: float | None = None) -> str:
@@ -151,6 +173,7 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]], title: str = "Sweep summ
         lines.append("")
         lines += [claim.line() for claim in claims(group)]
         lines.append("")
+        lines += _losses(group)
         if curves and goal is not None and (split := _split_lines(group, curves, goal, methods)):
             lines += ["Where the time goes:", "", *split, ""]
     return "\n".join(lines)
