@@ -12,6 +12,7 @@ import pytest
 
 from epiplan.cli import main
 from epiplan.experiments.grid import Sweep, SweepError, map_seed
+from epiplan.experiments.report import summary_markdown
 from epiplan.experiments.runner import COLUMNS, read_results, run_sweep
 from epiplan.sim.scenarios import load_settings
 
@@ -161,3 +162,15 @@ def test_the_hardest_failure_search_reports_a_mission_it_ran(toy):
     again = run_mission(config, MissionScenario(
         mission_scenario(3, 2, 0, config.behaviour_speeds, settings).map, (found.failure,)))
     assert again.mission_time == found.mission_time
+
+
+def test_the_summary_names_the_maps_where_epistemic_loses_with_their_command():
+    times = {0: {"epistemic": 100.0, "connected": 120.0, "ideal": 90.0},
+             1: {"epistemic": 150.0, "connected": 130.0, "ideal": 95.0}}
+    rows = [{"map": k, "seed": 7 + k, "method": m, "failures": 1, "robots": 2, "comm_range": 10.0,
+             "mission_time": t, "complete": True, "bound": 50.0}
+            for k, by_method in times.items() for m, t in by_method.items()]
+    summary = summary_markdown(rows)
+    assert ("| 1 | 150 | 130 | 95 | `epiplan simulate --seed 8 --method epistemic --failures 1 "
+            "--robots 2 --comm-range 10` |") in summary
+    assert "| 0 | 100 |" not in summary
