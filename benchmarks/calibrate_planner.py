@@ -1,11 +1,11 @@
 """Calibration of the planner's free choices on seeds kept apart from any reported result.
 
 For each setting tried (the rendezvous pull, the GAP reading, the particle speed factor kappa
-and the rendezvous threshold tau), the epistemic method runs the paper's 2-robot missions on the calibration seeds (100 onward by
-default; reported results use other seeds) and the script prints the median mission time, its
-quartiles, the missions completed and the paired median difference to the current default
-(each mission's time is listed first; * marks a mission incomplete at the time limit). The
-default is the setting with the lowest median mission time.
+and the rendezvous threshold tau), the epistemic method runs the paper's 2-robot missions on the
+calibration seeds (100 onward by default; reported results use other seeds) and the script
+prints the median mission time, its quartiles, the missions completed and the paired median
+difference to the current default (each mission's time is listed first; * marks a mission
+incomplete at the time limit). The default is the setting with the lowest median mission time.
 
 Run: ``python benchmarks/calibrate_planner.py [--seeds 10] [--first-seed 100] [--failures 1]``.
 """

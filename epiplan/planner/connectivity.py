@@ -9,10 +9,11 @@ Each tree edge therefore stays within range, so the graph stays connected, and t
 minimum spanning tree (which minimises the longest edge) is within range as well. Standing still
 always satisfies the rule.
 
-The filter alone can deadlock: two robots whose goals lie apart stop at the edge of their disc
-and neither may move on. So the tree hangs from robot 0 (the first robot), and a robot at the
-edge of its parent's disc follows the parent (:func:`tree_parent`, ``RobotPlanner``): the root
-is never held back for long, and the team moves as a chain led by it.
+The filter alone can deadlock: two robots whose goals lie apart stop on the rim of their disc,
+where the only moves left point inward, and an obstacle inside the disc takes those too. So the
+two robots of a tree edge near its limit regroup, each steering to the other, until they are
+half the range apart (``RobotPlanner``); a robot regrouping with its parent, in the tree hung
+from robot 0 (:func:`tree_parent`), goes to the parent first, so a chain contracts toward it.
 
 >>> import numpy as np
 >>> violation = tree_violation(0, np.array([[0.0, 0.0], [9.0, 0.0]]), 10.0, 1.0)

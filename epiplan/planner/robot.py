@@ -42,7 +42,7 @@ from epiplan.geometry.astar import (
 from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
 from epiplan.geometry.tracking import TrackingSettings, track_particle
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
-from epiplan.planner.connectivity import tree_parent, tree_violation
+from epiplan.planner.connectivity import tree_neighbours, tree_parent, tree_violation
 from epiplan.planner.contact import Contact
 from epiplan.planner.messages import Command, Message, Observation, SeenTask
 from epiplan.planner.particles import ParticleCache, Particles, advance, reset
@@ -55,7 +55,7 @@ _BODY_MARGIN = 0.1  # m kept between the robot's body and that disc
 _PATH_STEPS = 40  # an A* detour is followed at most this many steps before replanning
 _PATH_MARGIN = 0.05  # m: A* cells keep this beyond the controller's obstacle radius
 _CONNECTIVITY_MARGIN = 0.5  # m the connected baseline keeps inside the communication range
-_TETHER_BAND = 1.0  # m: within this of its parent's disc edge, a connected robot follows it
+_TETHER_BAND = 1.0  # m: within this of a tree edge's disc edge, connected robots regroup
 
 
 class RobotPlanner:
@@ -99,6 +99,7 @@ class RobotPlanner:
                                               config.stagnation_threshold)
         self._path: np.ndarray | None = None
         self._path_age = 0
+        self._regrouping: frozenset[int] = frozenset()  # tree neighbours (0-based) regrouping
         self.particles: Particles | None = None
         self.contact: Contact | None = None
         self.target = self.pose[:2].copy()
@@ -311,16 +312,25 @@ class RobotPlanner:
         return Command(command.linear_speed, command.turn_rate)
 
     def _tethered(self, goal: np.ndarray, positions: np.ndarray) -> np.ndarray:
-        """The connected baseline's goal: the robot's own, or its tree parent's position once
-        the robot stands at the edge of the parent's disc (so the team cannot deadlock there;
-        see ``connectivity``)."""
-        parent = tree_parent(self.robot - 1, positions)
-        if parent is None:
-            return goal
+        """The connected baseline's goal: the robot's own, or a tree neighbour's position while
+        the two regroup (see ``connectivity``). An edge regroups from within ``_TETHER_BAND`` of
+        its disc's edge until its robots are half the range apart, so neither stands on the
+        disc's rim, where an obstacle inside the disc leaves no move. Both ends of an edge see
+        the same positions, so they regroup together; a robot regrouping with its parent goes
+        to it, else to its farthest regrouping child."""
+        me = self.robot - 1
+        parent = tree_parent(me, positions)
+        neighbours = tree_neighbours(me, positions)
         reach = self.config.communication_range - _CONNECTIVITY_MARGIN - _TETHER_BAND
-        if np.linalg.norm(positions[parent] - self.pose[:2]) < reach:
-            return goal
-        return positions[parent]
+        distance = {j: float(np.linalg.norm(positions[j] - positions[me])) for j in neighbours}
+        self._regrouping = frozenset(
+            j for j in neighbours if distance[j] >= reach or (
+                j in self._regrouping and distance[j] > 0.5 * self.config.communication_range))
+        if parent in self._regrouping:
+            return positions[parent]
+        if self._regrouping:
+            return positions[max(self._regrouping, key=lambda j: (distance[j], -j))]
+        return goal
 
     def _auctioned_task(self) -> Task | None:
         """The first task the last contact's auction gave this robot that is not done."""
