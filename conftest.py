@@ -21,6 +21,9 @@ NEEDS = {
     "epiplan/sim": "shapely",  # planner extra
     "epiplan/sim/env.py": "pettingzoo",  # planner extra
     "epiplan/geometry/assignment.py": "cvxpy",  # planner extra: the model's examples
+    "tools": "mkdocs",  # docs extra: the site's build-time modules
+    "tests/sitegen": "mkdocs",  # docs extra
+    "tests/test_site.py": "mkdocs",  # docs extra
 }
 """Files and folders, and the optional library whose absence skips them."""
 

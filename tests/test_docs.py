@@ -92,7 +92,8 @@ def test_python_blocks_run(page, tmp_path, monkeypatch):
 
 def test_readme_main_command_prints_what_it_shows(capsys, monkeypatch, tmp_path):
     """The README's first command: the demo (run in a scratch folder, where it leaves its
-    pictures) and the formula check, printing exactly the block shown below it."""
+    pictures) and the formula check, printing exactly the block shown below it; the demo's
+    part is also the session shown in docs/getting-started.md."""
     text = (ROOT / "README.md").read_text()
     command = re.search(r"```sh\n(pip install '\.\[planner\]' && epiplan demo && del-check .*?)"
                         r"\n```", text).group(1)
@@ -102,13 +103,21 @@ def test_readme_main_command_prints_what_it_shows(capsys, monkeypatch, tmp_path)
     monkeypatch.chdir(tmp_path)
     assert epiplan_main(["demo"]) == 0
     assert (tmp_path / "epiplan-demo" / "coverage.png").is_file()
+    demo = capsys.readouterr().out
+    # The getting-started page shows the same run as a session of its own.
+    sessions = _shell_sessions((ROOT / "docs" / "getting-started.md").read_text())
+    (expected,) = [lines for session in sessions for command, lines in session
+                   if command == "epiplan demo"]
+    assert expected == demo.splitlines()
     monkeypatch.chdir(ROOT)
     assert del_check(words[1:]) == 0
-    assert capsys.readouterr().out == shown
+    assert demo + capsys.readouterr().out == shown
 
 
-def test_the_shell_examples_are_really_checked(tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize(("page", "least"), [("cli.md", 5), ("getting-started.md", 2),
+                                             ("language.md", 2)])
+def test_the_shell_examples_are_really_checked(page, least, tmp_path, capsys, monkeypatch):
     """Guard against a parser change that silently skips every example."""
     root = _sandbox(tmp_path)
-    sessions = _shell_sessions((ROOT / "docs" / "cli.md").read_text())
-    assert sum(_run_session(s, root, capsys, monkeypatch) for s in sessions) >= 5
+    sessions = _shell_sessions((ROOT / "docs" / page).read_text())
+    assert sum(_run_session(s, root, capsys, monkeypatch) for s in sessions) >= least

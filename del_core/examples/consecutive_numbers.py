@@ -45,7 +45,10 @@ __all__ = [
     "dialogue",
 ]
 
-ANNE, BILL = "anne", "bill"
+ANNE = "anne"
+"""The agent told the first number."""
+BILL = "bill"
+"""The agent told the second number."""
 
 
 def number(agent: str, value: int) -> Predicate:

@@ -54,7 +54,12 @@ __all__ = [
     "knowledge_structure",
 ]
 
-YES, NO, DONT_KNOW = "Yes", "No", "I don't know"
+YES = "Yes"
+"""The answer of a logician who knows that everyone wants beer."""
+NO = "No"
+"""The answer of a logician who knows that not everyone does."""
+DONT_KNOW = "I don't know"
+"""The answer of a logician who knows neither."""
 
 
 def logician(index: int) -> str:

@@ -98,7 +98,12 @@ __all__ = [
     "knowledge_structure",
 ]
 
-ALICE, BOB, CAROL = "alice", "bob", "carol"
+ALICE = "alice"
+"""The player who announces first."""
+BOB = "bob"
+"""The player who answers."""
+CAROL = "carol"
+"""The eavesdropper, who must learn nothing."""
 PLAYERS = (ALICE, BOB, CAROL)
 
 Hand = tuple[int, ...]

@@ -46,7 +46,10 @@ __all__ = [
     "solutions",
 ]
 
-SUM, PRODUCT = "S", "P"
+SUM = "S"
+"""The agent told x + y."""
+PRODUCT = "P"
+"""The agent told x * y."""
 DEFAULT_BOUND = 100
 
 
