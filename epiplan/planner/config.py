@@ -17,14 +17,18 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from dataclasses import MISSING, asdict, dataclass, fields
 from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
-import tomllib
-
 from epiplan.errors import EpiplanError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # tomllib is in the standard library from 3.11; tomli is the same parser before it
+    import tomli as tomllib
 
 __all__ = ["ConfigError", "METHODS", "TeamConfig", "config_from_mapping", "load_config",
            "read_config_file"]
