@@ -12,6 +12,8 @@ __all__ = [
     "ModelError",
     "NotAnAtomError",
     "OutputError",
+    "PlanningError",
+    "SearchBudgetError",
     "UnknownAgentError",
     "UpdateError",
 ]
@@ -156,3 +158,27 @@ class OutputError(DelError):
         self.filename = filename
         self.reason = reason
         super().__init__(f"{filename}: cannot write the file: {reason}")
+
+
+class PlanningError(DelError, ValueError):
+    """A planning problem cannot be searched: an action without a name or with an agent the
+    event model lacks, two actions of one name, an action without an executing agent where the
+    plan must be implicitly coordinated, an unknown search or heuristic."""
+
+
+class SearchBudgetError(BudgetError):
+    """A plan search used up its node or time budget before it found a plan or showed that
+    none exists (``measure`` is ``nodes`` or ``seconds``); nothing is known about the plans
+    beyond the states it expanded.
+
+    >>> print(SearchBudgetError("nodes", 1000, 1000))
+    the search expanded 1,000 nodes without finding a plan: its budget of 1,000 nodes is used up
+    """
+
+    def __init__(self, measure: str, size: float, limit: float) -> None:
+        super().__init__("the search", measure, int(size), int(limit))
+        done = (f"expanded {size:,} nodes" if measure == "nodes"
+                else f"ran for {size:,.1f} seconds")
+        shown = f"{limit:,} nodes" if measure == "nodes" else f"{limit:,g} seconds"
+        self.args = (f"the search {done} without finding a plan: its budget of {shown} is "
+                     "used up",)

@@ -44,6 +44,10 @@ from typing import TYPE_CHECKING
 # Each public name and the module of the package that defines it (loaded on first use, so that
 # reading a model does not load the writers).
 _EXPORTS = {
+    "actions_from_dict": "actions",
+    "dumps_actions": "actions",
+    "load_actions": "actions",
+    "save_actions": "actions",
     "ModelFile": "reading",
     "event_model_from_dict": "reading",
     "load_event_model": "reading",
@@ -62,6 +66,7 @@ _EXPORTS = {
 }
 
 if TYPE_CHECKING:
+    from del_core.io.actions import actions_from_dict, dumps_actions, load_actions, save_actions
     from del_core.io.reading import (
         ModelFile,
         event_model_from_dict,
@@ -83,6 +88,10 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MAX_INPUT_SIZE",
+    "actions_from_dict",
+    "dumps_actions",
+    "load_actions",
+    "save_actions",
     "ModelFile",
     "Source",
     "load_model_file",

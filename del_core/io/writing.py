@@ -232,17 +232,23 @@ def _relations_members(agents: Sequence[str], knowledge: Mapping[str, Relation],
     return members
 
 
-def _event_model_text(event_model: EventModel, depth: int) -> str:
+def _event_model_members(event_model: EventModel, depth: int) -> list[tuple[str, str]]:
+    """The members of an event model's object at ``depth``: agents, events, relations,
+    beliefs (if any) and designated events."""
     quoted = _quoted(event_model.event_names)
     events = _object_text([(_quote(name), json.dumps(entry, ensure_ascii=False))
                            for name, entry in _event_entries(event_model).items()], depth + 1)
-    return _object_text([
+    return [
         ('"agents"', json.dumps(list(event_model.agents), ensure_ascii=False)),
         ('"events"', events),
         *_relations_members(event_model.agents, event_model.knowledge, event_model.belief,
                             quoted, depth),
         ('"designated"', "[" + ", ".join(quoted[list(event_model.designated)]) + "]"),
-    ], depth)
+    ]
+
+
+def _event_model_text(event_model: EventModel, depth: int) -> str:
+    return _object_text(_event_model_members(event_model, depth), depth)
 
 
 def _model_text(model: KripkeModel, event_models: Mapping[str, EventModel] | None) -> str:

@@ -1,0 +1,131 @@
+"""Search states: pointed models reduced to a canonical form, so that bisimilar states are one.
+
+A state is the bisimulation contraction of the submodel its designated worlds generate, with
+its worlds put in a canonical order and named ``s0``, ``s1``, ...; its :attr:`State.key` is
+that model written out (atoms, valuation, relations, designated worlds). Two pointed models
+get equal keys when their reductions are isomorphic, which is when they are bisimilar: every
+formula without distributed knowledge has the same truth value in both (``D_G`` is not
+invariant under bisimulation, so goals and preconditions should not use it).
+
+The canonical order comes from partition refinement with colours that depend on content only:
+worlds start coloured by (designated or not, the atoms true there) and each round recolours a
+world by its colour and, for every relation, the set of colours among its successors, colours
+numbered in the sorted order of those signatures. In a contracted model no two worlds are
+bisimilar, so the refinement ends with one world per colour: an order that any isomorphic copy
+of the model also gets. (Should a tie remain, it is broken by world order: a state may then be
+visited twice, never confused with another.)
+
+>>> import numpy as np
+>>> from del_core.models.kripke import KripkeModel
+>>> from del_core.models.relations import Partition
+>>> coin = KripkeModel(("a",), ("heads", "tails", "heads2"), ("p",),
+...                    np.array([[True], [False], [True]]), {"a": Partition.total(3)}, (0,))
+>>> state = canonical_state(coin)
+>>> state.model.world_names, state.model.designated
+(('s0', 's1'), (1,))
+>>> state.key == canonical_state(coin.with_designated([2])).key
+True
+>>> perspective(coin, "a").designated
+(0, 1, 2)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from del_core.models.kripke import KripkeModel
+from del_core.models.relations import Partition, Relation
+from del_core.models.submodels import generated_submodel, without_false_atoms
+from del_core.semantics.bisimulation import contract
+
+__all__ = ["State", "canonical_state", "perspective"]
+
+
+@dataclass(frozen=True, eq=False)
+class State:
+    """A canonical pointed model and its key (equal keys: bisimilar states)."""
+
+    model: KripkeModel
+    key: tuple
+
+
+def _successor_lists(relation: Relation) -> list[list[int]]:
+    """Each world's successors, sorted."""
+    matrix = relation.to_csr()
+    bounds, targets = matrix.indptr.tolist(), matrix.indices.tolist()
+    return [targets[bounds[w]:bounds[w + 1]] for w in range(len(bounds) - 1)]
+
+
+def _relations(model: KripkeModel) -> list[tuple[str, str, Relation]]:
+    """(agent, kind, relation) for every knowledge relation and every separate belief one."""
+    found = [(agent, "knowledge", model.knowledge[agent]) for agent in model.agents]
+    found += [(agent, "belief", model.belief[agent]) for agent in model.agents
+              if agent in model.belief]
+    return found
+
+
+def _ranks(signatures: list[tuple]) -> list[int]:
+    """Each signature's index among the distinct signatures, sorted."""
+    order = {signature: rank for rank, signature in enumerate(sorted(set(signatures)))}
+    return [order[signature] for signature in signatures]
+
+
+def _canonical_order(model: KripkeModel, successors: list[list[list[int]]]) -> list[int]:
+    """The worlds in the order of their final colours (ties, if any, by index)."""
+    rows = np.packbits(model.valuation, axis=1)
+    designated = model.designated_mask.tolist()
+    colours = _ranks([(designated[w], rows[w].tobytes()) for w in range(model.n_worlds)])
+    count = len(set(colours))
+    while count < model.n_worlds:
+        refined = _ranks([
+            (colours[w], *(tuple(sorted({colours[v] for v in lists[w]})) for lists in successors))
+            for w in range(model.n_worlds)])
+        refined_count = len(set(refined))
+        if refined_count == count:
+            break
+        colours, count = refined, refined_count
+    return sorted(range(model.n_worlds), key=lambda w: (colours[w], w))
+
+
+def canonical_state(model: KripkeModel) -> State:
+    """The state of a pointed model: its generated submodel, contracted, without atoms false
+    everywhere, with atoms sorted and worlds in canonical order named ``s0``, ``s1``, ..."""
+    reduced = without_false_atoms(contract(generated_submodel(model)))
+    atom_order = sorted(range(len(reduced.atoms)), key=reduced.atoms.__getitem__)
+    atoms = tuple(reduced.atoms[k] for k in atom_order)
+    sorted_atoms = KripkeModel(reduced.agents, reduced.world_names, atoms,
+                               reduced.valuation[:, atom_order], reduced.knowledge,
+                               reduced.designated, reduced.belief)
+    relations = _relations(sorted_atoms)
+    successors = [_successor_lists(relation) for _, _, relation in relations]
+    order = _canonical_order(sorted_atoms, successors)
+    position = {world: index for index, world in enumerate(order)}
+    ordered = sorted_atoms.restrict(order)
+    canonical = KripkeModel(ordered.agents, tuple(f"s{k}" for k in range(len(order))),
+                            ordered.atoms, ordered.valuation, ordered.knowledge,
+                            ordered.designated, ordered.belief)
+    key = (
+        atoms,
+        np.packbits(canonical.valuation).tobytes(),
+        canonical.designated,
+        tuple((agent, kind, isinstance(relation, Partition),
+               tuple(tuple(sorted(position[v] for v in lists[w])) for w in order))
+              for (agent, kind, relation), lists in zip(relations, successors, strict=True)),
+    )
+    return State(canonical, key)
+
+
+def perspective(model: KripkeModel, agent: str) -> KripkeModel:
+    """The model as ``agent`` sees it: designated at every world the agent considers possible
+    (by its knowledge relation) at some designated world. Engesser et al.'s perspective shift
+    (the associated local state s^i)."""
+    relation = model.knowledge_relation(agent)
+    if isinstance(relation, Partition):
+        blocks = np.unique(relation.labels[list(model.designated)])
+        seen = np.flatnonzero(np.isin(relation.labels, blocks))
+    else:
+        rows = relation.to_csr()[list(model.designated)]
+        seen = np.unique(rows.indices)
+    return model.with_designated(seen.tolist())
