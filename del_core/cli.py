@@ -463,24 +463,25 @@ def _described(error: DelError) -> str:
     return str(error)
 
 
-def _guarded(run: Callable[[], int]) -> int:
-    """Turn every failure into a one-line message and exit status 2 (never a traceback)."""
+def _guarded(run: Callable[[], int], program: str = PROGRAM) -> int:
+    """Turn every failure into a one-line message from ``program`` and exit status 2 (never a
+    traceback)."""
     try:
         return run()
     except (DelError, OSError) as error:
         message = _described(error) if isinstance(error, DelError) else str(error)
         if isinstance(error, OSError) and error.filename is not None:
             message = f"{error.filename}: {error.strerror or error}"
-        print(f"{PROGRAM}: {message}", file=sys.stderr)
+        print(f"{program}: {message}", file=sys.stderr)
         return 2
     except RecursionError:
-        print(f"{PROGRAM}: the input is nested too deeply to process", file=sys.stderr)
+        print(f"{program}: the input is nested too deeply to process", file=sys.stderr)
         return 2
     except MemoryError:
-        print(f"{PROGRAM}: out of memory", file=sys.stderr)
+        print(f"{program}: out of memory", file=sys.stderr)
         return 2
     except Exception as error:  # a bug: still a message, never a traceback
-        print(f"{PROGRAM}: internal error ({type(error).__name__}: {error}); please report it "
+        print(f"{program}: internal error ({type(error).__name__}: {error}); please report it "
               "with the command that caused it", file=sys.stderr)
         return 2
 

@@ -3,10 +3,12 @@ who executes them.
 
 A file holds one action or many:
 
-- one action: an event-model file (``docs/models.md``) with two optional members more,
-  ``"name"`` (default: the file's name without its extension) and ``"agent"`` (who executes
-  it: one of its agents);
-- many: ``{"actions": {"NAME": {event model, optional "agent"}, ...}}``, in file order.
+- one action: an event-model file (``docs/models.md``) with three optional members more,
+  ``"name"`` (default: the file's name without its extension), ``"agent"`` (who executes
+  it: one of its agents) and ``"executable"`` (a formula that must hold at the designated
+  worlds for the action to be applicable; default ``true``);
+- many: ``{"actions": {"NAME": {event model, optional "agent", "executable"}, ...}}``, in
+  file order.
 
 Errors name the file and the place, as for models: ``acts.json: actions.peek.agent: unknown
 agent 'c' (the event model's agents: a, b)``.
@@ -43,10 +45,11 @@ from del_core.io.writing import (
 )
 from del_core.messages import listed, quoted
 from del_core.planning.actions import Action
+from del_core.syntax.formula import Top
 
 __all__ = ["actions_from_dict", "dumps_actions", "load_actions", "save_actions"]
 
-_ACTION_KEYS = ("name", "agent")
+_ACTION_KEYS = ("name", "agent", "executable")
 
 
 def _read_action(reader: _Reader, value: object, path: str, name: str | None) -> Action:
@@ -67,8 +70,10 @@ def _read_action(reader: _Reader, value: object, path: str, name: str | None) ->
         if agent not in model.agents:
             raise reader.error(place, f"unknown agent {quoted(agent)} (the event model's "
                                f"agents: {listed(model.agents)})")
+    executable = (reader.formula(data["executable"], _child(path, "executable"))
+                  if "executable" in data else Top())
     try:
-        return Action(name, model, agent)
+        return Action(name, model, agent, executable)
     except PlanningError as error:
         raise reader.error(path or "name", str(error)) from None
 
@@ -111,9 +116,11 @@ def dumps_actions(actions: Sequence[Action]) -> str:
     members = []
     for action in actions:
         _check_event_model(action.event_model)
-        agent = [('"agent"', _quote(action.agent))] if action.agent is not None else []
+        extra = [('"agent"', _quote(action.agent))] if action.agent is not None else []
+        if not isinstance(action.executable, Top):
+            extra.append(('"executable"', _quote(str(action.executable))))
         members.append((_quote(action.name), _object_text(
-            [*agent, *_event_model_members(action.event_model, 2)], 2)))
+            [*extra, *_event_model_members(action.event_model, 2)], 2)))
     return _object_text([('"actions"', _object_text(members, 1))], 0) + "\n"
 
 

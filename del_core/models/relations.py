@@ -208,9 +208,26 @@ class SparseRelation:
         return np.asarray(self.matrix.indices[start:stop], dtype=np.int64)
 
     def restrict(self, keep: np.ndarray) -> SparseRelation:
-        """The relation induced on the worlds ``keep`` (indices, in the order given)."""
+        """The relation induced on the worlds ``keep`` (distinct indices, in the order given):
+        the edges between kept worlds, renumbered, built as a sorted CSR matrix directly (no
+        sparse fancy indexing, whose overhead dominates on the small models of a search)."""
+        import scipy.sparse as sp
+
         index = np.asarray(keep, dtype=np.int64)
-        return SparseRelation(self.matrix[index][:, index])
+        matrix = self.matrix
+        position = np.full(self.n_worlds, -1, dtype=np.int64)
+        position[index] = np.arange(index.size)
+        rows = position[np.repeat(np.arange(self.n_worlds), np.diff(matrix.indptr))]
+        columns = position[matrix.indices]
+        kept = (rows >= 0) & (columns >= 0)
+        rows, columns = rows[kept], columns[kept]
+        order = np.lexsort((columns, rows))
+        indptr = np.zeros(index.size + 1, dtype=np.int64)
+        np.cumsum(np.bincount(rows, minlength=index.size), out=indptr[1:])
+        restricted = sp.csr_matrix((np.ones(rows.size, dtype=bool), columns[order], indptr),
+                                   shape=(index.size, index.size))
+        restricted.has_sorted_indices = True
+        return SparseRelation(restricted)
 
     def to_csr(self) -> sp.csr_matrix:
         """The relation as a boolean n x n CSR matrix."""

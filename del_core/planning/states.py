@@ -1,8 +1,8 @@
 """Search states: pointed models reduced to a canonical form, so that bisimilar states are one.
 
-A state is the bisimulation contraction of the submodel its designated worlds generate, with
-its worlds put in a canonical order and named ``s0``, ``s1``, ...; its :attr:`State.key` is
-that model written out (atoms, valuation, relations, designated worlds). Two pointed models
+A state is the bisimulation contraction of the submodel its designated worlds generate, its
+worlds named ``s0``, ``s1``, ... by their place in a canonical order; its :attr:`State.key` is
+that model written out in that order (atoms, valuation, relations, designated worlds). Two pointed models
 get equal keys when their reductions are isomorphic, which is when they are bisimilar: every
 formula without distributed knowledge has the same truth value in both (``D_G`` is not
 invariant under bisimulation, so goals and preconditions should not use it).
@@ -21,8 +21,8 @@ visited twice, never confused with another.)
 >>> coin = KripkeModel(("a",), ("heads", "tails", "heads2"), ("p",),
 ...                    np.array([[True], [False], [True]]), {"a": Partition.total(3)}, (0,))
 >>> state = canonical_state(coin)
->>> state.model.world_names, state.model.designated
-(('s0', 's1'), (1,))
+>>> state.model.world_names, [state.model.world_names[w] for w in state.model.designated]
+(('s1', 's0'), ['s1'])
 >>> state.key == canonical_state(coin.with_designated([2])).key
 True
 >>> perspective(coin, "a").designated
@@ -37,7 +37,7 @@ import numpy as np
 
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation
-from del_core.models.submodels import generated_submodel, without_false_atoms
+from del_core.models.submodels import generated_submodel
 from del_core.semantics.bisimulation import contract
 
 __all__ = ["State", "canonical_state", "perspective"]
@@ -72,44 +72,45 @@ def _ranks(signatures: list[tuple]) -> list[int]:
     return [order[signature] for signature in signatures]
 
 
-def _canonical_order(model: KripkeModel, successors: list[list[list[int]]]) -> list[int]:
+def _canonical_order(valuation: np.ndarray, designated: np.ndarray,
+                     successors: list[list[list[int]]]) -> list[int]:
     """The worlds in the order of their final colours (ties, if any, by index)."""
-    rows = np.packbits(model.valuation, axis=1)
-    designated = model.designated_mask.tolist()
-    colours = _ranks([(designated[w], rows[w].tobytes()) for w in range(model.n_worlds)])
+    n_worlds = valuation.shape[0]
+    rows = np.packbits(valuation, axis=1)
+    marks = designated.tolist()
+    colours = _ranks([(marks[w], rows[w].tobytes()) for w in range(n_worlds)])
     count = len(set(colours))
-    while count < model.n_worlds:
+    while count < n_worlds:
         refined = _ranks([
             (colours[w], *(tuple(sorted({colours[v] for v in lists[w]})) for lists in successors))
-            for w in range(model.n_worlds)])
+            for w in range(n_worlds)])
         refined_count = len(set(refined))
         if refined_count == count:
             break
         colours, count = refined, refined_count
-    return sorted(range(model.n_worlds), key=lambda w: (colours[w], w))
+    return sorted(range(n_worlds), key=lambda w: (colours[w], w))
 
 
 def canonical_state(model: KripkeModel) -> State:
-    """The state of a pointed model: its generated submodel, contracted, without atoms false
-    everywhere, with atoms sorted and worlds in canonical order named ``s0``, ``s1``, ..."""
-    reduced = without_false_atoms(contract(generated_submodel(model)))
-    atom_order = sorted(range(len(reduced.atoms)), key=reduced.atoms.__getitem__)
+    """The state of a pointed model: its generated submodel, contracted, each world named
+    ``s{k}`` after its place k in the canonical order; the key lists the atoms true somewhere,
+    sorted, and the worlds in that order."""
+    reduced = contract(generated_submodel(model))
+    used = np.flatnonzero(reduced.valuation.any(axis=0))
+    atom_order = sorted(used.tolist(), key=reduced.atoms.__getitem__)
     atoms = tuple(reduced.atoms[k] for k in atom_order)
-    sorted_atoms = KripkeModel(reduced.agents, reduced.world_names, atoms,
-                               reduced.valuation[:, atom_order], reduced.knowledge,
-                               reduced.designated, reduced.belief)
-    relations = _relations(sorted_atoms)
+    relations = _relations(reduced)
     successors = [_successor_lists(relation) for _, _, relation in relations]
-    order = _canonical_order(sorted_atoms, successors)
+    order = _canonical_order(reduced.valuation[:, atom_order], reduced.designated_mask,
+                             successors)
     position = {world: index for index, world in enumerate(order)}
-    ordered = sorted_atoms.restrict(order)
-    canonical = KripkeModel(ordered.agents, tuple(f"s{k}" for k in range(len(order))),
-                            ordered.atoms, ordered.valuation, ordered.knowledge,
-                            ordered.designated, ordered.belief)
+    canonical = KripkeModel(reduced.agents, tuple(f"s{position[w]}" for w in range(len(order))),
+                            reduced.atoms, reduced.valuation, reduced.knowledge,
+                            reduced.designated, reduced.belief)
     key = (
         atoms,
-        np.packbits(canonical.valuation).tobytes(),
-        canonical.designated,
+        np.packbits(reduced.valuation[np.ix_(order, atom_order)]).tobytes(),
+        tuple(sorted(position[w] for w in reduced.designated)),
         tuple((agent, kind, isinstance(relation, Partition),
                tuple(tuple(sorted(position[v] for v in lists[w])) for w in order))
               for (agent, kind, relation), lists in zip(relations, successors, strict=True)),

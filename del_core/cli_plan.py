@@ -1,0 +1,173 @@
+"""``del-plan``: search for a plan from an initial model file, through actions in action files,
+to a goal formula (``docs/planning.md``).
+
+Everything is loaded and validated before the search starts; the output is the plan (one
+action a line) and a line of search statistics, or one JSON object with ``--json``. Exit
+status 0: a plan was found; 1: none exists within ``--max-depth``, or the node or time budget
+ran out first (the output says which); 2: an error (one message on standard error). Progress
+goes to standard error during long searches.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from typing import TextIO
+
+from del_core._version import __version__
+from del_core.budget import MAX_INPUT_SIZE, Budget
+from del_core.cli import (
+    UsageError,
+    _guarded,
+    _input_size,
+    _parse_formula,
+    _shown_path,
+    _world_count,
+    _write_standard_output,
+)
+from del_core.messages import size_text
+
+__all__ = ["build_parser", "main"]
+
+PROGRAM = "del-plan"
+
+#: Seconds of searching before progress is first shown, and between two reports.
+PROGRESS_INTERVAL = 2.0
+
+
+def _positive(kind: type) -> object:
+    def value(text: str) -> object:
+        try:
+            number = kind(text.replace("_", ""))
+        except ValueError:
+            number = None
+        if number is None or number <= 0:
+            raise argparse.ArgumentTypeError(f"expected a positive number, not {text!r}")
+        return number
+    return value
+
+
+def _depth(text: str) -> int:
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"expected a whole number of actions, not {text!r}")
+    return int(text)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``del-plan`` (see docs/cli.md)."""
+    from del_core.planning.heuristics import HEURISTICS
+    from del_core.planning.search import SEARCHES
+
+    parser = argparse.ArgumentParser(
+        prog=PROGRAM,
+        usage="%(prog)s INITIAL --actions FILE [FILE ...] --goal FORMULA [options]",
+        description="Search for a sequence of actions (event models) after which a goal "
+                    "formula holds, from the initial model in INITIAL (JSON). Prints the plan, "
+                    "one action a line, and the search statistics. Exit status 0: plan found; "
+                    "1: no plan within the bounds; 2: error.",
+        epilog="Formulas stand in single quotes in the shell: --goal 'B_a sb & !B_a sc'.",
+    )
+    parser.add_argument("initial", metavar="INITIAL", help="initial model file (JSON), or -")
+    parser.add_argument("--actions", metavar="FILE", nargs="+", action="extend", required=True,
+                        help="action files (an event model with 'agent', or {\"actions\": "
+                        "{...}}); repeatable")
+    parser.add_argument("--goal", metavar="FORMULA", required=True, help="the goal formula")
+    parser.add_argument("--search", choices=sorted(SEARCHES), default="bfs",
+                        help="bfs (shortest plans, default), astar or greedy")
+    parser.add_argument("--heuristic", choices=sorted(HEURISTICS), default="goal-count",
+                        help="the estimate of astar and greedy (default goal-count)")
+    parser.add_argument("--max-depth", metavar="N", type=_depth,
+                        help="look for plans of at most N actions")
+    parser.add_argument("--max-nodes", metavar="N", type=_positive(int),
+                        help="stop after expanding N states")
+    parser.add_argument("--max-seconds", metavar="S", type=_positive(float),
+                        help="stop after S seconds")
+    parser.add_argument("--implicit", action="store_true",
+                        help="only implicitly coordinated plans: each action chosen by its "
+                        "agent from what it knows")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--quiet", action="store_true", help="no progress on standard error")
+    parser.add_argument("--max-input-size", metavar="SIZE", type=_input_size,
+                        default=MAX_INPUT_SIZE,
+                        help=f"read no input larger than SIZE bytes (default "
+                        f"{size_text(MAX_INPUT_SIZE)})")
+    parser.add_argument("--max-worlds", metavar="N", type=_world_count,
+                        default=Budget().max_worlds,
+                        help="load or build no model with more than N worlds (default "
+                        f"{Budget().max_worlds:,})")
+    parser.add_argument("--version", action="version", version=f"{PROGRAM} {__version__}")
+    return parser
+
+
+def _progress(stream: TextIO):  # noqa: ANN202  (a Progress)
+    def report(statistics: object) -> None:
+        print(f"{PROGRAM}: searching: {statistics}", file=stream, flush=True)
+    return report
+
+
+def _load(args: argparse.Namespace) -> tuple[object, tuple, object, Budget]:
+    from del_core.io import load_actions, load_model
+
+    budget = Budget(max_worlds=args.max_worlds)
+    initial = load_model(args.initial, name=None if args.initial == "-" else
+                         _shown_path(args.initial), max_input_size=args.max_input_size,
+                         budget=budget)
+    actions = []
+    for path in args.actions:
+        actions += load_actions(path, name=_shown_path(path), max_input_size=args.max_input_size)
+    goal = _parse_formula(args.goal, "--goal {}")
+    return initial, tuple(actions), goal, budget
+
+
+def _report(result: object, args: argparse.Namespace) -> str:
+    from del_core.planning.search import Status
+
+    if args.json:
+        from del_core.io.writing import json_text
+
+        plan = result.plan
+        record = {
+            "status": result.status.value,
+            "plan": list(plan.names) if plan is not None else None,
+            "length": len(plan) if plan is not None else None,
+            "search": args.search,
+            "implicit": args.implicit,
+            "statistics": result.statistics.to_dict(),
+            "reason": str(result.exhausted) if result.exhausted is not None else None,
+        }
+        return json_text(record) + "\n"
+    if result.status is Status.FOUND:
+        lines = [*result.plan.names, f"# plan of {len(result.plan)} actions ({args.search}"
+                 f"{', implicitly coordinated' if args.implicit else ''}): {result.statistics}"]
+    elif result.status is Status.NO_PLAN:
+        bound = f" of at most {args.max_depth} actions" if args.max_depth is not None else ""
+        lines = [f"# no plan{bound} exists: {result.statistics}"]
+    else:
+        lines = [f"# no plan found: {result.exhausted}: {result.statistics}"]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``del-plan`` with ``argv`` (default: the process arguments); returns the status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as stop:  # argparse has printed its message
+        return int(stop.code or 0) if stop.code in (0, None) else 2
+
+    def run() -> int:
+        from del_core.planning.search import SearchBudget, Status, search
+
+        initial, actions, goal, budget = _load(args)
+        if sys.stdout is None:
+            raise UsageError("standard output is closed: there is nowhere to print the plan")
+        limits = SearchBudget(args.max_nodes, args.max_seconds, budget)
+        result = search(initial, actions, goal, search=args.search, heuristic=args.heuristic,
+                        max_depth=args.max_depth, budget=limits, coordinated=args.implicit,
+                        progress=None if args.quiet else _progress(sys.stderr),
+                        progress_interval=PROGRESS_INTERVAL)
+        _write_standard_output(_report(result, args))
+        return 0 if result.status is Status.FOUND else 1
+
+    return _guarded(run, PROGRAM)
