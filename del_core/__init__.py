@@ -34,9 +34,13 @@ _EXPORTS = {
     "ModelError": "del_core.errors",
     "NotAnAtomError": "del_core.errors",
     "OutputError": "del_core.errors",
+    "PlanningError": "del_core.errors",
+    "SearchBudgetError": "del_core.errors",
     "UnknownAgentError": "del_core.errors",
     "UpdateError": "del_core.errors",
     "ModelFile": "del_core.io",
+    "load_actions": "del_core.io",
+    "save_actions": "del_core.io",
     "dumps_event_model": "del_core.io",
     "dumps_model": "del_core.io",
     "event_model_from_dict": "del_core.io",
@@ -86,6 +90,10 @@ _EXPORTS = {
     "explain": "del_core.semantics.explain",
     "contradicted_agents": "del_core.semantics.revision",
     "revise_beliefs": "del_core.semantics.revision",
+    "Action": "del_core.planning.actions",
+    "Plan": "del_core.planning.plans",
+    "SearchBudget": "del_core.planning.search",
+    "plan": "del_core.planning.search",
     "announce": "del_core.semantics.update",
     "product_update": "del_core.semantics.update",
     "product_with_origins": "del_core.semantics.update",
@@ -134,6 +142,14 @@ _EXPORTS = {
 
 __all__ = [
     "MAX_WORLDS",
+    "Action",
+    "Plan",
+    "PlanningError",
+    "SearchBudget",
+    "SearchBudgetError",
+    "load_actions",
+    "plan",
+    "save_actions",
     "And",
     "Announcement",
     "AnnouncementDual",
@@ -256,6 +272,8 @@ if TYPE_CHECKING:  # the same names, for type checkers and editors
         ModelError,
         NotAnAtomError,
         OutputError,
+        PlanningError,
+        SearchBudgetError,
         UnknownAgentError,
         UpdateError,
     )
@@ -265,11 +283,13 @@ if TYPE_CHECKING:  # the same names, for type checkers and editors
         dumps_model,
         event_model_from_dict,
         event_model_to_dict,
+        load_actions,
         load_event_model,
         load_model,
         load_model_file,
         model_from_dict,
         model_to_dict,
+        save_actions,
         save_event_model,
         save_model,
     )
@@ -301,6 +321,9 @@ if TYPE_CHECKING:  # the same names, for type checkers and editors
         reachable_worlds,
         without_false_atoms,
     )
+    from del_core.planning.actions import Action
+    from del_core.planning.plans import Plan
+    from del_core.planning.search import SearchBudget, plan
     from del_core.semantics.bisimulation import (
         bisimilar,
         bisimilar_models,

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
-from typing import TextIO
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, TextIO
 
 from del_core._version import __version__
 from del_core.budget import MAX_INPUT_SIZE, Budget
@@ -27,6 +27,13 @@ from del_core.cli import (
     _write_standard_output,
 )
 from del_core.messages import size_text
+
+if TYPE_CHECKING:  # the planner (and numpy with it) loads when the files are read
+    from del_core.models.kripke import KripkeModel
+    from del_core.planning.actions import Action
+    from del_core.planning.plans import SearchStatistics
+    from del_core.planning.search import SearchResult
+    from del_core.syntax.formula import Formula
 
 __all__ = ["build_parser", "main"]
 
@@ -100,13 +107,16 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _progress(stream: TextIO):  # noqa: ANN202  (a Progress)
-    def report(statistics: object) -> None:
+def _progress(stream: TextIO) -> Callable[[SearchStatistics], None]:
+    """A progress report: one line on ``stream`` with the figures so far."""
+    def report(statistics: SearchStatistics) -> None:
         print(f"{PROGRAM}: searching: {statistics}", file=stream, flush=True)
     return report
 
 
-def _load(args: argparse.Namespace) -> tuple[object, tuple, object, Budget]:
+def _load(args: argparse.Namespace
+          ) -> tuple[KripkeModel, tuple[Action, ...], Formula, Budget]:
+    """The initial model, every action file's actions and the goal, all validated."""
     from del_core.io import load_actions, load_model
 
     budget = Budget(max_worlds=args.max_worlds)
@@ -120,7 +130,8 @@ def _load(args: argparse.Namespace) -> tuple[object, tuple, object, Budget]:
     return initial, tuple(actions), goal, budget
 
 
-def _report(result: object, args: argparse.Namespace) -> str:
+def _report(result: SearchResult, args: argparse.Namespace) -> str:
+    """The text ``del-plan`` prints for the search's result."""
     from del_core.planning.search import Status
 
     if args.json:

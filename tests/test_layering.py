@@ -23,6 +23,7 @@ RULES = [
     ("del_core/models", ("del_core.semantics", *TOP)),
     ("del_core/semantics", TOP),
     ("del_core/symbolic", TOP),
+    ("del_core/planning", TOP),
     ("del_core/semantics/product.py", ("del_core.semantics",)),
     ("del_core/semantics/closure.py", ("del_core.semantics",)),
     ("del_core/semantics/operators.py", ("del_core.semantics.checker", "del_core.semantics.update",

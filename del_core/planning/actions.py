@@ -44,7 +44,7 @@ class Action:
     name: str
     event_model: EventModel
     agent: str | None = None
-    executable: Formula = Top()
+    executable: Formula = field(default_factory=Top)
     _precondition: Formula = field(init=False, repr=False)
 
     def __post_init__(self) -> None:

@@ -273,10 +273,11 @@ def search(initial: KripkeModel, actions: Sequence[Action], goal: Formula | str,
     actions whose agents are not the model's, or (``coordinated``) an action without an agent.
     """
     if search not in SEARCHES:
-        raise PlanningError(f"unknown search {quoted(search)} (searches: {listed(SEARCHES)})")
+        raise PlanningError(f"unknown search {quoted(search)} (searches: "
+                            f"{listed(sorted(SEARCHES))})")
     if heuristic not in HEURISTICS:
         raise PlanningError(f"unknown heuristic {quoted(heuristic)} (heuristics: "
-                            f"{listed(HEURISTICS)})")
+                            f"{listed(sorted(HEURISTICS))})")
     if max_depth is not None and (not isinstance(max_depth, int) or max_depth < 0):
         raise PlanningError(f"max_depth must be a whole number of actions, not {max_depth!r}")
     if not initial.designated:

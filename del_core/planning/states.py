@@ -2,10 +2,10 @@
 
 A state is the bisimulation contraction of the submodel its designated worlds generate, its
 worlds named ``s0``, ``s1``, ... by their place in a canonical order; its :attr:`State.key` is
-that model written out in that order (atoms, valuation, relations, designated worlds). Two pointed models
-get equal keys when their reductions are isomorphic, which is when they are bisimilar: every
-formula without distributed knowledge has the same truth value in both (``D_G`` is not
-invariant under bisimulation, so goals and preconditions should not use it).
+that model written out in that order (atoms, valuation, relations, designated worlds). Two
+pointed models get equal keys when their reductions are isomorphic, which is when they are
+bisimilar: every formula without distributed knowledge has the same truth value in both
+(``D_G`` is not invariant under bisimulation, so goals and preconditions should not use it).
 
 The canonical order comes from partition refinement with colours that depend on content only:
 worlds start coloured by (designated or not, the atoms true there) and each round recolours a
