@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from del_core.cli import main as del_check
+from del_core.cli_plan import main as del_plan
 from epiplan.cli import main as epiplan_main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,6 +43,18 @@ def _shell_sessions(text: str) -> list[list[tuple[str, list[str]]]]:
     return sessions
 
 
+COMMANDS = {"del-check": del_check, "del-plan": del_plan}
+"""The commands whose shell examples run; del-plan's lines may hold ``...`` where its search
+statistics give timings."""
+
+
+def _matches(lines: list[str], expected: list[str]) -> bool:
+    """Whether the lines are the expected ones, ``...`` in an expected line matching anything."""
+    return len(lines) == len(expected) and all(
+        re.fullmatch(".*".join(map(re.escape, want.split("..."))), line)
+        for line, want in zip(lines, expected, strict=True))
+
+
 def _run_session(session: list[tuple[str, list[str]]], root: Path, capsys, monkeypatch) -> int:
     checked = 0
     status = 0
@@ -54,11 +67,15 @@ def _run_session(session: list[tuple[str, list[str]]], root: Path, capsys, monke
         if words == ["echo", "$?"]:
             assert expected == [str(status)]
             continue
-        if words[:1] != ["del-check"] or not Path(words[1]).exists():
+        if words[0] not in COMMANDS or not Path(words[1]).exists():
             continue  # illustrative: refers to a file the docs do not ship
-        status = del_check(words[1:])
+        status = COMMANDS[words[0]](words[1:])
         captured = capsys.readouterr()
-        assert (captured.out + captured.err).splitlines() == expected, command
+        lines = (captured.out + captured.err).splitlines()
+        if words[0] == "del-check":
+            assert lines == expected, command
+        else:
+            assert _matches(lines, expected), (command, lines)
         checked += 1
     return checked
 
@@ -112,3 +129,5 @@ def test_the_shell_examples_are_really_checked(tmp_path, capsys, monkeypatch):
     root = _sandbox(tmp_path)
     sessions = _shell_sessions((ROOT / "docs" / "cli.md").read_text())
     assert sum(_run_session(s, root, capsys, monkeypatch) for s in sessions) >= 5
+    sessions = _shell_sessions((ROOT / "docs" / "planning.md").read_text())
+    assert sum(_run_session(s, root, capsys, monkeypatch) for s in sessions) >= 2

@@ -178,13 +178,14 @@ _COIN_GOALS = {
 
 
 def coin_in_the_box(goal: str = "pl_5") -> Problem:
-    """Coin in the Box (Kominis and Geffner 2015; deep's ``CoinBox``): agents a, b, c; a coin
-    lies in a closed box, tail up, and nobody knows which side is up; a has the key and is
-    looking, b and c are not. Actions: ``open_i`` (with the key), ``peek_i`` (the box open and
-    i looking: i learns the coin, agents looking see that i peeks), ``signal_i_j`` (j starts
-    looking), ``distract_i_j`` (j stops looking), ``shout_tail_i`` (i announces tail; heard by
-    agents looking). ``goal`` names the deep file's goal (``pl_2``, ``pl_3``, ``pl_5``,
-    ``pl_6``, ``pl_7``, by the plan length stated)."""
+    """Coin in the Box (as collected by Le, Fabiano, Son and Pontelli 2018; deep's
+    ``CoinBox``): agents a, b, c; a coin lies in a closed box, tail up, and nobody knows which
+    side is up; a has the key and is looking, b and c are not. Actions: ``open_i`` (with the
+    key), ``peek_i`` (the box open and i looking: i learns the coin, agents looking see that i
+    peeks), ``signal_i_j`` (j starts looking), ``distract_i_j`` (j stops looking),
+    ``shout_tail_i`` (i announces tail; heard by agents looking). ``goal`` names the deep
+    file's goal (``pl_2``, ``pl_3``, ``pl_5``, ``pl_6``, ``pl_7``, by the plan length stated).
+    """
     text, length = _goal(_COIN_GOALS, goal, "coin_in_the_box")
     agents = ("a", "b", "c")
     facts = {"has_key_a": True, "has_key_b": False, "has_key_c": False, "opened": False,
@@ -328,7 +329,8 @@ def selective_communication(goal: str = "pl_5") -> Problem:
 
 
 def assembly_line() -> Problem:
-    """Assembly Line (Kominis and Geffner 2015; deep's ``Assemble_B2``): agents a and b each
+    """Assembly Line (as collected by Le, Fabiano, Son and Pontelli 2018; deep's
+    ``Assemble_B2``): agents a and b each
     check whether their part qualifies (``sense_a``, ``sense_b``, private), tell the other
     (``tell_a``, ``tell_b``, public), and the product is assembled (``act_assemble``) once
     each believes the other believes its part qualifies, or restarted (``act_res``). Nothing is
