@@ -45,7 +45,6 @@ from __future__ import annotations
 
 import heapq
 import time
-from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
@@ -194,31 +193,12 @@ class _Search:
                     self.statistics())
 
 
-def _breadth_first(run: _Search, start: State, max_depth: int | None, heuristic: Heuristic
-                   ) -> _Node | None:
-    root = _Node(None, -1, 0)
-    if run.checker(start.model).check(run.goal):
-        return root
-    queue = deque([(root, start)])
-    while queue:
-        node, state = queue.popleft()
-        if max_depth is not None and node.depth >= max_depth:
-            continue
-        run.expand(node)
-        for index, child_state in run.successors(state):
-            if not run.is_new(child_state.key, node.depth + 1):
-                continue
-            child = _Node(node, index, node.depth + 1)
-            if run.checker(child_state.model).check(run.goal):
-                return child
-            queue.append((child, child_state))
-    return None
-
-
 def _best_first(run: _Search, start: State, max_depth: int | None, heuristic: Heuristic,
                 weight_of_depth: int, goal_at_generation: bool) -> _Node | None:
-    """Best-first search on (weight_of_depth x g + h, h): A* for weight 1, greedy for 0. Each
-    entry carries whether its state is a goal, decided with the checker that computed h."""
+    """Best-first search on (weight_of_depth x g + h, h, order of generation): A* for weight
+    1, greedy for 0, breadth-first for weight 1 and h = 0 (first in, first out within a
+    depth). Each entry carries whether its state is a goal, decided with the checker that
+    computed h."""
     counter = 0
 
     def entry(node: _Node, state: State) -> tuple[tuple[int, int, int], _Node, State, bool]:
@@ -254,7 +234,8 @@ def _best_first(run: _Search, start: State, max_depth: int | None, heuristic: He
 
 
 SEARCHES: dict[str, Callable[[_Search, State, int | None, Heuristic], _Node | None]] = {
-    "bfs": _breadth_first,
+    "bfs": lambda run, start, depth, h: _best_first(run, start, depth, lambda checker: 0, 1,
+                                                    True),
     "astar": lambda run, start, depth, h: _best_first(run, start, depth, h, 1, False),
     "greedy": lambda run, start, depth, h: _best_first(run, start, depth, h, 0, True),
 }
