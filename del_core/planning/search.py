@@ -56,10 +56,11 @@ from del_core.models.kripke import KripkeModel
 from del_core.planning.actions import Action
 from del_core.planning.heuristics import HEURISTICS, Heuristic
 from del_core.planning.plans import Plan, SearchStatistics, check_actions
+from del_core.planning.sharing import shared
 from del_core.planning.states import State, canonical_state, perspective
 from del_core.semantics.checker import Checker
 from del_core.semantics.update import product_with_origins
-from del_core.syntax.formula import Formula, as_formula
+from del_core.syntax.formula import And, AtomicFormula, Formula, Not, as_formula
 
 __all__ = ["SEARCHES", "Progress", "SearchBudget", "SearchResult", "Status", "plan", "search"]
 
@@ -105,6 +106,19 @@ class SearchResult:
     exhausted: SearchBudgetError | None = None
 
 
+def _conjuncts(precondition: Formula) -> tuple[Formula, ...]:
+    """The precondition's conjuncts, literals first: it holds at every designated world when
+    each does, and checking them one by one stops at the first that fails (most actions of a
+    state are not applicable, and a literal usually says so)."""
+    parts = precondition.operands if isinstance(precondition, And) else (precondition,)
+
+    def is_literal(part: Formula) -> bool:
+        inner = part.operand if isinstance(part, Not) else part
+        return isinstance(inner, AtomicFormula)
+
+    return tuple(sorted(parts, key=lambda part: not is_literal(part)))
+
+
 @dataclass(frozen=True, eq=False)
 class _Node:
     """A search node without its state (states stay only in the open list): how it was
@@ -121,7 +135,8 @@ class _Search:
     def __init__(self, actions: Sequence[Action], goal: Formula, budget: SearchBudget,
                  coordinated: bool, progress: Progress | None, interval: float) -> None:
         self.actions = tuple(actions)
-        self.goal = goal
+        *preconditions, self.goal = shared([*(a.precondition for a in actions), goal])
+        self.conditions = [_conjuncts(precondition) for precondition in preconditions]
         self.budget = budget
         self.coordinated = coordinated
         self.progress = progress
@@ -166,7 +181,7 @@ class _Search:
                 model = perspective(state.model, agent) if agent is not None else state.model
                 views[agent] = (model, self.checker(model)) if model.designated else None
             view = views[agent]
-            if view is None or not view[1].check(action.precondition):
+            if view is None or not all(map(view[1].check, self.conditions[index])):
                 continue
             self._check_time()
             self.generated += 1
@@ -270,7 +285,7 @@ def search(initial: KripkeModel, actions: Sequence[Action], goal: Formula | str,
     start = canonical_state(initial)
     run.seen[start.key] = 0
     try:
-        found = SEARCHES[search](run, start, max_depth, HEURISTICS[heuristic](target))
+        found = SEARCHES[search](run, start, max_depth, HEURISTICS[heuristic](run.goal))
     except SearchBudgetError as error:
         return SearchResult(Status.EXHAUSTED, None, run.statistics(), error)
     if found is None:
