@@ -32,7 +32,7 @@ known, and A1 and A2 know that A3 left its first one.
 
 >>> problem = coin_in_the_box("pl_2")
 >>> problem.plan_length, len(problem.actions), str(problem.goal)
-(2, 21, 'B_a tail')
+(2, 48, 'B_a tail')
 >>> sorted(PROBLEMS)[:3]
 ['assembly_line', 'coin_in_the_box', 'grapevine']
 """
