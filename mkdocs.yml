@@ -69,6 +69,7 @@ nav:
       - Symbolic backend: symbolic.md
       - Classic examples: examples.md
       - DEL tutorial: tutorial.md
+      - Epistemic planning: planning.md
   - Command lines:
       - Guide: cli.md
       - Reference: cli-reference.md
@@ -90,6 +91,7 @@ nav:
       - del_core.semantics: api/del_core.semantics.md
       - del_core.io: api/del_core.io.md
       - del_core.symbolic: api/del_core.symbolic.md
+      - del_core.planning: api/del_core.planning.md
       - del_core.examples: api/del_core.examples.md
       - del_core.testing: api/del_core.testing.md
       - epiplan: api/epiplan.md

@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from del_core.cli import main as del_check
+from del_core.cli_plan import main as del_plan
 from epiplan.cli import main as epiplan_main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,6 +43,18 @@ def _shell_sessions(text: str) -> list[list[tuple[str, list[str]]]]:
     return sessions
 
 
+COMMANDS = {"del-check": del_check, "del-plan": del_plan}
+"""The commands whose shell examples run; del-plan's lines may hold ``...`` where its search
+statistics give timings."""
+
+
+def _matches(lines: list[str], expected: list[str]) -> bool:
+    """Whether the lines are the expected ones, ``...`` in an expected line matching anything."""
+    return len(lines) == len(expected) and all(
+        re.fullmatch(".*".join(map(re.escape, want.split("..."))), line)
+        for line, want in zip(lines, expected, strict=True))
+
+
 def _run_session(session: list[tuple[str, list[str]]], root: Path, capsys, monkeypatch) -> int:
     checked = 0
     status = 0
@@ -54,11 +67,15 @@ def _run_session(session: list[tuple[str, list[str]]], root: Path, capsys, monke
         if words == ["echo", "$?"]:
             assert expected == [str(status)]
             continue
-        if words[:1] != ["del-check"] or not Path(words[1]).exists():
+        if words[0] not in COMMANDS or not Path(words[1]).exists():
             continue  # illustrative: refers to a file the docs do not ship
-        status = del_check(words[1:])
+        status = COMMANDS[words[0]](words[1:])
         captured = capsys.readouterr()
-        assert (captured.out + captured.err).splitlines() == expected, command
+        lines = (captured.out + captured.err).splitlines()
+        if words[0] == "del-check":
+            assert lines == expected, command
+        else:
+            assert _matches(lines, expected), (command, lines)
         checked += 1
     return checked
 
@@ -115,7 +132,7 @@ def test_readme_main_command_prints_what_it_shows(capsys, monkeypatch, tmp_path)
 
 
 @pytest.mark.parametrize(("page", "least"), [("cli.md", 5), ("getting-started.md", 2),
-                                             ("language.md", 2)])
+                                             ("language.md", 2), ("planning.md", 2)])
 def test_the_shell_examples_are_really_checked(page, least, tmp_path, capsys, monkeypatch):
     """Guard against a parser change that silently skips every example."""
     root = _sandbox(tmp_path)
