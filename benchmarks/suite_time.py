@@ -88,14 +88,14 @@ def covered(report: dict) -> set[tuple[str, int | tuple[int, int]]]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-coverage", action="store_true", help="time the suite only")
-    parser.add_argument("--durations", type=int, default=0, help="print pytest's N slowest")
+    parser.add_argument("--durations", type=int, help="print pytest's N slowest (0: all)")
     parser.add_argument("--save", type=Path, help="write the coverage report (JSON) here")
     parser.add_argument("--against", type=Path,
                         help="list the lines and branches a saved report covers and this misses")
     options, pytest_args = parser.parse_known_args()
     environment = dict(os.environ, HYPOTHESIS_PROFILE="ci")
     command = [sys.executable, "-m", "pytest", "-q", *pytest_args]
-    if options.durations:
+    if options.durations is not None:
         command.append(f"--durations={options.durations}")
     wall, cpu, summary = run(command, environment)
     print(f"suite: {summary}")

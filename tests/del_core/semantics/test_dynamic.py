@@ -219,10 +219,9 @@ def test_event_modalities_agree_with_the_reference(case):
     assert values(model, formula, events) == reference_extension(model, formula, events)
 
 
-@given(models_events_and_formulas(), small)
-def test_event_dualities(case, psi):
-    model, events, _ = case
-    event_model = events["E"]
+@given(models, event_models(agents=AGENTS, atoms=ATOMS, max_events=3), small)
+def test_event_dualities(model, event_model, psi):
+    events = {"E": event_model}
     for event in (*event_model.event_names, None):
         assert valid(model, Iff(EventUpdateDual("E", event, psi),
                                 Not(EventUpdate("E", event, Not(psi)))), events)

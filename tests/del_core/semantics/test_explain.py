@@ -2,6 +2,7 @@
 every explained claim is what the checker says."""
 
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -190,14 +191,19 @@ def test_to_dict_is_json_ready():
 
 
 def test_deep_explanations_do_not_recurse():
-    # Deeper than Python's recursion limit; each line prints its sub-formula, so the text
-    # grows with the square of the depth.
-    formula = p
-    for _ in range(1_200):
-        formula = Not(formula)
-    explanation = explain(line_model(), 2, Knows("a", formula))
-    assert len(str(explanation).splitlines()) == 1_202
-    assert explanation.to_dict()["holds"] is False
+    # Deeper than Python's recursion limit, lowered for the test: each line prints its
+    # sub-formula, so the text grows with the square of the depth.
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(300)
+    try:
+        formula = p
+        for _ in range(400):
+            formula = Not(formula)
+        explanation = explain(line_model(), 2, Knows("a", formula))
+        assert len(str(explanation).splitlines()) == 402
+        assert explanation.to_dict()["holds"] is False
+    finally:
+        sys.setrecursionlimit(limit)
 
 
 def test_explain_reuses_a_checker_of_the_same_model():

@@ -29,11 +29,20 @@ task_start_distance = 3.0
 """
 
 
-@pytest.fixture
-def toy(tmp_path):
-    path = tmp_path / "toy.toml"
+@pytest.fixture(scope="module")
+def toy(tmp_path_factory):
+    path = tmp_path_factory.mktemp("config") / "toy.toml"
     path.write_text(TOY)
     return path
+
+
+@pytest.fixture(scope="module")
+def one_map_rows(toy, tmp_path_factory):
+    """The table of every method on one toy map, run by one worker (shared: the workers, the
+    Dask cluster and a row run again alone are each compared with it)."""
+    out = tmp_path_factory.mktemp("one_map")
+    run_sweep(toy_sweep(toy, maps=1), out, workers=1)
+    return read_results(out / "results.csv")
 
 
 def toy_sweep(path, **changes) -> Sweep:
@@ -68,26 +77,23 @@ def test_the_cli_writes_the_table_the_summary_and_the_figures(toy, tmp_path, cap
         assert (out / picture).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_methods_share_each_map_and_a_row_runs_again_alone(toy, tmp_path, capsys):
+def test_methods_share_each_map_and_a_row_runs_again_alone(toy, one_map_rows, capsys):
     sweep = toy_sweep(toy, maps=1, methods=("epistemic",))
     seeds: dict[int, set[int]] = {}
     for mission in Sweep(maps=3).missions():  # every method, failure scenario: one seed a map
         seeds.setdefault(mission.map, set()).add(mission.seed)
     assert [len(s) for s in seeds.values()] == [1, 1, 1] and len(set.union(*seeds.values())) == 3
     assert seeds[0] == {map_seed(0, 0)} and map_seed(0, 0) != map_seed(1, 0)
-    run_sweep(sweep, tmp_path / "one", workers=1)
-    row = read_results(tmp_path / "one" / "results.csv")[0]
+    row = next(row for row in one_map_rows if row["method"] == "epistemic")
     command = sweep.missions()[0].simulate_command(str(toy))
     assert main([*shlex.split(command)[1:], "--json", "--no-plots"]) == 0
     alone = json.loads(capsys.readouterr().out)
     assert alone["mission_time"] == row["mission_time"] and alone["seed"] == row["seed"]
 
 
-def test_workers_do_not_change_the_table(toy, tmp_path):
-    sweep = toy_sweep(toy, maps=1)
-    run_sweep(sweep, tmp_path / "one", workers=1)
-    run_sweep(sweep, tmp_path / "two", workers=2)
-    assert without_wall(read_results(tmp_path / "one" / "results.csv")) == without_wall(
+def test_workers_do_not_change_the_table(toy, one_map_rows, tmp_path):
+    run_sweep(toy_sweep(toy, maps=1), tmp_path / "two", workers=2)
+    assert without_wall(one_map_rows) == without_wall(
         read_results(tmp_path / "two" / "results.csv"))
 
 
@@ -116,17 +122,16 @@ def test_an_interrupted_sweep_keeps_its_missions_and_resume_finishes_it(toy, tmp
         run_sweep(dataclasses.replace(sweep, seed=5), out, resume=True)
 
 
-def test_a_local_dask_cluster_gives_the_local_table(toy, tmp_path):
+def test_a_local_dask_cluster_gives_the_local_table(toy, one_map_rows, tmp_path):
     distributed = pytest.importorskip("distributed")
     sweep = toy_sweep(toy, maps=1, methods=("epistemic", "ideal"))
-    run_sweep(sweep, tmp_path / "local", workers=1)
+    local = [row for row in one_map_rows if row["method"] in sweep.methods]
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   protocol="tcp", host="127.0.0.1",
                                   dashboard_address=None) as cluster:
         outcome = run_sweep(sweep, tmp_path / "dask", scheduler=cluster.scheduler_address)
     assert outcome.ran == 2
-    assert without_wall(read_results(tmp_path / "local" / "results.csv")) == without_wall(
-        read_results(tmp_path / "dask" / "results.csv"))
+    assert without_wall(local) == without_wall(read_results(tmp_path / "dask" / "results.csv"))
 
 
 def exit_status(arguments) -> int:

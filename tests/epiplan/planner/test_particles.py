@@ -29,8 +29,9 @@ def contact_at(positions, config: TeamConfig = CONFIG, free_rows=slice(0, 60)) -
 
 
 def run_apart(contact: Contact, seconds: float, config: TeamConfig = CONFIG, anchor: int = 1,
-              start: float = 0.0):
-    """The particles after each step of ``seconds`` apart, from t_r = ``start``."""
+              start: float = 0.0, until=None):
+    """The particles after each step of ``seconds`` apart, from t_r = ``start``; with ``until``,
+    only up to the first step whose particles it holds for."""
     particles = reset(contact, 3)
     speeds = np.array([config.behaviour_speeds] * len(contact.poses))
     history = []
@@ -38,6 +39,8 @@ def run_apart(contact: Contact, seconds: float, config: TeamConfig = CONFIG, anc
         particles = advance(particles, anchor=anchor, time=start + (tick + 1) * config.time_step,
                             tick=tick, speeds=speeds, connected=False, config=config)
         history.append(particles)
+        if until is not None and until(particles):
+            break
     return history
 
 
@@ -54,10 +57,13 @@ def test_anchor_particles_40_m_apart_meet_soon_after_tau_against_the_frontier_pu
     slowest = CONFIG.particle_speed_factor * min(CONFIG.behaviour_speeds)
     budget = 40.0 / slowest + 10.0
     for anchor in (1, 3):
-        history = run_apart(contact, budget, anchor=anchor, start=CONFIG.rendezvous_threshold)
-        gaps = np.array([np.linalg.norm(p.position(1, anchor) - p.position(2, anchor))
-                         for p in history])
-        assert gaps.min() <= CONFIG.communication_range, anchor
+
+        def gap(particles, anchor=anchor) -> float:
+            return np.linalg.norm(particles.position(1, anchor) - particles.position(2, anchor))
+
+        history = run_apart(contact, budget, anchor=anchor, start=CONFIG.rendezvous_threshold,
+                            until=lambda particles: gap(particles) <= CONFIG.communication_range)
+        assert min(gap(particles) for particles in history) <= CONFIG.communication_range, anchor
 
 
 @pytest.mark.parametrize("pull", ["geodesic", "straight"])
@@ -67,10 +73,14 @@ def test_four_particles_in_two_pairs_meet(pull):
     the nearest teammate, so each pair stays a cluster of its own."""
     config = dataclasses.replace(CONFIG, robots=4, rendezvous_pull=pull)
     contact = contact_at([(5.0, 10.0), (6.0, 10.0), (40.0, 10.0), (41.0, 10.0)], config)
-    history = run_apart(contact, 60.0, config, start=config.rendezvous_threshold)
-    spread = [np.linalg.norm(p.positions[:, 0][:, None] - p.positions[:, 0][None], axis=2).max()
-              for p in history]
-    assert (min(spread) <= config.meeting_distance) == (pull == "geodesic")
+
+    def spread(particles) -> float:
+        positions = particles.positions[:, 0]
+        return np.linalg.norm(positions[:, None] - positions[None], axis=2).max()
+
+    history = run_apart(contact, 60.0, config, start=config.rendezvous_threshold,
+                        until=lambda particles: spread(particles) <= config.meeting_distance)
+    assert (min(map(spread, history)) <= config.meeting_distance) == (pull == "geodesic")
 
 
 def test_particles_sweep_the_frontier_they_are_pulled_to():

@@ -3,8 +3,7 @@ same poses as run_mission when RobotPlanners drive it."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
+import runpy
 from pathlib import Path
 
 import numpy as np
@@ -134,8 +133,7 @@ def test_planners_driven_through_the_env_move_as_in_run_mission(method):
         assert np.array_equal(record.poses, pose), record.time
 
 
-def test_the_embedding_example_runs():
-    result = subprocess.run([sys.executable, str(ROOT / "examples" / "embed_planner.py")],
-                            capture_output=True, text=True, timeout=120, cwd=ROOT)
-    assert result.returncode == 0, result.stderr
-    assert "coverage" in result.stdout and "complete: False" in result.stdout
+def test_the_embedding_example_runs(capsys):
+    runpy.run_path(str(ROOT / "examples" / "embed_planner.py"), run_name="__main__")
+    printed = capsys.readouterr().out
+    assert "coverage" in printed and "complete: False" in printed

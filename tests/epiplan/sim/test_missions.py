@@ -4,6 +4,7 @@ task done, a rendezvous, no collision and no consensus violation; runs are repro
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 import pytest
@@ -25,14 +26,19 @@ def small(seed: int, failures: int, robots: int = 2) -> MissionScenario:
 def run(scenario: MissionScenario, method: str, config: TeamConfig = CONFIG, **options):
     records: list[StepRecord] = []
     result = run_mission(config, scenario, method, on_step=records.append, **options)
-    return result, records
+    return result, tuple(records)
+
+
+@functools.cache
+def small_run(seed: int, failures: int, method: str, use_cache: bool = True):
+    """One run of ``small(seed, failures)`` with CONFIG, shared by the tests that read it."""
+    return run(small(seed, failures), method, use_cache=use_cache)
 
 
 @pytest.mark.parametrize("failures", [0, 1, 2])
 @pytest.mark.parametrize("method", ["epistemic", "connected", "ideal"])
 def test_every_method_completes_the_mission(method, failures):
-    scenario = small(0, failures)
-    result, records = run(scenario, method)
+    result, records = small_run(0, failures, method)
     assert result.complete, result
     assert result.tasks_done == result.tasks_total >= 1
     assert result.coverage >= CONFIG.coverage_goal
@@ -52,10 +58,9 @@ def test_three_robots_with_a_failure():
 
 
 def test_same_seed_same_result_with_or_without_the_particle_cache():
-    scenario = small(1, 1)
-    first, records = run(scenario, "epistemic")
-    again, _ = run(scenario, "epistemic")
-    uncached, plain = run(scenario, "epistemic", use_cache=False)
+    first, records = small_run(1, 1, "epistemic")
+    again, _ = run(small(1, 1), "epistemic")
+    uncached, plain = small_run(1, 1, "epistemic", use_cache=False)
     strip = {"wall_seconds": 0.0}
     assert dataclasses.replace(first, **strip) == dataclasses.replace(again, **strip)
     assert dataclasses.replace(first, **strip) == dataclasses.replace(uncached, **strip)
@@ -63,7 +68,7 @@ def test_same_seed_same_result_with_or_without_the_particle_cache():
 
 
 def test_every_robot_computes_the_same_particles_without_a_cache():
-    _, records = run(small(0, 2), "epistemic", use_cache=False)
+    _, records = small_run(0, 2, "epistemic", use_cache=False)
     for record in records:
         for copy in record.particles[1:]:
             assert np.abs(copy - record.particles[0]).max() <= 1e-9
@@ -76,7 +81,7 @@ def test_robots_stay_near_their_particle_except_on_detours():
     after going round an obstacle the particles do not know."""
     distances = []
     for seed in (0, 1):
-        _, records = run(small(seed, 1), "epistemic", use_cache=False)
+        _, records = small_run(seed, 1, "epistemic", use_cache=False)
         for record in records:
             for i, track in enumerate(record.tracks):
                 if record.detouring[i]:
