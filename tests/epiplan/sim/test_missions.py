@@ -38,7 +38,10 @@ def small_run(seed: int, failures: int, method: str, use_cache: bool = True):
 @pytest.mark.parametrize("failures", [0, 1, 2])
 @pytest.mark.parametrize("method", ["epistemic", "connected", "ideal"])
 def test_every_method_completes_the_mission(method, failures):
-    result, records = small_run(0, failures, method)
+    # The epistemic team runs without the particle cache, as the tests of its particles below
+    # do, so that they share these runs; with the cache the results are the same (tested
+    # below) and the other tests run with it.
+    result, records = small_run(0, failures, method, use_cache=method != "epistemic")
     assert result.complete, result
     assert result.tasks_done == result.tasks_total >= 1
     assert result.coverage >= CONFIG.coverage_goal
