@@ -10,7 +10,7 @@ from reference_semantics import evaluate
 from del_core.errors import ModelError, UpdateError
 from del_core.examples import robots
 from del_core.models.frames import is_kd45, is_s5, is_serial
-from del_core.semantics.bisimulation import contract
+from del_core.semantics.bisimulation import bisimilar_models, contract
 from del_core.semantics.revision import revise_beliefs
 from del_core.semantics.update import product_update
 from del_core.syntax.parser import parse
@@ -105,11 +105,14 @@ def test_what_a3_believes_after_the_meeting(example) -> None:
     assert not met.check("Kw_A1 track(A3, p13_2)")
 
 
-def test_the_claims_survive_bisimulation_contraction(example) -> None:
-    for name in ("after_failure", "after_advance"):
+def test_every_stage_is_bisimulation_minimal_and_the_claims_hold_on_its_contraction(
+        example) -> None:
+    # No two worlds of a stage are bisimilar (each differs in a fact or in what some robot
+    # knows or believes), so contraction keeps every world.
+    for name in robots.STAGES:
         model = example.stage(name)
         smaller = contract(model)
-        assert smaller.n_worlds <= model.n_worlds
+        assert smaller.n_worlds == model.n_worlds and bisimilar_models(model, smaller), name
         for claim in robots.PAPER_CLAIMS:
             if claim.stage == name:
                 assert smaller.check(claim.formula) is claim.holds, claim

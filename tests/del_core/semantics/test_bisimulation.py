@@ -292,6 +292,11 @@ def test_every_world_is_bisimilar_to_its_class_in_the_contraction(model):
         assert bisimilar(model, world, small, int(classes[world]))
         assert (world, int(classes[world])) in pairs
     assert small.n_worlds == reference_class_count(model)
+    # Each class is named after its smallest member, and the designated worlds' classes are
+    # the designated worlds.
+    for label, name in enumerate(small.world_names):
+        assert name == min(model.world_names[w] for w in range(model.n_worlds)
+                           if classes[w] == label)
     assert {small.world_names[w] for w in small.designated} == {
         min(model.world_names[v] for v in range(model.n_worlds) if classes[v] == classes[w])
         for w in model.designated}
@@ -304,15 +309,6 @@ def test_contraction_is_idempotent_and_minimal(model):
     assert bisimulation_classes(small).tolist() == list(range(small.n_worlds))
     for agent, relation in model.knowledge.items():
         assert isinstance(small.knowledge[agent], type(relation))
-
-
-@given(models())
-def test_classes_are_named_after_their_smallest_member(model):
-    small = contract(model)
-    classes = bisimulation_classes(model)
-    for label, name in enumerate(small.world_names):
-        members = [model.world_names[w] for w in range(model.n_worlds) if classes[w] == label]
-        assert name == min(members)
 
 
 @given(models(max_worlds=5), st.randoms(use_true_random=False))

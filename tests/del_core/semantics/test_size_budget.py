@@ -148,9 +148,9 @@ def relation_products(draw):
 def test_the_kernel_is_the_definition_in_chunks_of_any_size(chunk, case):
     world_relation, event_relation, world_of, event_of = case
     pairs = range(len(world_of))
+    worlds, events = world_relation.to_csr().toarray(), event_relation.to_csr().toarray()
     expected = {(k, j) for k in pairs for j in pairs
-                if world_relation.to_csr()[world_of[k], world_of[j]]
-                and event_relation.to_csr()[event_of[k], event_of[j]]}
+                if worlds[world_of[k], world_of[j]] and events[event_of[k], event_of[j]]}
     with pytest.MonkeyPatch.context() as patch:  # tiny chunks: every batch and chunk path
         patch.setattr(kernel, "_CHUNK", chunk)
         counted = kernel._RelationProduct(world_relation, event_relation, world_of, event_of)

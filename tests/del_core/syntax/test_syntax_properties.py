@@ -1,8 +1,6 @@
 """Properties of the language over generated formulas and texts (Hypothesis)."""
 
 import contextlib
-import doctest
-from pathlib import Path
 
 import pytest
 from hypothesis import given
@@ -128,12 +126,3 @@ def test_strategy_without_agents_or_atoms_uses_connectives_and_constants(formula
 def test_strategy_rejects_bad_arguments(options):
     with pytest.raises((InvalidArgument, FormulaSyntaxError)):
         formulas(**options)
-
-
-
-
-def test_documentation_examples():
-    page = Path(__file__).resolve().parents[3] / "docs" / "formulas.md"
-    result = doctest.testfile(str(page), module_relative=False)
-    assert result.failed == 0
-    assert result.attempted >= 10

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 
+from del_core.cli import main as del_check
 from epiplan.cli import main
 from epiplan.planner.config import ConfigError, TeamConfig, load_config
 from epiplan.sim.scenarios import (
@@ -103,9 +102,8 @@ def test_simulate_writes_pictures_trace_and_models(small_scenario, tmp_path, cap
     index = (models / "index.tsv").read_text().splitlines()
     assert any("separation" in line for line in index)
     first = models / index[1].split("\t")[0]
-    checked = subprocess.run([sys.executable, "-m", "del_core", str(first), "K_A1 anchor(A1, p11_1,"
-                              " p12_1)"], capture_output=True, text=True, check=False)
-    assert checked.returncode == 0 and checked.stdout.strip() == "true"
+    assert del_check([str(first), "K_A1 anchor(A1, p11_1, p12_1)"]) == 0
+    assert capsys.readouterr().out == "true\n"
 
 
 @pytest.mark.parametrize(("arguments", "message"), [
