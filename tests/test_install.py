@@ -62,7 +62,10 @@ def test_the_base_install_alone_runs_del_check(tmp_path):
     created = _run([sys.executable, "-m", "venv", str(venv)], tmp_path)
     assert created.returncode == 0, created.stderr
     python = str(venv / "bin" / "python")
-    installed = _run([python, "-m", "pip", "install", "--quiet", str(source)], tmp_path)
+    # --no-compile: byte-compiling every module of scipy and networkx takes half the install,
+    # and the few modules del-check imports are compiled when it first imports them.
+    installed = _run([python, "-m", "pip", "install", "--quiet", "--no-compile", str(source)],
+                     tmp_path)
     assert installed.returncode == 0, installed.stderr
     shutil.rmtree(source)
     listed = _run([python, "-c", "import importlib.metadata as m, json; "
