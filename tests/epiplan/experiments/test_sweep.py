@@ -3,10 +3,13 @@ Dask cluster giving the same table, interruption and --resume, and refusals."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
+import io
 import json
 import shlex
+from pathlib import Path
 
 import pytest
 
@@ -37,12 +40,26 @@ def toy(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def one_map_rows(toy, tmp_path_factory):
-    """The table of every method on one toy map, run by one worker (shared: the workers, the
-    Dask cluster and a row run again alone are each compared with it)."""
-    out = tmp_path_factory.mktemp("one_map")
-    run_sweep(toy_sweep(toy, maps=1), out, workers=1)
-    return read_results(out / "results.csv")
+def cli_sweep(toy, tmp_path_factory) -> tuple[int, str, Path]:
+    """``epiplan sweep`` of every method on two toy maps by two workers: its exit status, what
+    it printed and its folder. Its table is shared: one worker, a Dask cluster, a resumed
+    sweep and a row run again alone are each compared with it."""
+    out = tmp_path_factory.mktemp("cli") / "sweep"
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        status = main(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
+                       "--workers", "2", "--out", str(out)])
+    return status, printed.getvalue(), out
+
+
+@pytest.fixture(scope="module")
+def table(cli_sweep) -> list[dict]:
+    return read_results(cli_sweep[2] / "results.csv")
+
+
+def rows(table: list[dict], sweep: Sweep) -> list[dict]:
+    """The rows of ``table`` that are missions of ``sweep``."""
+    return [row for row in table if row["map"] < sweep.maps and row["method"] in sweep.methods]
 
 
 def toy_sweep(path, **changes) -> Sweep:
@@ -59,11 +76,9 @@ def without_wall(rows):
                    for row in rows), key=repr)
 
 
-def test_the_cli_writes_the_table_the_summary_and_the_figures(toy, tmp_path, capsys):
-    out = tmp_path / "sweep"
-    assert main(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
-                 "--workers", "2", "--out", str(out)]) == 0
-    printed = capsys.readouterr().out
+def test_the_cli_writes_the_table_the_summary_and_the_figures(cli_sweep):
+    status, printed, out = cli_sweep
+    assert status == 0
     assert "6 missions (6 run now, 0 found done)" in printed
     assert "epistemic beats connected: " in printed and "epistemic close to ideal" in printed
     with open(out / "results.csv", newline="") as handle:
@@ -77,27 +92,29 @@ def test_the_cli_writes_the_table_the_summary_and_the_figures(toy, tmp_path, cap
         assert (out / picture).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_methods_share_each_map_and_a_row_runs_again_alone(toy, one_map_rows, capsys):
+def test_methods_share_each_map_and_a_row_runs_again_alone(toy, table, capsys):
     sweep = toy_sweep(toy, maps=1, methods=("epistemic",))
     seeds: dict[int, set[int]] = {}
     for mission in Sweep(maps=3).missions():  # every method, failure scenario: one seed a map
         seeds.setdefault(mission.map, set()).add(mission.seed)
     assert [len(s) for s in seeds.values()] == [1, 1, 1] and len(set.union(*seeds.values())) == 3
     assert seeds[0] == {map_seed(0, 0)} and map_seed(0, 0) != map_seed(1, 0)
-    row = next(row for row in one_map_rows if row["method"] == "epistemic")
+    [row] = rows(table, sweep)
     command = sweep.missions()[0].simulate_command(str(toy))
     assert main([*shlex.split(command)[1:], "--json", "--no-plots"]) == 0
     alone = json.loads(capsys.readouterr().out)
     assert alone["mission_time"] == row["mission_time"] and alone["seed"] == row["seed"]
 
 
-def test_workers_do_not_change_the_table(toy, one_map_rows, tmp_path):
-    run_sweep(toy_sweep(toy, maps=1), tmp_path / "two", workers=2)
-    assert without_wall(one_map_rows) == without_wall(
-        read_results(tmp_path / "two" / "results.csv"))
+def test_workers_do_not_change_the_table(toy, table, tmp_path):
+    sweep = toy_sweep(toy, maps=1)
+    run_sweep(sweep, tmp_path / "one", workers=1)
+    assert without_wall(read_results(tmp_path / "one" / "results.csv")) == without_wall(
+        rows(table, sweep))
 
 
-def test_an_interrupted_sweep_keeps_its_missions_and_resume_finishes_it(toy, tmp_path, capsys):
+def test_an_interrupted_sweep_keeps_its_missions_and_resume_finishes_it(toy, table, tmp_path,
+                                                                       capsys):
     sweep = toy_sweep(toy, methods=("epistemic", "ideal"))
     out = tmp_path / "sweep"
     seen = []
@@ -115,23 +132,21 @@ def test_an_interrupted_sweep_keeps_its_missions_and_resume_finishes_it(toy, tmp
     assert "holds a sweep already; --resume finishes it" in capsys.readouterr().err
     again = run_sweep(sweep, out, workers=1, resume=True)
     assert (again.earlier, again.ran, again.interrupted) == (2, 2, None)
-    run_sweep(sweep, tmp_path / "fresh", workers=1)
-    assert without_wall(read_results(out / "results.csv")) == without_wall(
-        read_results(tmp_path / "fresh" / "results.csv"))
+    assert without_wall(read_results(out / "results.csv")) == without_wall(rows(table, sweep))
     with pytest.raises(SweepError, match=r"holds a different sweep .*seed"):
         run_sweep(dataclasses.replace(sweep, seed=5), out, resume=True)
 
 
-def test_a_local_dask_cluster_gives_the_local_table(toy, one_map_rows, tmp_path):
+def test_a_local_dask_cluster_gives_the_local_table(toy, table, tmp_path):
     distributed = pytest.importorskip("distributed")
     sweep = toy_sweep(toy, maps=1, methods=("epistemic", "ideal"))
-    local = [row for row in one_map_rows if row["method"] in sweep.methods]
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   protocol="tcp", host="127.0.0.1",
                                   dashboard_address=None) as cluster:
         outcome = run_sweep(sweep, tmp_path / "dask", scheduler=cluster.scheduler_address)
     assert outcome.ran == 2
-    assert without_wall(local) == without_wall(read_results(tmp_path / "dask" / "results.csv"))
+    assert without_wall(rows(table, sweep)) == without_wall(
+        read_results(tmp_path / "dask" / "results.csv"))
 
 
 def exit_status(arguments) -> int:
