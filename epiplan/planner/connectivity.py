@@ -13,10 +13,10 @@ The filter alone can deadlock: two robots whose goals lie apart stop on the rim 
 where the only moves left point inward, and an obstacle inside the disc takes those too. So the
 two robots of a tree edge near its limit regroup, each steering to the other, until they are
 half the range apart (``RobotPlanner``); a robot regrouping with its parent, in the tree hung
-from robot 0 (:func:`tree_parent`), goes to the parent first, so a chain contracts toward it.
+from robot 0 (:meth:`TeamTree.parent`), goes to the parent first, so a chain contracts toward it.
 
 >>> import numpy as np
->>> violation = tree_violation(0, np.array([[0.0, 0.0], [9.0, 0.0]]), 10.0, 1.0)
+>>> violation = TeamTree(np.array([[0.0, 0.0], [9.0, 0.0]])).violation(0, 10.0, 1.0)
 >>> (violation(np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])) <= 0).tolist()
 [True, False, True]
 """
@@ -28,55 +28,56 @@ from collections.abc import Callable
 import networkx as nx
 import numpy as np
 
-__all__ = ["tree_neighbours", "tree_parent", "tree_violation"]
+__all__ = ["TeamTree"]
 
 
-def _team_tree(positions: np.ndarray) -> nx.Graph:
+class TeamTree:
     """The team's minimum spanning tree by distance (Kruskal's, ties broken by index, so every
-    robot computes the same tree)."""
-    graph = nx.Graph()
-    count = len(positions)
-    graph.add_nodes_from(range(count))
-    for i in range(count):
-        for j in range(i + 1, count):
-            graph.add_edge(i, j, weight=float(np.linalg.norm(positions[i] - positions[j])))
-    return nx.minimum_spanning_tree(graph, algorithm="kruskal")
+    robot computes the same tree), built once a step for the filter and the regrouping.
 
-
-def tree_neighbours(robot: int, positions: np.ndarray) -> list[int]:
-    """Robot ``robot``'s neighbours (indices into ``positions``) in the team's minimum spanning
-    tree."""
-    return sorted(_team_tree(positions).neighbors(robot))
-
-
-def tree_parent(robot: int, positions: np.ndarray) -> int | None:
-    """Robot ``robot``'s parent in the team's minimum spanning tree hung from robot 0: its
-    neighbour on the tree path to robot 0 (None for robot 0 itself).
-
-    >>> line = np.array([[0.0, 0.0], [9.0, 0.0], [18.0, 0.0]])
-    >>> tree_parent(2, line), tree_parent(1, line), tree_parent(0, line)
-    (1, 0, None)
+    >>> line = TeamTree(np.array([[0.0, 0.0], [9.0, 0.0], [18.0, 0.0]]))
+    >>> line.neighbours(1), [line.parent(robot) for robot in range(3)]
+    ([0, 2], [None, 0, 1])
     """
-    if robot == 0:
-        return None
-    return nx.shortest_path(_team_tree(positions), robot, 0)[1]
 
+    def __init__(self, positions: np.ndarray) -> None:
+        self.positions = np.asarray(positions, dtype=float)
+        graph = nx.Graph()
+        count = len(self.positions)
+        graph.add_nodes_from(range(count))
+        for i in range(count):
+            for j in range(i + 1, count):
+                graph.add_edge(i, j, weight=float(np.linalg.norm(
+                    self.positions[i] - self.positions[j])))
+        self._tree = nx.minimum_spanning_tree(graph, algorithm="kruskal")
 
-def tree_violation(robot: int, positions: np.ndarray, communication_range: float,
-                   margin: float) -> Callable[[np.ndarray], np.ndarray]:
-    """A constraint for ``track_particle``: how far each next pose ``(C, 3)`` leaves the discs
-    of the module docstring (at most 0 where it keeps every tree edge)."""
-    here = positions[robot]
-    discs = []
-    for j in tree_neighbours(robot, positions):
-        distance = float(np.linalg.norm(here - positions[j]))
-        discs.append((0.5 * (here + positions[j]),
-                      0.5 * max(communication_range - margin, distance)))
+    def neighbours(self, robot: int) -> list[int]:
+        """Robot ``robot``'s neighbours (indices into the positions) in the tree."""
+        return sorted(self._tree.neighbors(robot))
 
-    def violation(poses: np.ndarray) -> np.ndarray:
-        worst = np.full(len(poses), -np.inf)
-        for centre, radius in discs:
-            worst = np.maximum(worst, np.linalg.norm(poses[:, :2] - centre, axis=1) - radius)
-        return worst
+    def parent(self, robot: int) -> int | None:
+        """Robot ``robot``'s parent in the tree hung from robot 0: its neighbour on the tree
+        path to robot 0 (None for robot 0 itself)."""
+        if robot == 0:
+            return None
+        return nx.shortest_path(self._tree, robot, 0)[1]
 
-    return violation
+    def violation(self, robot: int, communication_range: float,
+                  margin: float) -> Callable[[np.ndarray], np.ndarray]:
+        """A constraint for ``track_particle``: how far each next pose ``(C, 3)`` of robot
+        ``robot`` leaves the discs of the module docstring (at most 0 where it keeps every
+        tree edge)."""
+        here = self.positions[robot]
+        discs = []
+        for j in self.neighbours(robot):
+            distance = float(np.linalg.norm(here - self.positions[j]))
+            discs.append((0.5 * (here + self.positions[j]),
+                          0.5 * max(communication_range - margin, distance)))
+
+        def violation(poses: np.ndarray) -> np.ndarray:
+            worst = np.full(len(poses), -np.inf)
+            for centre, radius in discs:
+                worst = np.maximum(worst, np.linalg.norm(poses[:, :2] - centre, axis=1) - radius)
+            return worst
+
+        return violation

@@ -42,7 +42,7 @@ from epiplan.geometry.astar import (
 from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
 from epiplan.geometry.tracking import TrackingSettings, track_particle
 from epiplan.planner.config import METHODS, ConfigError, TeamConfig
-from epiplan.planner.connectivity import tree_neighbours, tree_parent, tree_violation
+from epiplan.planner.connectivity import TeamTree
 from epiplan.planner.contact import Contact
 from epiplan.planner.messages import Command, Message, Observation, SeenTask
 from epiplan.planner.particles import ParticleCache, Particles, advance, reset
@@ -287,12 +287,13 @@ class RobotPlanner:
             goal = self._ahead(self.tracked_particle())
         else:
             goal = self.tracked_particle()
-        positions = None
+        tree = None
         if self.method == "connected" and everyone:
             ordered = sorted([self._sent, *messages], key=lambda m: m.sender)
             positions = np.array([m.pose[:2] for m in ordered])
             positions[self.robot - 1] = self.pose[:2]
-            goal = self._tethered(goal, positions)
+            tree = TeamTree(positions)
+            goal = self._tethered(goal, tree)
         target = self._steer(goal)
         self.target = target
         obstacles = np.concatenate([self.grid.cell_centers(self._obstacle_mask()),
@@ -305,13 +306,13 @@ class RobotPlanner:
             follow_turn_samples=self.config.tracking_follow_turns,
             obstacle_radius=self._keep_off)
         constraint = None
-        if positions is not None:
-            constraint = tree_violation(self.robot - 1, positions,
-                                        self.config.communication_range, _CONNECTIVITY_MARGIN)
+        if tree is not None:
+            constraint = tree.violation(self.robot - 1, self.config.communication_range,
+                                        _CONNECTIVITY_MARGIN)
         command = track_particle(self.pose, target, obstacles, settings, constraint)
         return Command(command.linear_speed, command.turn_rate)
 
-    def _tethered(self, goal: np.ndarray, positions: np.ndarray) -> np.ndarray:
+    def _tethered(self, goal: np.ndarray, tree: TeamTree) -> np.ndarray:
         """The connected baseline's goal: the robot's own, or a tree neighbour's position while
         the two regroup (see ``connectivity``). An edge regroups from within ``_TETHER_BAND`` of
         its disc's edge until its robots are half the range apart, so neither stands on the
@@ -319,8 +320,9 @@ class RobotPlanner:
         the same positions, so they regroup together; a robot regrouping with its parent goes
         to it, else to its farthest regrouping child."""
         me = self.robot - 1
-        parent = tree_parent(me, positions)
-        neighbours = tree_neighbours(me, positions)
+        positions = tree.positions
+        parent = tree.parent(me)
+        neighbours = tree.neighbours(me)
         reach = self.config.communication_range - _CONNECTIVITY_MARGIN - _TETHER_BAND
         distance = {j: float(np.linalg.norm(positions[j] - positions[me])) for j in neighbours}
         self._regrouping = frozenset(

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from epiplan.planner import RobotPlanner, TeamConfig
-from epiplan.planner.connectivity import tree_neighbours, tree_parent, tree_violation
+from epiplan.planner.connectivity import TeamTree
 from epiplan.planner.messages import Observation
 
 CONFIG = TeamConfig()
@@ -17,17 +17,17 @@ CONFIG = TeamConfig()
 
 def test_the_spanning_tree_discs_keep_the_team_connected():
     positions = np.array([[0.0, 0.0], [9.0, 0.0], [18.0, 0.0]])
-    assert tree_neighbours(1, positions) == [0, 2]
-    violation = tree_violation(1, positions, 10.0, 0.5)
+    assert TeamTree(positions).neighbours(1) == [0, 2]
+    violation = TeamTree(positions).violation(1, 10.0, 0.5)
     assert violation(np.array([[9.0, 0.0, 0.0]]))[0] <= 0  # standing still is always allowed
     assert violation(np.array([[9.0, 3.0, 0.0]]))[0] > 0  # leaving both discs is not
 
 
 def test_the_tree_hangs_from_the_first_robot():
     positions = np.array([[9.0, 0.0], [0.0, 0.0], [18.0, 0.0], [9.0, 5.0]])
-    assert [tree_parent(robot, positions) for robot in range(4)] == [None, 0, 0, 0]
+    assert [TeamTree(positions).parent(robot) for robot in range(4)] == [None, 0, 0, 0]
     chain = np.array([[0.0, 0.0], [18.0, 0.0], [9.0, 0.0]])
-    assert [tree_parent(robot, chain) for robot in range(3)] == [None, 2, 0]
+    assert [TeamTree(chain).parent(robot) for robot in range(3)] == [None, 2, 0]
 
 
 def targets(steps: list[list[list[float]]]) -> list[np.ndarray]:
