@@ -22,8 +22,10 @@ A first command is admissible when that bound is at least min(obstacle_radius, c
 clearance). A zero-speed command (stop or turn in place) sweeps no area and is always
 admissible, and the speed grid always contains 0, so a command is always found; hence a robot
 that starts clear of the known obstacles never enters one, and a robot that finds itself inside
-a newly discovered one never moves deeper. The guarantee is for a robot that holds each command
-for ``time_step`` seconds and moves by the same exact arcs (``kinematics.unicycle_step``).
+a newly discovered one never moves deeper (by more than 10 nm: every arc starts at the current
+clearance, and one that moves away must not lose that tie to rounding, or the robot could only
+turn in place). The guarantee is for a robot that holds each command for ``time_step``
+seconds and moves by the same exact arcs (``kinematics.unicycle_step``).
 
 >>> command = track_particle(np.array([0.0, 0.0, 0.0]), np.array([5.0, 0.0]), np.zeros((0, 2)))
 >>> command.linear_speed, command.turn_rate
@@ -55,6 +57,7 @@ __all__ = [
 _HARD_PENALTY = 1e3  # added to a sequence whose swept path enters an obstacle disc
 _STRAIGHT_TURN = 1e-6  # rad: below this turn an arc is bounded by its chord (sagitta < 1e-7 L)
 _ROUNDING = 1e-9  # m taken off the exact arc distances, so rounding never makes them too large
+_TIE = 1e-8  # m: an arc that starts at the current clearance ties with it (rounding, _ROUNDING)
 
 
 class TrackingError(EpiplanError):
@@ -198,7 +201,7 @@ def filter_command(
         start, [0.0, linear_speed], [0.0, turn_rate], config.time_step, tree,
         config.obstacle_radius,
     )
-    if clearances[1] >= min(config.obstacle_radius, clearances[0]):
+    if clearances[1] >= min(config.obstacle_radius, clearances[0] - _TIE):
         return float(linear_speed), float(turn_rate)
     return 0.0, float(turn_rate)
 
@@ -254,7 +257,8 @@ def track_particle(
         tree, start[:2], config.max_speed * dt * config.horizon_steps + config.obstacle_radius
     )
     current = float(np.min(np.linalg.norm(nearby - start[:2], axis=1), initial=np.inf))
-    threshold = min(config.obstacle_radius, current)  # no entering, or no going deeper
+    # no entering, or no going deeper (an arc that starts at the current clearance ties with it)
+    threshold = min(config.obstacle_radius, current - _TIE)
     if nearby.shape[0]:
         starts = np.broadcast_to(start, (first_count, 3))
         clearances = _swept_distances(starts, first_speeds, first_rates, dt, nearby).min(axis=1)

@@ -147,7 +147,7 @@ def test_robot_inside_a_new_obstacle_never_moves_deeper():
     for _ in range(20):
         command = track_particle(pose, np.array([3.0, 0.0]), obstacle)
         arc = _arc_points(pose, command.linear_speed, command.turn_rate, SETTINGS.time_step)
-        assert np.linalg.norm(arc - obstacle, axis=1).min() >= distance - 1e-12
+        assert np.linalg.norm(arc - obstacle, axis=1).min() >= min(distance, RADIUS) - 1e-8
         pose = unicycle_step(pose, command.linear_speed, command.turn_rate, SETTINGS.time_step)
         distance = float(np.linalg.norm(pose[:2] - obstacle[0]))
     assert distance > RADIUS  # it has backed out of the disc by turning and driving away
@@ -336,3 +336,16 @@ def test_filtered_flag_marks_a_blocked_best_command():
 def test_settings_reject_a_speed_grid_without_zero_and_maximum():
     with pytest.raises(TrackingError, match="speed_samples"):
         TrackingSettings(speed_samples=1)
+
+
+@given(st.floats(0.05, 0.6), st.floats(-np.pi, np.pi), st.floats(-50.0, 50.0),
+       st.floats(-50.0, 50.0))
+def test_robot_inside_a_disc_drives_straight_out_toward_its_target(depth, angle, x, y):
+    # every arc starts at the current clearance; an arc that leaves the disc ties with it up
+    # to rounding, and must not lose that tie (the robot would only ever turn in place)
+    heading = np.array([np.cos(angle), np.sin(angle)])
+    pose = np.array([x, y, angle])
+    obstacle = pose[None, :2] - depth * heading
+    command = track_particle(pose, pose[:2] + 3.0 * heading, obstacle)
+    assert command.linear_speed > 0
+
