@@ -62,7 +62,6 @@ class TeamConfig:
     communication_range: float = 10.0  # paper: 10 m from the centre of the robot
     line_of_sight: bool = False  # paper: range only
     map_resolution: float = 0.5  # ours: 100 x 100 cells on the paper's 50 m map
-    task_observation_radius: float = 5.0  # ours: r_o, the lidar range
     task_completion_radius: float = 1.0  # ours: r_t
     # -- time -------------------------------------------------------------------------------
     time_step: float = 0.25  # ours: the controller's step; particles move in the same steps

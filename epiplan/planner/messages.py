@@ -13,7 +13,8 @@ members of a connected component thus all act on the same messages, hence the sa
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -36,7 +37,8 @@ class Observation:
 
     ``pose`` ``[x, y, theta]``; the lidar scan as beam ``endpoints`` ``(B, 2)`` and ``hits``
     ``(B,)`` from the robot's position; ``speed_cap``, the fastest the robot can now go (lower
-    after a failure); ``tasks``, the tasks within its observation radius.
+    after a failure); ``tasks``, the tasks its sensor reports (in the simulator, those standing
+    in a cell the scan saw).
 
     >>> seen = Observation(0.0, np.array([0.25, 0.25, 0.0]), np.array([[1.5, 0.25]]),
     ...                    np.array([True]), 2.0)
@@ -63,6 +65,13 @@ class Observation:
             self._cells[key] = scan_cells(np.asarray(self.pose)[:2], self.endpoints, self.hits,
                                           shape, resolution)
         return self._cells[key]
+
+    def with_tasks(self, tasks: Iterable[SeenTask]) -> Observation:
+        """The same observation reporting ``tasks``, sharing the cells already worked out (the
+        simulator finds the tasks in the cells the scan saw)."""
+        copy = replace(self, tasks=tuple(tasks))
+        copy._cells.update(self._cells)
+        return copy
 
 
 @dataclass(frozen=True, eq=False)

@@ -59,7 +59,7 @@ class EpiplanEnv(ParallelEnv):
 
     ``infos[agent]`` holds ``"observation"``, the planner
     :class:`~epiplan.planner.messages.Observation` (time, pose, beam endpoints and hits, speed
-    cap, the tasks within ``config.task_observation_radius``); ``"messages"``, the list of the
+    cap, the tasks standing in a cell its scan saw); ``"messages"``, the list of the
     messages the other agents of its component have sent for this step (filled in by
     :meth:`send`, so read it after everyone has sent); ``"time"``, ``"coverage"`` (fraction of
     the reachable free cells any lidar has seen), ``"tasks_done"`` and ``"collision"`` (a

@@ -23,7 +23,7 @@ import numpy as np
 from scipy import ndimage
 
 from epiplan.geometry.communication import communication_graph, is_connected
-from epiplan.geometry.grid import cell_centers, grid_shape
+from epiplan.geometry.grid import cell_centers, grid_shape, points_to_cells
 from epiplan.geometry.kinematics import unicycle_step
 from epiplan.planner.config import TeamConfig
 from epiplan.planner.messages import Observation, SeenTask
@@ -81,13 +81,20 @@ class GroundTruth:
         self.poses = np.array(scenario.starts, dtype=float)
         self.caps = np.full(len(scenario.starts), config.max_speed)
         self.tasks = [SeenTask(i, (float(x), float(y))) for i, (x, y) in enumerate(scenario.tasks)]
+        self._task_cells = [tuple(cell) for cell in np.clip(
+            points_to_cells(np.array(scenario.tasks, dtype=float).reshape(-1, 2),
+                            config.map_resolution), 0, np.array(self.shape) - 1)]
         self.done: set[int] = set()
         self._pending = list(scenario.failures)
         self.coverage = 0.0
 
     def sense(self, now: float) -> tuple[list[str], list[LidarScan], list[Observation]]:
         """Apply the failures due by ``now``, scan from every pose, and mark what the scans saw
-        and the tasks reached: the step's events, every robot's scan and its observation."""
+        and the tasks reached: the step's events, every robot's scan and its observation.
+
+        A robot finds a task when its scan sees the cell the task stands in, so the paper's
+        observing radius r_o is the lidar's reach, walls hide tasks, and seeing every cell
+        finds every task."""
         config = self.config
         events: list[str] = []
         while self._pending and self._pending[0].time <= now:
@@ -98,15 +105,16 @@ class GroundTruth:
         scans, observations = [], []
         for i, pose in enumerate(self.poses):
             scan = simulate_lidar(self.world, pose, self.lidar)
-            near = tuple(t for t in self.tasks if np.hypot(*(np.asarray(t.position) - pose[:2]))
-                         <= config.task_observation_radius)
-            observation = Observation(now, pose.copy(), scan.endpoints, scan.hits,
-                                      float(self.caps[i]), near)
-            misses, hits = observation.observed_cells(self.shape, config.map_resolution)
-            self.seen[tuple(misses.T)] = True
-            self.seen[tuple(hits.T)] = True
+            blind = Observation(now, pose.copy(), scan.endpoints, scan.hits, float(self.caps[i]))
+            misses, hits = blind.observed_cells(self.shape, config.map_resolution)
+            seen_now = np.zeros(self.shape, dtype=bool)
+            seen_now[tuple(misses.T)] = True
+            seen_now[tuple(hits.T)] = True
+            self.seen |= seen_now
             scans.append(scan)
-            observations.append(observation)
+            observations.append(blind.with_tasks(
+                task for task, cell in zip(self.tasks, self._task_cells, strict=True)
+                if seen_now[cell]))
         for task in self.tasks:
             if (np.linalg.norm(self.poses[:, :2] - np.asarray(task.position), axis=1)
                     <= config.task_completion_radius).any():
