@@ -3,7 +3,8 @@
 Hypothesis draws which robot fails, when (in the failure window) and to which slower behaviour,
 runs the mission, and steers its search with ``target(mission_time)`` toward the longest
 missions, for at most ``missions`` runs. The map is the sweep's map ``index`` of root seed
-``seed``, so the schedule found can be compared with the random ones of ``epiplan sweep``.
+``seed``, so the schedule found can be compared with the random ones of ``epiplan sweep``. The
+search is seeded with the map's seed: it repeats exactly under the same Hypothesis release.
 
 Run: ``python -m epiplan.experiments.hardest [--seed 0] [--maps 5] [--missions 50]
 [--method epistemic]`` (needs the ``testing`` extra for Hypothesis).
@@ -52,6 +53,7 @@ def hardest_failure(config: TeamConfig, seed: int, method: str = "epistemic",
     worst: list[Hardest] = []
     count = [0]
 
+    @hypothesis.seed(seed)  # the same search on the same map, for a given Hypothesis release
     @hypothesis.settings(max_examples=missions, deadline=None, database=None,
                          phases=[hypothesis.Phase.generate, hypothesis.Phase.target],
                          suppress_health_check=list(hypothesis.HealthCheck))
