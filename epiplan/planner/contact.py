@@ -149,3 +149,16 @@ class Contact:
         walled = np.pad(self.occupied, 1, constant_values=True)  # the map's edge is a wall
         return traversable_mask(walled, clearance=self.config.particle_clearance,
                                 resolution=self.config.map_resolution)[1:-1, 1:-1]
+
+    @cached_property
+    def explorable(self) -> np.ndarray:
+        """The reachable cells joined by grid paths to a cell the team has seen free. The
+        unseen inside of an obstacle whose outline is known counts as reachable (it is
+        unknown), but no path leads there: a frontier the particles' predicted scans make
+        inside it must not pull a particle through the outline."""
+        from scipy.sparse import csgraph
+
+        _, labels = csgraph.connected_components(self.graph, directed=False)
+        labels = labels.reshape(self.reachable.shape)
+        seen_free = self.reachable & (self.states == CellState.FREE)
+        return self.reachable & np.isin(labels, np.unique(labels[seen_free]))

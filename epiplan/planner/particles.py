@@ -151,10 +151,11 @@ def _unit(vectors: np.ndarray) -> np.ndarray:
 
 def predicted_frontier(contact: Contact, seen: np.ndarray) -> np.ndarray:
     """The frontier of the particles' map: free (seen at the contact or swept since) cells
-    beside cells nobody has predicted seen, and reachable by a robot's centre."""
+    beside cells nobody has predicted seen, on paths from the cells the team has seen free
+    (``Contact.explorable``: not inside a known outline)."""
     states = np.where(contact.occupied, CellState.OCCUPIED,
                       np.where(seen, CellState.FREE, CellState.UNKNOWN))
-    return frontier_mask(states) & contact.reachable
+    return frontier_mask(states) & contact.explorable
 
 
 def _sample(cells: np.ndarray, limit: int) -> np.ndarray:

@@ -11,7 +11,13 @@ from epiplan.geometry.occupancy import log_odds
 from epiplan.planner import TeamConfig
 from epiplan.planner.contact import Contact
 from epiplan.planner.messages import Message
-from epiplan.planner.particles import ParticleCache, advance, rendezvous_weights, reset
+from epiplan.planner.particles import (
+    ParticleCache,
+    advance,
+    predicted_frontier,
+    rendezvous_weights,
+    reset,
+)
 
 CONFIG = TeamConfig()
 
@@ -108,3 +114,25 @@ def test_a_cache_returns_the_same_particles():
     cached = advance(particles, cache=cache, **step)
     assert advance(particles, cache=cache, **step) is cached
     assert np.array_equal(advance(particles, **step).positions, cached.positions)
+
+
+def test_no_frontier_inside_a_known_outline_even_where_particles_predict_seen():
+    """The outline of an obstacle is known and its inside unseen (unknown, so reachable): a
+    particle's predicted scan sweeps the inside, which then holds frontier cells no path
+    reaches. They must be no particle's goal (map 10 of the paper sweep: a particle pulled
+    straight through the outline waited inside for the rest of the mission)."""
+    grid = np.full((100, 100), log_odds(0.12))  # all seen free ...
+    grid[40:60, 40:60] = log_odds(0.97)  # ... round an occupied square outline ...
+    grid[43:57, 43:57] = 0.0  # ... 1.5 m thick, with an unseen inside
+    hits = np.zeros((100, 100), dtype=bool)
+    messages = [Message(j + 1, 0.0, np.array([x, 5.0, 0.0]), 2.0, 1, None, False, grid, hits,
+                        (), frozenset()) for j, x in enumerate((5.0, 45.0))]
+    contact = Contact.from_messages(CONFIG, 0.0, messages)
+    inside = np.zeros((100, 100), dtype=bool)
+    inside[43:57, 43:57] = True
+    assert contact.reachable[inside].any()  # unknown counts as reachable ...
+    assert not contact.explorable[inside].any()  # ... but is cut off from what was seen
+    swept = contact.known.copy()
+    swept[45:55, 45:55] = True  # a particle passing by predicts part of the inside seen
+    assert not predicted_frontier(contact, swept)[inside].any()
+    assert predicted_frontier(contact, contact.known).sum() == 0  # nothing else unknown
