@@ -28,6 +28,7 @@ from functools import cached_property
 from typing import Any
 
 import numpy as np
+from scipy import ndimage
 
 from epiplan.geometry.astar import grid_graph, traversable_mask
 from epiplan.geometry.grid import CellState, cell_centers
@@ -156,9 +157,13 @@ class Contact:
         unseen inside of an obstacle whose outline is known counts as reachable (it is
         unknown), but no path leads there: a frontier the particles' predicted scans make
         inside it must not pull a particle through the outline."""
-        from scipy.sparse import csgraph
-
-        _, labels = csgraph.connected_components(self.graph, directed=False)
-        labels = labels.reshape(self.reachable.shape)
+        labels = self.components
         seen_free = self.reachable & (self.states == CellState.FREE)
         return self.reachable & np.isin(labels, np.unique(labels[seen_free]))
+
+    @cached_property
+    def components(self) -> np.ndarray:
+        """The parts of ``graph``, labelled 1, 2, ... on the reachable cells (0 elsewhere). The
+        graph cuts no corner, so they are the 4-connected regions of ``reachable``."""
+        labels, _ = ndimage.label(self.reachable)
+        return labels
