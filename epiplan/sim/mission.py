@@ -2,7 +2,7 @@
 
 The simulator owns the truth (``epiplan.sim.truth``: the world, the robots' poses and speed
 caps, the tasks) and hands each planner only what its robot senses: its pose, its lidar scan,
-the tasks within its observation radius, its speed cap, and the messages of the teammates in its
+the tasks in the cells its scan saw, its speed cap, and the messages of the teammates in its
 connected component of the communication graph (``ideal``: every teammate). It applies the
 commands by the unicycle model, clipped to each robot's limits, and measures: coverage of the
 reachable free cells (cells whose centre is at least a robot radius from every obstacle and
