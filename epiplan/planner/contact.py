@@ -24,7 +24,7 @@ from __future__ import annotations
 import hashlib
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Any
 
 import numpy as np
@@ -138,18 +138,18 @@ class Contact:
     @cached_property
     def graph(self) -> Any:
         """The 8-connected grid graph (scipy sparse, edge lengths in metres) over the
-        reachable cells, for the particles' path lengths."""
-        return grid_graph(self.reachable, self.config.map_resolution)
+        reachable cells, for the particles' path lengths (read-only by convention)."""
+        return _paths(np.packbits(self.occupied).tobytes(), self.occupied.shape,
+                      self.config.particle_clearance, self.config.map_resolution)[1]
 
     @cached_property
     def reachable(self) -> np.ndarray:
         """Cells a particle's path may use: at least the particle clearance from every commonly
         known occupied cell and from the wall around the map (unknown cells count as
-        reachable). Wider than F3's influence
-        radius, so a particle following its path is not pushed back by F3."""
-        walled = np.pad(self.occupied, 1, constant_values=True)  # the map's edge is a wall
-        return traversable_mask(walled, clearance=self.config.particle_clearance,
-                                resolution=self.config.map_resolution)[1:-1, 1:-1]
+        reachable). Wider than F3's influence radius, so a particle following its path is not
+        pushed back by F3."""
+        return _paths(np.packbits(self.occupied).tobytes(), self.occupied.shape,
+                      self.config.particle_clearance, self.config.map_resolution)[0]
 
     @cached_property
     def explorable(self) -> np.ndarray:
@@ -167,3 +167,17 @@ class Contact:
         graph cuts no corner, so they are the 4-connected regions of ``reachable``."""
         labels, _ = ndimage.label(self.reachable)
         return labels
+
+
+@lru_cache(maxsize=8)
+def _paths(occupied: bytes, shape: tuple[int, int], clearance: float, resolution: float
+           ) -> tuple[np.ndarray, Any]:
+    """The reachable cells (read-only) and their grid graph for a packed occupied mask. They
+    depend on the commonly known obstacles alone, which change far less often than the team
+    meets: while connected every robot builds a contact at every step, and they share these."""
+    cells = np.unpackbits(np.frombuffer(occupied, dtype=np.uint8),
+                          count=shape[0] * shape[1]).reshape(shape).astype(bool)
+    walled = np.pad(cells, 1, constant_values=True)  # the map's edge is a wall
+    reachable = traversable_mask(walled, clearance=clearance, resolution=resolution)[1:-1, 1:-1]
+    reachable.setflags(write=False)
+    return reachable, grid_graph(reachable, resolution)
