@@ -7,7 +7,8 @@ coverage.py with the ``[tool.coverage]`` settings of pyproject.toml (branch cove
 and epiplan, subprocesses included), for its coverage. Needs the ``dev`` extra (coverage).
 
 Run: ``python benchmarks/suite_time.py [--no-coverage] [--durations N] [PYTEST ARGS ...]``
-from the repository root. The figures of issue 11 are in benchmarks/suite_time.md.
+from the repository root (the suite runs on every core, as ``addopts`` says; ``-n 0`` times it
+on one). The figures of issue 11 are in benchmarks/suite_time.md.
 """
 
 from __future__ import annotations
