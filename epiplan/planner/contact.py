@@ -139,8 +139,7 @@ class Contact:
     def graph(self) -> Any:
         """The 8-connected grid graph (scipy sparse, edge lengths in metres) over the
         reachable cells, for the particles' path lengths (read-only by convention)."""
-        return _paths(np.packbits(self.occupied).tobytes(), self.occupied.shape,
-                      self.config.particle_clearance, self.config.map_resolution)[1]
+        return self._paths[1]
 
     @cached_property
     def reachable(self) -> np.ndarray:
@@ -148,8 +147,13 @@ class Contact:
         known occupied cell and from the wall around the map (unknown cells count as
         reachable). Wider than F3's influence radius, so a particle following its path is not
         pushed back by F3."""
-        return _paths(np.packbits(self.occupied).tobytes(), self.occupied.shape,
-                      self.config.particle_clearance, self.config.map_resolution)[0]
+        return self._paths[0]
+
+    @cached_property
+    def _paths(self) -> tuple[np.ndarray, Any]:
+        """``reachable`` and ``graph``, shared by every contact with the same obstacles."""
+        return _reachable_and_graph(np.packbits(self.occupied).tobytes(), self.occupied.shape,
+                                    self.config.particle_clearance, self.config.map_resolution)
 
     @cached_property
     def explorable(self) -> np.ndarray:
@@ -170,8 +174,8 @@ class Contact:
 
 
 @lru_cache(maxsize=8)
-def _paths(occupied: bytes, shape: tuple[int, int], clearance: float, resolution: float
-           ) -> tuple[np.ndarray, Any]:
+def _reachable_and_graph(occupied: bytes, shape: tuple[int, int], clearance: float,
+                         resolution: float) -> tuple[np.ndarray, Any]:
     """The reachable cells (read-only) and their grid graph for a packed occupied mask. They
     depend on the commonly known obstacles alone, which change far less often than the team
     meets: while connected every robot builds a contact at every step, and they share these."""
