@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Iterable
 
+from del_core.syntax.analysis import subformulas
 from del_core.syntax.formula import Formula
 
 __all__ = ["shared"]
@@ -45,15 +46,8 @@ def shared(formulas: Iterable[Formula]) -> list[Formula]:
     table: dict[Formula, Formula] = {}
     result = []
     for formula in formulas:
-        stack: list[tuple[Formula, bool]] = [(formula, False)]
-        while stack:
-            node, expanded = stack.pop()
-            if node in table:
-                continue
-            if not expanded:
-                stack.append((node, True))
-                stack.extend((child, False) for child in node.children() if child not in table)
-                continue
-            table[node] = _rebuilt(node, table)
+        for node in subformulas(formula):  # children before their parents
+            if node not in table:
+                table[node] = _rebuilt(node, table)
         result.append(table[formula])
     return result
