@@ -99,4 +99,4 @@ nav:
       - epiplan.geometry: api/epiplan.geometry.md
       - epiplan.planner: api/epiplan.planner.md
       - epiplan.sim: api/epiplan.sim.md
-      - epiplan.experiments: api/epiplan.experiments.md
+      - epiplan.missions: api/epiplan.missions.md

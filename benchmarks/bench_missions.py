@@ -20,7 +20,7 @@ import statistics
 import time
 
 from epiplan.planner import TeamConfig
-from epiplan.sim.mission import run_mission
+from epiplan.missions.mission import run_mission
 from epiplan.sim.scenarios import mission_scenario
 from epiplan.sim.truth import reachable_cells
 

@@ -15,8 +15,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from epiplan.experiments.grid import Sweep
-from epiplan.experiments.runner import run_sweep
+from epiplan.missions.grid import Sweep
+from epiplan.missions.runner import run_sweep
 
 
 def main() -> None:

@@ -19,7 +19,7 @@ import statistics
 import numpy as np
 
 from epiplan.planner import TeamConfig
-from epiplan.sim.mission import run_mission
+from epiplan.missions.mission import run_mission
 from epiplan.sim.scenarios import mission_scenario
 
 SETTINGS = {

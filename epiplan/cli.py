@@ -144,8 +144,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from epiplan.planner.config import TeamConfig, config_from_mapping
-    from epiplan.sim.recording import MissionRecorder
+    from epiplan.config import TeamConfig, config_from_mapping
+    from epiplan.missions.recording import MissionRecorder
     from epiplan.sim.scenarios import MapSettings, load_scenario, load_settings, mission_scenario
 
     overrides: dict[str, Any] = {}
@@ -177,10 +177,10 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from epiplan.experiments.grid import Sweep
-    from epiplan.experiments.report import claims, write_report
-    from epiplan.experiments.runner import read_results, run_sweep
-    from epiplan.planner.config import TeamConfig
+    from epiplan.config import TeamConfig
+    from epiplan.missions.grid import Sweep
+    from epiplan.missions.report import claims, write_report
+    from epiplan.missions.runner import read_results, run_sweep
     from epiplan.sim.scenarios import MapSettings, load_settings
 
     config, table = TeamConfig(), {}
@@ -248,8 +248,8 @@ def _summary(result: Any, written: Sequence[Path]) -> str:
 
 
 def _demo() -> int:
-    from epiplan.planner.config import TeamConfig
-    from epiplan.sim.recording import MissionRecorder
+    from epiplan.config import TeamConfig
+    from epiplan.missions.recording import MissionRecorder
     from epiplan.sim.scenarios import MapSettings, mission_scenario
 
     config = TeamConfig(time_limit=600.0)
@@ -271,7 +271,7 @@ def _demo() -> int:
         rows.append(f"{method:<10} {result.mission_time:>8g} {str(result.complete).lower():>8} "
                     f"{result.coverage:>8.1%} {result.tasks_done:>2}/{result.tasks_total:<2} "
                     f"{result.rendezvous:>10} {result.collisions:>10}")
-    from epiplan.sim.plots import save_coverage_plot
+    from epiplan.missions.plots import save_coverage_plot
 
     save_coverage_plot(curves, out / "coverage.png", goal=config.coverage_goal)
     print("\n".join(rows))

@@ -1,28 +1,28 @@
-"""Tasks: discovery, the central auction, and the queues a robot works through.
+"""Tasks: completion, the central auction, and the queues a robot works through.
 
 Tasks are stationary and their positions unknown to the robots (section "Notation &
-Communication"). A robot sees a task within the observation radius r_o and completes it by
-coming within the completion radius r_t. While the team is connected the commonly known tasks
-are centrally auctioned: each robot bids its estimated traversal time, each task goes to the
-cheapest bidder, and each robot queues its tasks by increasing bid (section "Obstacle Avoidance
-& Task Completion"). While disconnected, a robot that discovers tasks queues them by
-monotonically increasing cost, does them, and then resumes tracking its particle (section
-"Particle Tracking"). Tasks are frozen values and queues are tuples: every operation returns a
-new queue.
+Communication"). A robot sees a task when its scan sees the task's cell (the sensor's work: the
+observing radius r_o is the lidar's reach) and completes it by coming within the completion
+radius r_t (:func:`completed_tasks`, the one rule the simulator and the planners apply). While
+the team is connected the commonly known tasks are centrally auctioned: each robot bids its
+estimated traversal time, each task goes to the cheapest bidder, and each robot queues its tasks
+by increasing bid (section "Obstacle Avoidance & Task Completion"). While disconnected, a robot
+that discovers tasks queues them by monotonically increasing cost, does them, and then resumes
+tracking its particle (section "Particle Tracking"). Tasks are frozen values and queues are
+tuples: every operation returns a new queue.
 
 >>> tasks = (Task(0, (10.0, 0.0)), Task(1, (0.0, 2.0)))
 >>> queues = auction_tasks(tasks, np.array([[0.0, 0.0], [10.0, 1.0]]), np.array([1.0, 1.0]))
 >>> [[task.identifier for task in queue] for queue in queues]
 [[1], [0]]
->>> controller_goal(queues[0], np.array([5.0, 5.0])).tolist()
-[0.0, 2.0]
+>>> [task.identifier for task in completed_tasks(tasks, np.array([[0.5, 2.0]]), 1.0)]
+[1]
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -30,28 +30,17 @@ from epiplan.errors import EpiplanError
 from epiplan.geometry.conventions import as_points, as_speeds
 from epiplan.geometry.costs import DEFAULT_SPEED_FLOOR, traversal_time_costs
 
-if TYPE_CHECKING:
-    from epiplan.geometry.communication import LineOfSight
-
 __all__ = [
     "DEFAULT_COMPLETION_RADIUS",
-    "DEFAULT_OBSERVATION_RADIUS",
     "Task",
     "TaskError",
     "TaskQueue",
     "auction_tasks",
     "completed_tasks",
-    "controller_goal",
-    "first_task",
     "queue_by_cost",
-    "remove_completed",
     "task_positions",
     "traversal_times",
-    "visible_tasks",
 ]
-
-DEFAULT_OBSERVATION_RADIUS = 5.0
-"""r_o in metres: a task is seen within this distance (the lidar's range)."""
 
 DEFAULT_COMPLETION_RADIUS = 1.0
 """r_t in metres: a task is done once a robot comes this close."""
@@ -93,44 +82,14 @@ def task_positions(tasks: Sequence[Task]) -> np.ndarray:
     return np.array([task.position for task in tasks], dtype=float).reshape(-1, 2)
 
 
-def visible_tasks(
-    tasks: Sequence[Task],
-    position: np.ndarray,
-    observation_radius: float = DEFAULT_OBSERVATION_RADIUS,
-    known: Iterable[int] = (),
-    line_of_sight: LineOfSight | None = None,
-) -> TaskQueue:
-    """The tasks within ``observation_radius`` (r_o) of the robot, less the ``known`` ones.
-
-    ``known`` holds identifiers the robot already has (queued or done), so a task is discovered
-    once. With ``line_of_sight`` (as for the communication graph: ``World.line_of_sight`` or
-    ``communication.grid_line_of_sight``) a task behind an obstacle is not seen.
-
-    >>> tasks = (Task(0, (3.0, 4.0)), Task(1, (9.0, 0.0)))
-    >>> [task.identifier for task in visible_tasks(tasks, np.zeros(2), 5.0)]
-    [0]
-    """
-    _check_radius(observation_radius, "observation_radius")
-    robot = _as_point(position, "position")
-    skip = set(known)
-    distances = _distances(tasks, robot)
-    seen = distances <= observation_radius
-    if line_of_sight is not None and seen.any():
-        ends = task_positions(tasks)[seen]
-        starts = np.broadcast_to(robot, ends.shape)
-        seen[seen] = np.asarray(line_of_sight(starts, ends), dtype=bool)
-    return tuple(
-        task for task, visible in zip(tasks, seen, strict=True)
-        if visible and task.identifier not in skip
-    )
-
-
 def completed_tasks(
     tasks: Sequence[Task],
     robot_positions: np.ndarray,
     completion_radius: float = DEFAULT_COMPLETION_RADIUS,
 ) -> TaskQueue:
-    """The tasks some robot ``(R, 2)`` is within ``completion_radius`` (r_t) of: done.
+    """The tasks some robot ``(R, 2)`` is within ``completion_radius`` (r_t) of: done. Any
+    values with an ``identifier`` and a ``position`` serve as tasks (the contract's
+    ``SeenTask`` too).
 
     >>> tasks = (Task(0, (0.5, 0.0)), Task(1, (9.0, 0.0)))
     >>> [task.identifier for task in completed_tasks(tasks, np.zeros((1, 2)), 1.0)]
@@ -225,48 +184,6 @@ def queue_by_cost(
     robot = _as_point(position, "position")
     costs = traversal_times(candidates, robot[None, :], speed)[0]
     return tuple(candidates[index] for index in np.argsort(costs, kind="stable"))
-
-
-def remove_completed(
-    queue: Sequence[Task],
-    position: np.ndarray,
-    completion_radius: float = DEFAULT_COMPLETION_RADIUS,
-) -> tuple[TaskQueue, TaskQueue]:
-    """Split a queue into (remaining, done): done are the tasks within r_t of the robot.
-
-    >>> remaining, done = remove_completed((Task(0, (0.5, 0.0)), Task(1, (5.0, 0.0))), np.zeros(2))
-    >>> [t.identifier for t in remaining], [t.identifier for t in done]
-    ([1], [0])
-    """
-    done = completed_tasks(queue, _as_point(position, "position")[None, :], completion_radius)
-    finished = {task.identifier for task in done}
-    return tuple(task for task in queue if task.identifier not in finished), done
-
-
-def first_task(queue: Sequence[Task]) -> Task | None:
-    """Q[1], the task to do now, or ``None`` for an empty queue.
-
-    >>> first_task(()) is None
-    True
-    """
-    return queue[0] if queue else None
-
-
-def controller_goal(queue: Sequence[Task], particle_position: np.ndarray) -> np.ndarray:
-    """The tracking controller's goal: the first queued task, else the tracked particle.
-
-    >>> controller_goal((), np.array([1.0, 2.0])).tolist()
-    [1.0, 2.0]
-    """
-    task = first_task(queue)
-    if task is None:
-        return _as_point(particle_position, "particle_position").copy()
-    return np.array(task.position)
-
-
-def _distances(tasks: Sequence[Task], point: np.ndarray) -> np.ndarray:
-    offsets = task_positions(tasks) - point
-    return np.hypot(offsets[:, 0], offsets[:, 1])
 
 
 def _check_radius(radius: float, name: str) -> None:

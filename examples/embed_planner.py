@@ -6,7 +6,7 @@ of its connected teammates, and returns the command the env applies. Run with
 ``python examples/embed_planner.py`` (needs ``pip install 'epiplan[planner]'``).
 """
 
-from epiplan.planner.config import TeamConfig
+from epiplan.config import TeamConfig
 from epiplan.planner.robot import RobotPlanner
 from epiplan.sim.env import EpiplanEnv
 

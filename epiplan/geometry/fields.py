@@ -12,24 +12,28 @@ The total force on particle p_ij,b is F = beta_1 F1 + beta_2 F2 + beta_3 F3 + be
   Avoidance & Task Completion": beta_1 = 0 and beta_4 > 0 while the queue is non-empty,
   beta_1 > 0 and beta_4 = 0 otherwise (:func:`force_weights`).
 
-Every inverse-cube term divides by ||d||^3 + epsilon (``FieldSettings.softening``) instead of
-||d||^3, so coincident points give a zero term and near-coincident ones a bounded term: no NaN
-or infinity for any finite input. Terms whose two points coincide (a particle and itself as a
+As in the authors' code, every term enters the sum as a unit direction (:func:`unit_directions`)
+before its weight, so the weights alone set the balance whatever the map's scale;
+:func:`total_force` is that one sum, and :func:`propagate_particles` moves each particle a step
+along it. The planner's particles (``epiplan.planner.particles``) use exactly these functions.
+
+Every inverse-cube term divides by ||d||^3 + epsilon (:data:`SOFTENING`) instead of ||d||^3,
+so coincident points give a zero term and near-coincident ones a bounded term: no NaN or
+infinity for any finite input. Terms whose two points coincide (a particle and itself as a
 member of C_i) are skipped. All functions are vectorised over P particles, arrays ``(P, 2)``.
 
->>> settings = FieldSettings()
 >>> particles = np.array([[0.0, 0.0]])
->>> forces = total_force(particles, settings, frontier_points=np.array([[2.0, 0.0]]),
-...                      frontier_owners=np.array([0]))
->>> forces.total.round(4).tolist()
-[[0.25, 0.0]]
->>> propagate_particles(particles, forces.total, speeds=np.array([1.0]), dt=0.5).tolist()
-[[0.5, 0.0]]
+>>> pull = frontier_attraction(particles, np.array([[2.0, 0.0]]), np.array([0]))
+>>> weights = force_weights(np.array([False]), 3.0, 1.0, 10.0, 3.0)
+>>> total = total_force([unit_directions(pull), np.zeros((1, 2)), np.zeros((1, 2)),
+...                      np.zeros((1, 2))], weights)
+>>> total.tolist(), propagate_particles(particles, total, speeds=np.array([1.0]), dt=0.5).tolist()
+([[3.0, 0.0]], [[0.5, 0.0]])
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -37,94 +41,35 @@ from epiplan.errors import EpiplanError
 from epiplan.geometry.conventions import as_points, as_speeds
 
 __all__ = [
+    "SOFTENING",
     "FieldError",
-    "FieldSettings",
-    "ParticleForces",
     "cooperative_force",
     "force_weights",
     "frontier_attraction",
     "obstacle_repulsion",
     "propagate_particles",
-    "rendezvous_factor",
-    "rendezvous_shaping",
     "task_attraction",
     "total_force",
+    "unit_directions",
 ]
 
+SOFTENING = 1e-3
+"""epsilon in ||d||^3 + epsilon, m^3: changes a term by less than 0.1 % beyond 1 m and caps it
+near 53 (at about 8 cm)."""
+
 _COINCIDENT = 1e-9  # m: closer than this, two points are the same point and the term is skipped
-_FORCE_FLOOR = 1e-12  # a total force weaker than this leaves the particle where it is
+_FORCE_FLOOR = 1e-12  # a vector shorter than this has no direction (a zero unit vector)
 
 
 class FieldError(EpiplanError):
-    """Bad input to a potential field function: a shape, a setting or a mismatched index."""
-
-
-@dataclass(frozen=True)
-class FieldSettings:
-    """Weights and shapes of the potential field, with the defaults used by the planner.
-
-    - ``frontier_weight`` beta_1 (while no task is queued), 1.0.
-    - ``rendezvous_weight`` beta_2, 1.0.
-    - ``obstacle_weight`` beta_3, 10.0: well above the frontier weight, so that a particle near a
-      known obstacle is pushed off it before it is pulled on (as in the authors' code).
-    - ``task_weight`` beta_4 (while a task is queued), 0.1: F4 grows linearly with the distance
-      to the task, so the weight is small; an obstacle cell at the edge of the influence radius
-      (10 / 1.5^2 = 4.4) still outweighs a task 20 m away (0.1 x 20 = 2).
-    - ``obstacle_influence_radius`` 1.5 m: only obstacle cells this close act on a particle.
-    - ``rendezvous_threshold`` tau, 5.0 s (the authors' code).
-    - ``rendezvous_gain`` 1.0, the bound of h; ``rendezvous_time_scale`` 30.0 s, how fast h
-      saturates; ``rendezvous_neutral_band`` 0.0 s, half-width of the interval around tau on
-      which h is zero (see :func:`rendezvous_shaping`).
-    - ``softening`` epsilon = 1e-3 m^3 in ||d||^3 + epsilon: changes a term by less than 0.1 %
-      beyond 1 m and caps it near 53 (at about 8 cm).
-
-    >>> FieldSettings(obstacle_weight=20.0).obstacle_weight
-    20.0
-    """
-
-    frontier_weight: float = 1.0
-    rendezvous_weight: float = 1.0
-    obstacle_weight: float = 10.0
-    task_weight: float = 0.1
-    obstacle_influence_radius: float = 1.5
-    rendezvous_threshold: float = 5.0
-    rendezvous_gain: float = 1.0
-    rendezvous_time_scale: float = 30.0
-    rendezvous_neutral_band: float = 0.0
-    softening: float = 1e-3
-
-    def __post_init__(self) -> None:
-        for field in fields(self):
-            value = getattr(self, field.name)
-            if not np.isfinite(value) or value < 0:
-                raise FieldError(f"FieldSettings.{field.name}: must be finite and >= 0, "
-                                 f"got {value}")
-        for name in ("frontier_weight", "task_weight", "obstacle_influence_radius",
-                     "rendezvous_time_scale", "softening"):
-            if getattr(self, name) <= 0:
-                raise FieldError(f"FieldSettings.{name}: must be > 0, got {getattr(self, name)}")
-
-
-@dataclass(frozen=True, eq=False)
-class ParticleForces:
-    """The four forces ``(P, 2)`` on each particle, their weights ``(P, 4)`` and the total.
-
-    ``total = sum_n weights[:, n] * F_n`` (eq:taskTotalForce).
-    """
-
-    frontier: np.ndarray
-    rendezvous: np.ndarray
-    obstacle: np.ndarray
-    task: np.ndarray
-    weights: np.ndarray
-    total: np.ndarray
+    """Bad input to a potential field function: a shape, a weight or a mismatched index."""
 
 
 def frontier_attraction(
     particles: np.ndarray,
     frontier_points: np.ndarray,
     frontier_owners: np.ndarray,
-    softening: float = FieldSettings.softening,
+    softening: float = SOFTENING,
 ) -> np.ndarray:
     """F1 of eq:gotofront: the mean of (s_z - p)/||s_z - p||^3 over the particle's points.
 
@@ -160,49 +105,16 @@ def frontier_attraction(
     return sums / np.maximum(sizes, 1)[:, None]
 
 
-def rendezvous_shaping(time_since_communication: float, settings: FieldSettings) -> float:
-    """h(t_r, tau) of eq:cooperativeBehavior: gain * tanh(max(|t_r - tau| - band, 0) / scale).
-
-    Continuous, zero at t_r = tau (and on the neutral band around it), increasing in
-    |t_r - tau|, bounded by ``settings.rendezvous_gain``.
-
-    >>> rendezvous_shaping(5.0, FieldSettings()), round(rendezvous_shaping(1e6, FieldSettings()), 6)
-    (0.0, 1.0)
-    """
-    gap = abs(time_since_communication - settings.rendezvous_threshold)
-    excess = max(gap - settings.rendezvous_neutral_band, 0.0)
-    return float(settings.rendezvous_gain * np.tanh(excess / settings.rendezvous_time_scale))
-
-
-def rendezvous_factor(time_since_communication: float, settings: FieldSettings) -> float:
-    """phi_i of eq:cooperativeBehavior: -h(t_r, tau) for t_r < tau, +h(t_r, tau) for t_r >= tau.
-
-    Negative (particles repelled from C_i) before the threshold, zero at it (frontier
-    attraction only), positive (rendezvous) after it.
-
-    >>> settings = FieldSettings(rendezvous_threshold=5.0)
-    >>> [np.sign(rendezvous_factor(t, settings)) for t in (0.0, 5.0, 60.0)]
-    [np.float64(-1.0), np.float64(0.0), np.float64(1.0)]
-    """
-    if not np.isfinite(time_since_communication) or time_since_communication < 0:
-        raise FieldError(
-            f"rendezvous_factor: time since communication must be finite and >= 0, "
-            f"got {time_since_communication}"
-        )
-    shaping = rendezvous_shaping(time_since_communication, settings)
-    return -shaping if time_since_communication < settings.rendezvous_threshold else shaping
-
-
 def cooperative_force(
     particles: np.ndarray,
     common_beliefs: np.ndarray,
     factor: float,
-    softening: float = FieldSettings.softening,
+    softening: float = SOFTENING,
 ) -> np.ndarray:
     """F2 of eq:cooperativeBehavior: phi_i * sum_k (c_k - p)/||c_k - p||^3 over C_i.
 
     ``common_beliefs`` ``(K, 2)`` holds the positions c_k; a c_k at the particle itself (the
-    particle is a member of C_i) is skipped. ``factor`` is phi_i (:func:`rendezvous_factor`).
+    particle is a member of C_i) is skipped. ``factor`` is phi_i (the planner's schedule).
 
     >>> cooperative_force(np.array([[0.0, 0.0]]), np.array([[0.0, 0.0], [2.0, 0.0]]), 1.0, 0.0)
     array([[0.25, 0.  ]])
@@ -216,8 +128,8 @@ def cooperative_force(
 def obstacle_repulsion(
     particles: np.ndarray,
     obstacle_points: np.ndarray,
-    influence_radius: float = FieldSettings.obstacle_influence_radius,
-    softening: float = FieldSettings.softening,
+    influence_radius: float = 1.5,
+    softening: float = SOFTENING,
 ) -> np.ndarray:
     """F3: the mean of (p - s_o)/||s_o - p||^3 over known obstacle cells within the radius.
 
@@ -259,82 +171,51 @@ def task_attraction(
     return (targets - positions) * mask[:, None]
 
 
-def force_weights(has_task: np.ndarray, settings: FieldSettings) -> np.ndarray:
+def unit_directions(vectors: np.ndarray) -> np.ndarray:
+    """Each row of ``vectors`` ``(P, 2)`` scaled to length 1 (zero where it is shorter than
+    1e-12: no direction).
+
+    >>> unit_directions(np.array([[3.0, 4.0], [0.0, 0.0]])).tolist()
+    [[0.6, 0.8], [0.0, 0.0]]
+    """
+    norms = np.hypot(vectors[:, 0], vectors[:, 1])
+    return np.divide(vectors, norms[:, None], out=np.zeros_like(vectors),
+                     where=norms[:, None] > _FORCE_FLOOR)
+
+
+def force_weights(has_task: np.ndarray, frontier_weight: float, teammate_weight: float,
+                  obstacle_weight: float, task_weight: float) -> np.ndarray:
     """The betas ``(P, 4)`` of eq:taskTotalForce with the task switching rule.
 
     beta_1 = 0 and beta_4 > 0 for a particle whose queue is non-empty, beta_1 > 0 and
-    beta_4 = 0 otherwise (section "Obstacle Avoidance & Task Completion"); beta_2 and beta_3
-    are the settings' weights.
+    beta_4 = 0 otherwise (section "Obstacle Avoidance & Task Completion"); beta_2 (phi_i's
+    weight, negative for repulsion) and beta_3 are the same for every particle.
 
-    >>> force_weights(np.array([True, False]), FieldSettings()).tolist()
-    [[0.0, 1.0, 10.0, 0.1], [1.0, 1.0, 10.0, 0.0]]
+    >>> force_weights(np.array([True, False]), 3.0, -1.0, 10.0, 3.0).tolist()
+    [[0.0, -1.0, 10.0, 3.0], [3.0, -1.0, 10.0, 0.0]]
     """
     mask = np.asarray(has_task, dtype=bool).reshape(-1)
     weights = np.empty((mask.size, 4))
-    weights[:, 0] = np.where(mask, 0.0, settings.frontier_weight)
-    weights[:, 1] = settings.rendezvous_weight
-    weights[:, 2] = settings.obstacle_weight
-    weights[:, 3] = np.where(mask, settings.task_weight, 0.0)
+    weights[:, 0] = np.where(mask, 0.0, frontier_weight)
+    weights[:, 1] = teammate_weight
+    weights[:, 2] = obstacle_weight
+    weights[:, 3] = np.where(mask, task_weight, 0.0)
     return weights
 
 
-def total_force(
-    particles: np.ndarray,
-    settings: FieldSettings,
-    frontier_points: np.ndarray | None = None,
-    frontier_owners: np.ndarray | None = None,
-    common_beliefs: np.ndarray | None = None,
-    time_since_communication: float = 0.0,
-    obstacle_points: np.ndarray | None = None,
-    task_targets: np.ndarray | None = None,
-    has_task: np.ndarray | None = None,
-) -> ParticleForces:
-    """Every force of eq:taskTotalForce on the particles ``(P, 2)``, weighted and summed.
+def total_force(directions: Sequence[np.ndarray], weights: np.ndarray) -> np.ndarray:
+    """eq:taskTotalForce: sum_n beta_n F_n over the four unit directions ``(F1, F2, F3, F4)``,
+    each ``(P, 2)``, with the betas ``weights`` ``(P, 4)`` (:func:`force_weights`).
 
-    Missing inputs contribute nothing: no frontier (F1 = 0), no common belief set (F2 = 0), no
-    known obstacles (F3 = 0), no task queued (F4 = 0 and beta_1 > 0). The rendezvous factor
-    phi_i comes from ``time_since_communication`` (:func:`rendezvous_factor`).
-
-    >>> forces = total_force(np.zeros((1, 2)), FieldSettings(),
-    ...                      task_targets=np.array([[3.0, 4.0]]), has_task=np.array([True]))
-    >>> forces.total.round(6).tolist(), forces.weights[0, 0]
-    ([[0.3, 0.4]], np.float64(0.0))
+    >>> total_force([np.array([[1.0, 0.0]]), np.array([[0.0, 1.0]]), np.zeros((1, 2)),
+    ...              np.zeros((1, 2))], np.array([[3.0, -1.0, 10.0, 0.0]])).tolist()
+    [[3.0, -1.0]]
     """
-    positions = _as_points(particles, "particles")
-    count = positions.shape[0]
-    zero = np.zeros_like(positions)
-    if frontier_points is None:
-        frontier = zero
-    else:
-        if frontier_owners is None and count != 1:
-            raise FieldError(f"total_force: frontier_owners is needed for {count} particles")
-        owners = np.zeros(len(frontier_points)) if frontier_owners is None else frontier_owners
-        frontier = frontier_attraction(positions, frontier_points, owners, settings.softening)
-    if common_beliefs is None:
-        rendezvous = zero
-    else:
-        factor = rendezvous_factor(time_since_communication, settings)
-        rendezvous = cooperative_force(positions, common_beliefs, factor, settings.softening)
-    if obstacle_points is None:
-        obstacle = zero
-    else:
-        obstacle = obstacle_repulsion(
-            positions, obstacle_points, settings.obstacle_influence_radius, settings.softening
-        )
-    if task_targets is not None and has_task is None:
-        raise FieldError("total_force: task_targets needs has_task (which particles have a task)")
-    mask = np.zeros(count, dtype=bool)
-    if has_task is not None:
-        mask = _as_mask(has_task, count, "has_task")
-    task = zero if task_targets is None else task_attraction(positions, task_targets, mask)
-    weights = force_weights(mask, settings)
-    total = (
-        weights[:, 0:1] * frontier
-        + weights[:, 1:2] * rendezvous
-        + weights[:, 2:3] * obstacle
-        + weights[:, 3:4] * task
-    )
-    return ParticleForces(frontier, rendezvous, obstacle, task, weights, total)
+    if len(directions) != 4:
+        raise FieldError(f"total_force: four forces F1 .. F4, got {len(directions)}")
+    frontier, teammates, obstacles, task = directions
+    return (weights[:, 0:1] * frontier + weights[:, 1:2] * teammates
+            + weights[:, 2:3] * obstacles + weights[:, 3:4] * task)
 
 
 def propagate_particles(

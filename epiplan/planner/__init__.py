@@ -1,11 +1,11 @@
 """The paper's planner: one :class:`RobotPlanner` per robot, built from a :class:`TeamConfig`,
 joining the epistemic layer (what each robot knows) and the geometry (particles, frontiers, the
 GAP, the potential field, tracking). Simulator-independent: observations in, commands and
-messages out (:mod:`epiplan.planner.messages`).
+messages out (:mod:`epiplan.contract`).
 """
 
-from epiplan.planner.config import METHODS, ConfigError, TeamConfig, load_config
-from epiplan.planner.messages import Command, Message, Observation, SeenTask
+from epiplan.config import METHODS, ConfigError, TeamConfig, load_config
+from epiplan.contract import Command, Message, Observation, SeenTask
 from epiplan.planner.particles import ParticleCache
 from epiplan.planner.robot import RobotPlanner
 

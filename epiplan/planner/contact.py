@@ -8,7 +8,7 @@ the team is apart, particles are propagated from this contact only, so every rob
 same particles.
 
 >>> import numpy as np
->>> from epiplan.planner.config import TeamConfig
+>>> from epiplan.config import TeamConfig
 >>> grid, hits = np.zeros((100, 100)), np.zeros((100, 100), dtype=bool)
 >>> contact = Contact.from_messages(TeamConfig(), 0.0, [
 ...     Message(1, 0.0, np.array([1.0, 1.0, 0.0]), 2.0, 1, None, False, grid, hits, (),
@@ -30,11 +30,11 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
+from epiplan.config import TeamConfig
+from epiplan.contract import Message, SeenTask
 from epiplan.geometry.astar import grid_graph, traversable_mask
 from epiplan.geometry.grid import CellState, cell_centers
 from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
-from epiplan.planner.config import TeamConfig
-from epiplan.planner.messages import Message, SeenTask
 from epiplan.tasks import Task, auction_tasks
 
 __all__ = ["Contact"]

@@ -35,7 +35,7 @@ Each step moves each particle a step of kappa v_b along the weighted sum of unit
 - F3, away from the commonly known obstacles within the influence radius.
 - F4, toward the first auctioned task, only while the whole team is connected (beta_1 = 0 then).
 
->>> from epiplan.planner.config import TeamConfig
+>>> from epiplan.config import TeamConfig
 >>> config = TeamConfig()
 >>> round(rendezvous_weights(0.0, config)[1], 3), rendezvous_weights(1000.0, config)[1]
 (-1.0, 5.0)
@@ -49,11 +49,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from epiplan.config import TeamConfig
 from epiplan.geometry.assignment import assign_frontiers
-from epiplan.geometry.fields import cooperative_force, frontier_attraction, obstacle_repulsion
+from epiplan.geometry.fields import (
+    cooperative_force,
+    force_weights,
+    frontier_attraction,
+    obstacle_repulsion,
+    propagate_particles,
+    task_attraction,
+    total_force,
+    unit_directions,
+)
 from epiplan.geometry.frontiers import frontier_mask
 from epiplan.geometry.grid import CellState, cell_centers
-from epiplan.planner.config import TeamConfig
 from epiplan.planner.contact import Contact
 
 __all__ = ["ParticleCache", "Particles", "advance", "rendezvous_weights", "reset"]
@@ -141,12 +150,6 @@ def rendezvous_weights(time_since_contact: float, config: TeamConfig) -> tuple[f
     ramp = (time_since_contact - config.rendezvous_threshold) / config.ramp_step
     growth = min(ramp * config.rendezvous_growth ** min(ramp, 1e4), config.rendezvous_weight_max)
     return config.frontier_weight * config.frontier_decay ** ramp, growth
-
-
-def _unit(vectors: np.ndarray) -> np.ndarray:
-    norms = np.hypot(vectors[:, 0], vectors[:, 1])
-    return np.divide(vectors, norms[:, None], out=np.zeros_like(vectors),
-                     where=norms[:, None] > _UNIT_FLOOR)
 
 
 def predicted_frontier(contact: Contact, seen: np.ndarray) -> np.ndarray:
@@ -378,23 +381,24 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
         f2 = np.array([_toward_meeting(meeting, p, beliefs, shape, config) for p in positions])
     else:
         meeting = None
-        f2 = _unit(cooperative_force(positions, beliefs, 1.0))
-    f3 = _unit(obstacle_repulsion(positions, contact.obstacle_points,
+        f2 = unit_directions(cooperative_force(positions, beliefs, 1.0))
+    f3 = unit_directions(obstacle_repulsion(positions, contact.obstacle_points,
                                   config.obstacle_influence_radius))
-    f4 = np.zeros_like(positions)
+    targets = positions.copy()
     has_task = np.zeros(len(moving), dtype=bool)
     if connected:
         for row, (j, _) in enumerate(moving):
             queue = [task for task in contact.queues[j] if task.identifier not in contact.done]
             if queue:
-                f4[row] = np.asarray(queue[0].position) - positions[row]
+                targets[row] = queue[0].position
                 has_task[row] = True
-    beta_1 = np.where(has_task, 0.0, frontier_weight)
+    f4 = task_attraction(positions, targets, has_task)
     beta_2 = config.rendezvous_weight_max if no_frontier else teammate_weight
-    total = (beta_1[:, None] * _unit(f1) + beta_2 * f2 + config.obstacle_weight * f3
-             + config.task_weight * _unit(f4))
-    step = np.array([particle_speeds[j, b] for j, b in moving]) * config.time_step
-    moved = positions + step[:, None] * _unit(total)
+    weights = force_weights(has_task, frontier_weight, beta_2, config.obstacle_weight,
+                            config.task_weight)
+    total = total_force([unit_directions(f1), f2, f3, unit_directions(f4)], weights)
+    step_speeds = np.array([particle_speeds[j, b] for j, b in moving])
+    moved = propagate_particles(positions, total, step_speeds, config.time_step)
     margin = config.robot_radius
     width, height = shape[1] * config.map_resolution, shape[0] * config.map_resolution
     moved = np.clip(moved, [margin, margin], [width - margin, height - margin])

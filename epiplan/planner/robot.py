@@ -3,8 +3,8 @@
 :class:`RobotPlanner` is the embedding API. It holds the robot's own map, its epistemic state (a
 del_core pointed model, :class:`~epiplan.epistemic.EpistemicState`), the team's particles and
 its task queue, and nothing else: it learns about the world only from its
-:class:`~epiplan.planner.messages.Observation` and about teammates only from their
-:class:`~epiplan.planner.messages.Message`. Each step (see ``messages`` for the two phases):
+:class:`~epiplan.contract.Observation` and about teammates only from their
+:class:`~epiplan.contract.Message`. Each step (see ``messages`` for the two phases):
 
 1. ``observe``: the scan enters the map; tasks seen or done are noted; a lower speed cap is the
    robot's own failure, fed to the epistemic state at once (it tracks the next particle it can
@@ -19,7 +19,7 @@ its task queue, and nothing else: it learns about the world only from its
    stuck robot takes an A* path on its own map.
 
 >>> import numpy as np
->>> from epiplan.planner.config import TeamConfig
+>>> from epiplan.config import TeamConfig
 >>> planner = RobotPlanner(TeamConfig(), 1, np.array([5.0, 5.0, 0.0]))
 >>> planner.decisions().track, planner.decisions().anchor
 (1, 1)
@@ -31,6 +31,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from epiplan.config import METHODS, ConfigError, TeamConfig
+from epiplan.contract import Command, Message, Observation, SeenTask
 from epiplan.epistemic import Decisions, EpistemicState, TeamShape
 from epiplan.geometry.astar import (
     StagnationDetector,
@@ -40,13 +42,12 @@ from epiplan.geometry.astar import (
     traversable_mask,
 )
 from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
+from epiplan.geometry.raycast import scan_cells
 from epiplan.geometry.tracking import TrackingSettings, track_particle
-from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.connectivity import TeamTree
 from epiplan.planner.contact import Contact
-from epiplan.planner.messages import Command, Message, Observation, SeenTask
 from epiplan.planner.particles import ParticleCache, Particles, advance, reset
-from epiplan.tasks import Task, queue_by_cost
+from epiplan.tasks import Task, completed_tasks, queue_by_cost
 
 __all__ = ["RobotPlanner"]
 
@@ -132,7 +133,9 @@ class RobotPlanner:
         """Take in the robot's own observation; return the message it broadcasts."""
         self.time = float(observation.time)
         self.pose = np.array(observation.pose, dtype=float)
-        misses, hits = observation.observed_cells(self.grid.shape, self.grid.resolution)
+        misses, hits = observation.cells or scan_cells(
+            self.pose[:2], observation.endpoints, observation.hits, self.grid.shape,
+            self.grid.resolution)
         self.grid.integrate_cells(hits, misses)
         self.hits[tuple(hits.T)] = True
         for task in observation.tasks:
@@ -165,10 +168,10 @@ class RobotPlanner:
         return self._sent
 
     def _note_done(self, position: np.ndarray) -> None:
-        for identifier, task in self.tasks.items():
-            if np.linalg.norm(np.asarray(task.position) - position) <= (
-                    self.config.task_completion_radius):
-                self.done.add(identifier)
+        """The known tasks within the completion radius of the robot are done."""
+        reached = completed_tasks(tuple(self.tasks.values()), position[None, :],
+                                  self.config.task_completion_radius)
+        self.done.update(task.identifier for task in reached)
 
     # -- phase 2 -------------------------------------------------------------------------------
 

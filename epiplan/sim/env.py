@@ -1,13 +1,12 @@
-"""The mission simulator as a PettingZoo ``ParallelEnv``: one agent per robot.
+"""The mission simulator as a PettingZoo ``ParallelEnv``: one agent per robot, the one loop.
 
-:class:`EpiplanEnv` runs the simulator of :func:`~epiplan.sim.mission.run_mission` one step at a
-time for a loop of one's own (reinforcement learning, other planners, or the
-:class:`~epiplan.planner.robot.RobotPlanner` driven by hand). It owns the ground truth and hands
-each agent what its robot senses; it has no planners. Messages between teammates go through the
+:class:`EpiplanEnv` runs a mission one step at a time. It owns the ground truth and hands each
+agent what its robot senses; it has no planners. Messages between teammates go through the
 env: :meth:`EpiplanEnv.send` posts an agent's message for the current step, and it reaches the
 agents of its connected component of the communication graph at once (``ideal``: every agent).
-Driven by ``RobotPlanner`` s this is the same simulator as ``run_mission`` (same poses, step for
-step).
+:func:`epiplan.missions.run_mission` drives it with one
+:class:`~epiplan.planner.RobotPlanner` per robot; a loop of one's own (reinforcement learning,
+other planners) drives it the same way.
 
 Needs the ``planner`` extra (PettingZoo and Gymnasium); ``import epiplan.sim`` does not import
 this module.
@@ -22,13 +21,11 @@ from typing import Any
 
 import numpy as np
 
+from epiplan.config import METHODS, ConfigError, WorldConfig
+from epiplan.contract import Command, Message
 from epiplan.extras import require
-from epiplan.geometry.communication import (
-    connected_components,
-)
+from epiplan.geometry.communication import connected_components, is_connected
 from epiplan.geometry.kinematics import wrap_angle
-from epiplan.planner.config import METHODS, ConfigError, TeamConfig
-from epiplan.planner.messages import Command, Message
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
 from epiplan.sim.truth import GroundTruth
 
@@ -44,9 +41,9 @@ class EpiplanEnv(ParallelEnv):
     ``scenario`` fixes the map, starts, tasks and failures for every reset; without it each
     ``reset(seed)`` draws ``mission_scenario(seed, config.robots, failures,
     config.behaviour_speeds)`` (``seed=None``: the previous reset's seed, 0 at first).
-    ``method`` is one of ``epiplan.planner.config.METHODS``; with ``"ideal"`` every message
+    ``method`` is one of ``epiplan.config.METHODS``; with ``"ideal"`` every message
     reaches every agent. Only ``render_mode=None`` is supported (:meth:`render` returns None;
-    ``epiplan.sim.plots`` draws missions from ``run_mission``'s step records).
+    ``epiplan.missions.plots`` draws missions from ``run_mission``'s step records).
 
     Each agent's observation (float32 arrays, :meth:`observation_space`): ``"pose"`` ``[x, y,
     theta]``; ``"lidar"``, the distance along every beam (``config.lidar_range`` when nothing is
@@ -54,11 +51,11 @@ class EpiplanEnv(ParallelEnv):
     which robots its messages reach this step (its connected component, itself included). Its
     action (:meth:`action_space`) is ``(v, omega)``, forward speed and turn rate; the env clips
     it to ``[0, min(max_speed, speed_cap)]`` and ``[-max_turn_rate, max_turn_rate]``. A
-    :class:`~epiplan.planner.messages.Command` is accepted too, and any array-like (float64
+    :class:`~epiplan.contract.Command` is accepted too, and any array-like (float64
     arrays keep a planner's commands exact). An agent without an action stands still.
 
     ``infos[agent]`` holds ``"observation"``, the planner
-    :class:`~epiplan.planner.messages.Observation` (time, pose, beam endpoints and hits, speed
+    :class:`~epiplan.contract.Observation` (time, pose, beam endpoints and hits, speed
     cap, the tasks standing in a cell its scan saw); ``"messages"``, the list of the
     messages the other agents of its component have sent for this step (filled in by
     :meth:`send`, so read it after everyone has sent); ``"time"``, ``"coverage"`` (fraction of
@@ -70,7 +67,7 @@ class EpiplanEnv(ParallelEnv):
     at the nominal communication range; it is truncated at ``config.time_limit``. Either way
     ``agents`` becomes empty.
 
-    Driving ``RobotPlanner`` s with the env (the two phases of ``epiplan.planner.messages``)::
+    Driving ``RobotPlanner`` s with the env (the two phases of ``epiplan.contract``)::
 
         env = EpiplanEnv(config)
         observations, infos = env.reset(seed=3)
@@ -87,10 +84,10 @@ class EpiplanEnv(ParallelEnv):
 
     metadata = {"name": "epiplan_v0", "render_modes": []}  # noqa: RUF012 (PettingZoo's API)
 
-    def __init__(self, config: TeamConfig | None = None, scenario: MissionScenario | None = None,
+    def __init__(self, config: WorldConfig | None = None, scenario: MissionScenario | None = None,
                  method: str = "epistemic", failures: int = 0,
                  render_mode: str | None = None) -> None:
-        config = TeamConfig() if config is None else config
+        config = WorldConfig() if config is None else config
         if method not in METHODS:
             raise ConfigError(f"method: one of {', '.join(METHODS)}, not {method!r}")
         if render_mode is not None:
@@ -165,6 +162,32 @@ class EpiplanEnv(ParallelEnv):
         """The messages the other agents of ``agent``'s component have sent for this step."""
         return list(self._inboxes[agent])
 
+    @property
+    def truth(self) -> GroundTruth:
+        """The mission's ground truth, for measures and pictures (``epiplan.missions``); a
+        planner never reads it, only its observations and messages."""
+        return self._truth
+
+    @property
+    def time(self) -> float:
+        """The mission time of the current step, in seconds."""
+        return self._step * self.config.time_step
+
+    @property
+    def events(self) -> tuple[str, ...]:
+        """What happened in the world at this step (the failures applied), in words."""
+        return self._events
+
+    @property
+    def connected(self) -> bool:
+        """Whether the communication graph (at the method's range) is connected this step."""
+        return self._connected
+
+    @property
+    def complete(self) -> bool:
+        """Whether the mission's goal is reached at this step (see the class docstring)."""
+        return self._complete
+
     def step(self, actions: dict[str, Any]) -> tuple[
             dict[str, dict[str, np.ndarray]], dict[str, float], dict[str, bool],
             dict[str, bool], dict[str, dict[str, Any]]]:
@@ -198,10 +221,13 @@ class EpiplanEnv(ParallelEnv):
                               bool]:
         """Failures due by now, scans, tasks done, coverage and the graph of this step."""
         config, truth = self.config, self._truth
-        now = self._step * config.time_step
-        _, scans, sensed = truth.sense(now)
+        now = self.time
+        events, scans, sensed = truth.sense(now)
         complete = truth.finished()
         graph = truth.graph()
+        self._events = tuple(events)
+        self._connected = is_connected(graph)
+        self._complete = complete
         agents = self.possible_agents
         self._components = {}
         for component in connected_components(graph):

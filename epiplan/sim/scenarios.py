@@ -35,8 +35,8 @@ from typing import Any
 import numpy as np
 import shapely
 
+from epiplan.config import TeamConfig, config_from_mapping, read_config_file
 from epiplan.errors import EpiplanError
-from epiplan.planner.config import TeamConfig, config_from_mapping, read_config_file
 from epiplan.sim.world import World, WorldError
 
 __all__ = ["MapSettings", "MissionScenario", "Scenario", "ScenarioError", "ScheduledFailure",

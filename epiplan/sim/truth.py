@@ -1,13 +1,13 @@
 """The simulator's ground truth for one mission: what is, what each robot senses, how it moves.
 
 One object holds the truth (the world, the robots' poses and speed caps, the tasks, the failure
-schedule, the cells any lidar has seen) for both ways of running a mission, the one-call loop of
-``epiplan.sim.mission`` and the PettingZoo environment of ``epiplan.sim.env``, so the two are the
-same simulator. A planner never sees this object: it gets the :class:`Observation` of its robot.
+schedule, the cells any lidar has seen) for the PettingZoo environment of ``epiplan.sim.env``,
+the one mission loop. A planner never sees this object: it gets the :class:`Observation` of
+its robot.
 
->>> from epiplan.planner.config import TeamConfig
+>>> from epiplan.config import WorldConfig
 >>> from epiplan.sim.scenarios import mission_scenario
->>> config = TeamConfig()
+>>> config = WorldConfig()
 >>> truth = GroundTruth(config, mission_scenario(3, robots=2), "epistemic")
 >>> events, scans, observations = truth.sense(0.0)
 >>> len(observations), 0 < truth.coverage < 0.1
@@ -22,18 +22,20 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
+from epiplan.config import WorldConfig
+from epiplan.contract import Observation, SeenTask
 from epiplan.geometry.communication import communication_graph, is_connected
 from epiplan.geometry.grid import cell_centers, grid_shape, points_to_cells
 from epiplan.geometry.kinematics import unicycle_step
-from epiplan.planner.config import TeamConfig
-from epiplan.planner.messages import Observation, SeenTask
+from epiplan.geometry.raycast import scan_cells
 from epiplan.sim.lidar import LidarScan, LidarSettings, simulate_lidar
 from epiplan.sim.scenarios import MissionScenario
+from epiplan.tasks import completed_tasks
 
 __all__ = ["GroundTruth", "collides", "reachable_cells"]
 
 
-def reachable_cells(scenario: MissionScenario, config: TeamConfig) -> np.ndarray:
+def reachable_cells(scenario: MissionScenario, config: WorldConfig) -> np.ndarray:
     """The cells to cover: centre at least a robot radius from every obstacle and the wall, in
     the 4-connected component of the robots' start cells."""
     world = scenario.world
@@ -66,7 +68,7 @@ class GroundTruth:
     (cells any lidar has seen), ``coverage`` (share of the reachable cells seen).
     """
 
-    def __init__(self, config: TeamConfig, scenario: MissionScenario, method: str) -> None:
+    def __init__(self, config: WorldConfig, scenario: MissionScenario, method: str) -> None:
         self.config = config
         self.scenario = scenario
         world = scenario.world
@@ -105,20 +107,19 @@ class GroundTruth:
         scans, observations = [], []
         for i, pose in enumerate(self.poses):
             scan = simulate_lidar(self.world, pose, self.lidar)
-            blind = Observation(now, pose.copy(), scan.endpoints, scan.hits, float(self.caps[i]))
-            misses, hits = blind.observed_cells(self.shape, config.map_resolution)
+            misses, hits = scan_cells(pose[:2], scan.endpoints, scan.hits, self.shape,
+                                      config.map_resolution)
             seen_now = np.zeros(self.shape, dtype=bool)
             seen_now[tuple(misses.T)] = True
             seen_now[tuple(hits.T)] = True
             self.seen |= seen_now
             scans.append(scan)
-            observations.append(blind.with_tasks(
-                task for task, cell in zip(self.tasks, self._task_cells, strict=True)
-                if seen_now[cell]))
-        for task in self.tasks:
-            if (np.linalg.norm(self.poses[:, :2] - np.asarray(task.position), axis=1)
-                    <= config.task_completion_radius).any():
-                self.done.add(task.identifier)
+            tasks = tuple(task for task, cell in zip(self.tasks, self._task_cells, strict=True)
+                          if seen_now[cell])
+            observations.append(Observation(now, pose.copy(), scan.endpoints, scan.hits,
+                                            float(self.caps[i]), tasks, (misses, hits)))
+        self.done.update(task.identifier for task in completed_tasks(
+            self.tasks, self.poses[:, :2], config.task_completion_radius))
         self.coverage = float((self.seen & self.target).sum() / self._target_count)
         return events, scans, observations
 

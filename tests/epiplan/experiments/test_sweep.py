@@ -14,9 +14,9 @@ from pathlib import Path
 import pytest
 
 from epiplan.cli import main
-from epiplan.experiments.grid import Sweep, SweepError, map_seed
-from epiplan.experiments.report import summary_markdown
-from epiplan.experiments.runner import COLUMNS, read_results, run_sweep
+from epiplan.missions.grid import Sweep, SweepError, map_seed
+from epiplan.missions.report import summary_markdown
+from epiplan.missions.runner import COLUMNS, read_results, run_sweep
 from epiplan.sim.scenarios import load_settings
 
 TOY = """time_limit = 120.0
@@ -172,8 +172,8 @@ def test_bad_sweeps_get_one_line_and_exit_2(tmp_path, capsys, arguments, message
 
 def test_the_hardest_failure_search_reports_a_mission_it_ran(toy):
     pytest.importorskip("hypothesis")
-    from epiplan.experiments.hardest import hardest_failure
-    from epiplan.sim.mission import run_mission
+    from epiplan.missions.hardest import hardest_failure
+    from epiplan.missions.mission import run_mission
     from epiplan.sim.scenarios import MissionScenario, mission_scenario
 
     config, settings = load_settings(toy)

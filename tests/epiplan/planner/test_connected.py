@@ -10,7 +10,7 @@ import pytest
 
 from epiplan.planner import RobotPlanner, TeamConfig
 from epiplan.planner.connectivity import TeamTree
-from epiplan.planner.messages import Observation
+from epiplan.contract import Observation
 
 CONFIG = TeamConfig()
 

@@ -10,7 +10,7 @@ import pytest
 from epiplan.geometry.occupancy import log_odds
 from epiplan.planner import TeamConfig
 from epiplan.planner.contact import Contact
-from epiplan.planner.messages import Message
+from epiplan.contract import Message
 from epiplan.planner.particles import (
     ParticleCache,
     advance,

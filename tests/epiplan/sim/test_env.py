@@ -13,11 +13,11 @@ pytest.importorskip("pettingzoo")
 
 from pettingzoo.test import parallel_api_test
 
-from epiplan.planner.config import TeamConfig
-from epiplan.planner.messages import Command
+from epiplan.config import TeamConfig
+from epiplan.contract import Command
 from epiplan.planner.robot import RobotPlanner
 from epiplan.sim.env import EpiplanEnv
-from epiplan.sim.mission import run_mission
+from epiplan.missions.mission import run_mission
 from epiplan.sim.scenarios import MissionScenario, Scenario, mission_scenario
 from epiplan.sim.world import World
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from epiplan.planner import RobotPlanner, TeamConfig
-from epiplan.sim.mission import StepRecord, run_mission
+from epiplan.missions.mission import StepRecord, run_mission
 from epiplan.sim.scenarios import MapSettings, MissionScenario, Scenario, mission_scenario
 from epiplan.sim.world import World
 

@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from epiplan.errors import MissingExtraError
 from epiplan.planner import TeamConfig
 from epiplan.sim import plots
-from epiplan.sim.mission import run_mission
+from epiplan.missions.mission import run_mission
 from epiplan.sim.scenarios import mission_scenario
 
 CONFIG = TeamConfig(time_limit=8.0)

@@ -8,7 +8,7 @@ import pytest
 
 from del_core.cli import main as del_check
 from epiplan.cli import main
-from epiplan.planner.config import ConfigError, TeamConfig, load_config
+from epiplan.config import ConfigError, TeamConfig, load_config
 from epiplan.sim.scenarios import (
     MapSettings,
     ScenarioError,

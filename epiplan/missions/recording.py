@@ -1,6 +1,6 @@
 """A mission run with its outputs: pictures, the scenario file, a trace and the robots' models.
 
-:class:`MissionRecorder` runs :func:`~epiplan.sim.mission.run_mission` and, as asked, writes
+:class:`MissionRecorder` runs :func:`~epiplan.missions.mission.run_mission` and, as asked, writes
 into its output folder the snapshots (``snapshots.png``), the coverage over time
 (``coverage.png``), an animation (``mission.gif``) and the scenario (``scenario.json``, which
 ``epiplan simulate --scenario`` runs again); a trace file of one JSON object per step (time,
@@ -15,9 +15,9 @@ from pathlib import Path
 from typing import IO, Any
 
 from del_core import KripkeModel, save_model
+from epiplan.config import TeamConfig
 from epiplan.errors import EpiplanError
-from epiplan.planner.config import TeamConfig
-from epiplan.sim.mission import MissionResult, StepRecord, run_mission
+from epiplan.missions.mission import MissionResult, StepRecord, run_mission
 from epiplan.sim.scenarios import MissionScenario, save_scenario
 
 __all__ = ["MissionRecorder"]
@@ -106,7 +106,7 @@ class MissionRecorder:
             index.write(f"{name}\tA{i + 1}\t{record.time:g}\t{events or 'start'}\n")
 
     def _pictures(self, result: MissionResult) -> None:
-        from epiplan.sim.plots import save_animation, save_coverage_plot, save_snapshots
+        from epiplan.missions.plots import save_animation, save_coverage_plot, save_snapshots
 
         assert self.out is not None
         scenario_path = self.out / "scenario.json"

@@ -1,8 +1,10 @@
-"""The team configuration: every constant of the planner and of the mission, with its source.
+"""The configuration of a mission: the world's constants and the planner's, with their sources.
 
-One frozen dataclass, :class:`TeamConfig`, holds them all, so that a mission is a function of
-(configuration, scenario, method, seed) and nothing else. Sources, in the comments beside each
-field: "paper" (the Simulations section), "authors" (the authors' MATLAB code,
+:class:`WorldConfig` holds what the simulator and the planners share (the team, sensing,
+communication, time, the goal), :class:`PlannerConfig` what only planners read (the potential
+field, the consensus, tracking), and :class:`TeamConfig` both, flat, so that a mission is a
+function of (configuration, scenario, method, seed) and nothing else. Sources, in the comments
+beside each field: "paper" (the Simulations section), "authors" (the authors' MATLAB code,
 laurenbramblett/epistemic-planning-mrs-icra23), or "ours" (chosen here, with the reason).
 :func:`load_config` reads a TOML or JSON file holding any subset of the fields (flat keys,
 the field names below) and names the file and key of any mistake.
@@ -30,8 +32,8 @@ if sys.version_info >= (3, 11):
 else:  # tomllib is in the standard library from 3.11; tomli is the same parser before it
     import tomli as tomllib
 
-__all__ = ["ConfigError", "METHODS", "TeamConfig", "config_from_mapping", "load_config",
-           "read_config_file"]
+__all__ = ["METHODS", "ConfigError", "PlannerConfig", "TeamConfig", "WorldConfig",
+           "config_from_mapping", "load_config", "read_config_file"]
 
 METHODS = ("epistemic", "connected", "ideal")
 _CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight"),
@@ -44,10 +46,11 @@ class ConfigError(EpiplanError):
 
 
 @dataclass(frozen=True)
-class TeamConfig:
-    """Every constant of a mission (robots, sensing, fields, consensus, ending), with defaults.
-
-    Times are in seconds, lengths in metres, speeds in m/s.
+class WorldConfig:
+    """The world's constants (the team, its sensing and communication, time, the goal), which
+    the simulator and every planner share. Times are in seconds, lengths in metres, speeds in
+    m/s. ``behaviour_speeds`` are the speeds robots can run at, nominal first and then after
+    each kind of failure: the world's failure modes, which the planners' particles mirror.
     """
 
     # -- the team -----------------------------------------------------------------------------
@@ -67,6 +70,17 @@ class TeamConfig:
     time_step: float = 0.25  # ours: the controller's step; particles move in the same steps
     time_limit: float = 1200.0  # ours: a mission that has not ended by then is incomplete
     coverage_goal: float = 0.99  # ours: fraction of the reachable free cells to see
+
+    def __post_init__(self) -> None:
+        _check_fields(self, WorldConfig)
+        _check_world(self)
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """The planner's own constants (the potential field, the consensus, tracking), which only
+    planners read."""
+
     # -- the potential field (eq:taskTotalForce); every term is a unit direction (authors) -----
     frontier_weight: float = 3.0  # authors: beta_1
     obstacle_weight: float = 10.0  # authors: beta_3
@@ -102,37 +116,24 @@ class TeamConfig:
     stagnation_threshold: float = 0.5  # ... within half a metre: stuck, so take an A* path
 
     def __post_init__(self) -> None:
-        for field in fields(self):
-            value = getattr(self, field.name)
-            if field.name == "behaviour_speeds":
-                self._check_speeds(value)
-            elif field.name in _CHOICES:
-                if value not in _CHOICES[field.name]:
-                    options = " or ".join(repr(c) for c in _CHOICES[field.name])
-                    raise ConfigError(f"{field.name}: {options}, not {value!r}")
-            elif field.name == "line_of_sight":
-                if not isinstance(value, bool):
-                    raise ConfigError(f"line_of_sight: true or false, not {value!r}")
-            elif field.type == "int" or isinstance(field.default, int):
-                if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                    raise ConfigError(f"{field.name}: a whole number >= 1, not {value!r}")
-            elif isinstance(value, bool) or not isinstance(value, int | float) or not (
-                    math.isfinite(value) and value > 0):
-                raise ConfigError(f"{field.name}: a finite number > 0, not {value!r}")
-        if not 0 < self.coverage_goal <= 1:
-            raise ConfigError(f"coverage_goal: in (0, 1], not {self.coverage_goal}")
-        if self.max_speed < self.behaviour_speeds[0]:
-            raise ConfigError(f"max_speed: {self.max_speed} is below the fastest behaviour "
-                              f"({self.behaviour_speeds[0]}): no robot could track it")
+        _check_fields(self, PlannerConfig)
 
-    @staticmethod
-    def _check_speeds(value: Any) -> None:
-        if not isinstance(value, tuple) or not value or any(
-                isinstance(s, bool) or not isinstance(s, int | float) or not math.isfinite(s)
-                or s <= 0 for s in value):
-            raise ConfigError(f"behaviour_speeds: positive speeds, not {value!r}")
-        if any(a < b for a, b in pairwise(value)):
-            raise ConfigError(f"behaviour_speeds: fastest (most likely) first, not {value!r}")
+    def particle_speeds(self, speeds: tuple[float, ...]) -> tuple[float, ...]:
+        """The speeds particles move at for a robot with behaviours ``speeds``: kappa v_b."""
+        return tuple(round(self.particle_speed_factor * s, 12) for s in speeds)
+
+
+@dataclass(frozen=True)
+class TeamConfig(PlannerConfig, WorldConfig):
+    """Every constant of a mission: the :class:`WorldConfig` fields, then the
+    :class:`PlannerConfig` fields, flat, as configuration files write them. A planner reads
+    the world's constants too (its robot's speed, sensing and range); a simulator needs only
+    the :class:`WorldConfig` part, which a ``TeamConfig`` is.
+    """
+
+    def __post_init__(self) -> None:
+        _check_fields(self, TeamConfig)
+        _check_world(self)
 
     @property
     def uses_group_events(self) -> bool:
@@ -154,15 +155,49 @@ class TeamConfig:
         """How close a robot must be to its particle to count as present at a meeting."""
         return self.presence_fraction * self.communication_range
 
-    def particle_speeds(self, speeds: tuple[float, ...]) -> tuple[float, ...]:
-        """The speeds particles move at for a robot with behaviours ``speeds``: kappa v_b."""
-        return tuple(round(self.particle_speed_factor * s, 12) for s in speeds)
-
     def to_dict(self) -> dict[str, Any]:
         """The configuration as plain values (tuples as lists), as :func:`load_config` reads."""
         values = asdict(self)
         values["behaviour_speeds"] = list(self.behaviour_speeds)
         return values
+
+
+def _check_fields(config: Any, kind: type) -> None:
+    """Every field of ``kind`` in ``config`` has a value of its kind and range."""
+    for field in fields(kind):
+        value = getattr(config, field.name)
+        if field.name == "behaviour_speeds":
+            _check_speeds(value)
+        elif field.name in _CHOICES:
+            if value not in _CHOICES[field.name]:
+                options = " or ".join(repr(c) for c in _CHOICES[field.name])
+                raise ConfigError(f"{field.name}: {options}, not {value!r}")
+        elif field.name == "line_of_sight":
+            if not isinstance(value, bool):
+                raise ConfigError(f"line_of_sight: true or false, not {value!r}")
+        elif field.type == "int" or isinstance(field.default, int):
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ConfigError(f"{field.name}: a whole number >= 1, not {value!r}")
+        elif isinstance(value, bool) or not isinstance(value, int | float) or not (
+                math.isfinite(value) and value > 0):
+            raise ConfigError(f"{field.name}: a finite number > 0, not {value!r}")
+
+
+def _check_world(config: WorldConfig) -> None:
+    if not 0 < config.coverage_goal <= 1:
+        raise ConfigError(f"coverage_goal: in (0, 1], not {config.coverage_goal}")
+    if config.max_speed < config.behaviour_speeds[0]:
+        raise ConfigError(f"max_speed: {config.max_speed} is below the fastest behaviour "
+                          f"({config.behaviour_speeds[0]}): no robot could track it")
+
+
+def _check_speeds(value: Any) -> None:
+    if not isinstance(value, tuple) or not value or any(
+            isinstance(s, bool) or not isinstance(s, int | float) or not math.isfinite(s)
+            or s <= 0 for s in value):
+        raise ConfigError(f"behaviour_speeds: positive speeds, not {value!r}")
+    if any(a < b for a, b in pairwise(value)):
+        raise ConfigError(f"behaviour_speeds: fastest (most likely) first, not {value!r}")
 
 
 def _defaults() -> dict[str, Any]:

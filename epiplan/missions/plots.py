@@ -1,6 +1,6 @@
 """Pictures of a mission: snapshots of the team's state, coverage curves and animations.
 
-Every picture is drawn from :class:`~epiplan.sim.mission.StepRecord` values (collect them with
+Every picture is drawn from :class:`~epiplan.missions.mission.StepRecord` values (collect them with
 ``run_mission(..., on_step=records.append)``) and the mission's scenario. A snapshot shows what
 the paper's "Snapshots of example simulations" show: the map the team has built (unknown light
 grey, free white, occupied dark), the true obstacles as thin outlines, the robots, every robot's
@@ -22,12 +22,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from epiplan.config import TeamConfig
 from epiplan.errors import EpiplanError
 from epiplan.extras import require
 from epiplan.geometry.frontiers import frontier_mask
 from epiplan.geometry.grid import CellState, cell_centers
-from epiplan.planner.config import TeamConfig
-from epiplan.sim.mission import StepRecord
+from epiplan.missions.mission import StepRecord
 from epiplan.sim.scenarios import MissionScenario
 
 if TYPE_CHECKING:
@@ -53,7 +53,7 @@ class PlotError(EpiplanError):
 
 def _matplotlib() -> Any:
     """matplotlib, or the error naming the extra that installs it."""
-    return require("matplotlib", "render", "epiplan.sim.plots")
+    return require("matplotlib", "render", "epiplan.missions.plots")
 
 
 def _figure(width: float, height: float, layout: str | None = "constrained") -> Figure:

@@ -1,10 +1,11 @@
-"""One mission of the paper's Simulations: robots, planners, messages and the ground truth.
+"""One mission of the paper's Simulations: the simulator's env driven by one planner per robot.
 
-The simulator owns the truth (``epiplan.sim.truth``: the world, the robots' poses and speed
-caps, the tasks) and hands each planner only what its robot senses: its pose, its lidar scan,
-the tasks in the cells its scan saw, its speed cap, and the messages of the teammates in its
-connected component of the communication graph (``ideal``: every teammate). It applies the
-commands by the unicycle model, clipped to each robot's limits, and measures: coverage of the
+The simulator (:class:`~epiplan.sim.env.EpiplanEnv`) owns the truth (the world, the robots'
+poses and speed caps, the tasks) and hands each planner only what its robot senses: its pose,
+its lidar scan, the tasks in the cells its scan saw, its speed cap, and the messages of the
+teammates in its connected component of the communication graph (``ideal``: every teammate).
+It applies the commands by the unicycle model, clipped to each robot's limits. This driver,
+the one place that sees both the planners and the truth, measures: coverage of the
 reachable free cells (cells whose centre is at least a robot radius from every obstacle and
 connected to the start, computed once from the ground truth), tasks done, collisions (steps with
 a robot's disc in an obstacle or in another robot's disc), consensus violations (steps where two
@@ -25,16 +26,12 @@ from typing import Any
 import numpy as np
 
 from del_core import KripkeModel
-from epiplan.geometry.communication import (
-    connected_components,
-    is_connected,
-)
+from epiplan.config import METHODS, ConfigError, TeamConfig
 from epiplan.geometry.grid import CellState
-from epiplan.planner.config import METHODS, ConfigError, TeamConfig
 from epiplan.planner.particles import ParticleCache
 from epiplan.planner.robot import RobotPlanner
+from epiplan.sim.env import EpiplanEnv
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
-from epiplan.sim.truth import GroundTruth
 
 __all__ = ["MissionResult", "StepRecord", "run_mission"]
 
@@ -120,7 +117,9 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
     cache = ParticleCache() if use_cache else None
     planners = [RobotPlanner(config, i + 1, scenario.starts[i], world.width, world.height,
                              method, cache) for i in range(robots)]
-    truth = GroundTruth(config, scenario, method)
+    env = EpiplanEnv(config, scenario, method)
+    _, infos = env.reset()
+    agents = env.possible_agents
     counts = {"collisions": 0, "consensus": 0, "rendezvous": 0}
     was_connected = True
     curve: list[tuple[float, float]] = []
@@ -128,30 +127,26 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
     bar = _progress_bar(steps) if progress else None
     mission_time, complete, step = config.time_limit, False, 0
     for step in range(steps + 1):
-        now = step * config.time_step
-        events, _, observations = truth.sense(now)
-        messages = [planner.observe(observation)
-                    for planner, observation in zip(planners, observations, strict=True)]
+        now, truth = env.time, env.truth
+        for agent, planner in zip(agents, planners, strict=True):
+            env.send(agent, planner.observe(infos[agent]["observation"]))
         if step % round(1.0 / config.time_step) == 0:
             curve.append((now, truth.coverage))
-        if truth.finished():
+        if env.complete:
             mission_time, complete = now, True
             break
         if step == steps:
             break
-        graph = truth.graph()
-        team_connected = is_connected(graph)
+        events = list(env.events)
+        team_connected = env.connected
         if team_connected and not was_connected:
             counts["rendezvous"] += 1
             events.append("rendezvous")
         was_connected = team_connected
-        commands: list[tuple[float, float]] = [(0.0, 0.0)] * robots
-        for component in connected_components(graph):
-            inbox = [messages[j] for j in sorted(component)]
-            for i in sorted(component):
-                command = planners[i].act([m for m in inbox if m.sender != i + 1])
-                commands[i] = (command.linear_speed, command.turn_rate)
-        counts["collisions"] += int(truth.move(commands))
+        actions = {agent: planner.act(infos[agent]["messages"])
+                   for agent, planner in zip(agents, planners, strict=True)}
+        _, _, _, _, infos = env.step(actions)
+        counts["collisions"] += int(infos[agents[0]]["collision"])
         counts["consensus"] += int(_disagree(planners))
         if on_step is not None:
             on_step(_record(now + config.time_step, truth.poses, planners, team_connected,
@@ -161,6 +156,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
             bar.update()
     if bar is not None:
         bar.close()
+    truth = env.truth
     return MissionResult(
         method=method, robots=robots, failures=len(scenario.failures),
         comm_range=config.communication_range, seed=scenario.seed,

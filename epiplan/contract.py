@@ -1,10 +1,11 @@
-"""What crosses the boundary between a robot's planner and the world: observations in,
-messages between teammates, commands out.
+"""The contract between a robot's planner and the world it runs in: observations in, messages
+between teammates, commands out. Data only: the simulator (``epiplan.sim``, or one of your
+own) and the planner (``epiplan.planner``) both import this module and never each other.
 
 A step has two phases, so that messages reach the whole connected component within the step
-(the paper's assumption): :meth:`RobotPlanner.observe` takes the robot's own observation and
-returns the message it broadcasts; the simulator (or the user's own loop) hands each planner the
-messages of the teammates it can reach, and :meth:`RobotPlanner.act` returns the command. The
+(the paper's assumption): ``RobotPlanner.observe`` takes the robot's own observation and
+returns the message it broadcasts; the simulator (or the user's own loop) hands each planner
+the messages of the teammates it can reach, and ``RobotPlanner.act`` returns the command. The
 members of a connected component thus all act on the same messages, hence the same shared data.
 
 >>> Command(1.0, 0.0).linear_speed
@@ -13,12 +14,9 @@ members of a connected component thus all act on the same messages, hence the sa
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 
 import numpy as np
-
-from epiplan.geometry.raycast import scan_cells
 
 __all__ = ["Command", "Message", "Observation", "SeenTask"]
 
@@ -38,12 +36,15 @@ class Observation:
     ``pose`` ``[x, y, theta]``; the lidar scan as beam ``endpoints`` ``(B, 2)`` and ``hits``
     ``(B,)`` from the robot's position; ``speed_cap``, the fastest the robot can now go (lower
     after a failure); ``tasks``, the tasks its sensor reports (in the simulator, those standing
-    in a cell the scan saw).
+    in a cell the scan saw); ``cells``, the map cells the scan saw, ``(miss_cells, hit_cells)``
+    as ``epiplan.geometry.raycast.scan_cells`` gives them on the mission's grid, when the
+    sensor has worked them out (the simulator does, for its coverage), so that a step traces
+    each scan once; None, and the planner traces the beams itself.
 
     >>> seen = Observation(0.0, np.array([0.25, 0.25, 0.0]), np.array([[1.5, 0.25]]),
     ...                    np.array([True]), 2.0)
-    >>> [cells.tolist() for cells in seen.observed_cells((1, 4), 0.5)]
-    [[[0, 0], [0, 1], [0, 2]], [[0, 3]]]
+    >>> seen.speed_cap, seen.tasks, seen.cells
+    (2.0, (), None)
     """
 
     time: float
@@ -52,26 +53,7 @@ class Observation:
     hits: np.ndarray
     speed_cap: float
     tasks: tuple[SeenTask, ...] = ()
-    _cells: dict[tuple[tuple[int, int], float], tuple[np.ndarray, np.ndarray]] = field(
-        default_factory=dict, init=False, repr=False, compare=False)
-
-    def observed_cells(self, shape: tuple[int, int], resolution: float
-                       ) -> tuple[np.ndarray, np.ndarray]:
-        """The cells the scan saw, ``(miss_cells, hit_cells)`` (``raycast.scan_cells``), worked
-        out once per observation: the simulator's coverage and the planner's map read the same
-        cells, so a step traverses each scan once."""
-        key = (tuple(shape), float(resolution))
-        if key not in self._cells:
-            self._cells[key] = scan_cells(np.asarray(self.pose)[:2], self.endpoints, self.hits,
-                                          shape, resolution)
-        return self._cells[key]
-
-    def with_tasks(self, tasks: Iterable[SeenTask]) -> Observation:
-        """The same observation reporting ``tasks``, sharing the cells already worked out (the
-        simulator finds the tasks in the cells the scan saw)."""
-        copy = replace(self, tasks=tuple(tasks))
-        copy._cells.update(self._cells)
-        return copy
+    cells: tuple[np.ndarray, np.ndarray] | None = None
 
 
 @dataclass(frozen=True, eq=False)

@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
+from epiplan.config import METHODS, TeamConfig
 from epiplan.errors import EpiplanError
-from epiplan.planner.config import METHODS, TeamConfig
 
 __all__ = ["Mission", "Sweep", "SweepError", "map_seed", "row_key"]
 

@@ -6,7 +6,7 @@ missions, for at most ``missions`` runs. The map is the sweep's map ``index`` of
 ``seed``, so the schedule found can be compared with the random ones of ``epiplan sweep``. The
 search is seeded with the map's seed: it repeats exactly under the same Hypothesis release.
 
-Run: ``python -m epiplan.experiments.hardest [--seed 0] [--maps 5] [--missions 50]
+Run: ``python -m epiplan.missions.hardest [--seed 0] [--maps 5] [--missions 50]
 [--method epistemic]`` (needs the ``testing`` extra for Hypothesis).
 """
 
@@ -16,9 +16,9 @@ import argparse
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from epiplan.experiments.grid import map_seed
+from epiplan.config import TeamConfig
 from epiplan.extras import require
-from epiplan.planner.config import TeamConfig
+from epiplan.missions.grid import map_seed
 from epiplan.sim.scenarios import (
     FAILURE_WINDOW,
     MapSettings,
@@ -45,9 +45,9 @@ def hardest_failure(config: TeamConfig, seed: int, method: str = "epistemic",
     """Search one failure's robot, time and speed cap for the longest mission of ``method`` on
     the map of ``seed`` (drawn with ``settings``), within ``missions`` runs (Hypothesis,
     targeted at mission time)."""
-    hypothesis = require("hypothesis", "testing", "epiplan.experiments.hardest")
-    strategies = require("hypothesis.strategies", "testing", "epiplan.experiments.hardest")
-    from epiplan.sim.mission import run_mission
+    hypothesis = require("hypothesis", "testing", "epiplan.missions.hardest")
+    strategies = require("hypothesis.strategies", "testing", "epiplan.missions.hardest")
+    from epiplan.missions.mission import run_mission
 
     base = mission_scenario(seed, config.robots, 0, config.behaviour_speeds, settings)
     worst: list[Hardest] = []
@@ -85,7 +85,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--method", default="epistemic")
     parser.add_argument("--robots", type=int, default=2)
     args = parser.parse_args(argv)
-    from epiplan.sim.mission import run_mission
+    from epiplan.missions.mission import run_mission
 
     config = TeamConfig(robots=args.robots)
     others = [m for m in ("epistemic", "connected", "ideal") if m != args.method]

@@ -18,7 +18,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from epiplan.experiments.grid import Mission, Sweep, SweepError, row_key
+from epiplan.missions.grid import Mission, Sweep, SweepError, row_key
 
 __all__ = ["COLUMNS", "SweepOutcome", "read_results", "run_mission_row", "run_sweep"]
 
@@ -34,8 +34,8 @@ _RESULTS, _CURVES, _SPEC = "results.csv", "coverage.jsonl", "sweep.json"
 def run_mission_row(mission: Mission, sweep: Sweep) -> tuple[dict[str, Any], list[list[float]]]:
     """Run one mission of ``sweep``: its ``results.csv`` row and its coverage curve. A plain
     function of plain values, so that a worker process or a Dask worker can run it."""
-    from epiplan.planner.config import config_from_mapping
-    from epiplan.sim.mission import run_mission
+    from epiplan.config import config_from_mapping
+    from epiplan.missions.mission import run_mission
     from epiplan.sim.scenarios import map_settings_from, mission_scenario
     from epiplan.sim.truth import reachable_cells
 

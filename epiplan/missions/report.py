@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from epiplan.experiments.grid import Mission, row_key
+from epiplan.missions.grid import Mission, row_key
 
 __all__ = ["Claim", "claims", "coverage_split", "save_comparison", "save_coverage_curves",
            "summary_markdown", "write_report"]
@@ -182,7 +182,7 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]], title: str = "Sweep summ
 def _figure(width: float, height: float) -> Any:
     from epiplan.extras import require
 
-    require("matplotlib", "render", "epiplan.experiments.report")
+    require("matplotlib", "render", "epiplan.missions.report")
     from matplotlib.figure import Figure
 
     return Figure(figsize=(width, height), layout="constrained")
