@@ -1,5 +1,5 @@
 """The standard epistemic planning domains as planning problems: Coin in the Box, Grapevine,
-Selective Communication, Assembly Line, and the paper's robots (anchor choices as actions).
+Selective Communication, Assembly Line, and a toy of robots agreeing on an anchor.
 
 The first four follow the benchmark files of the EFP 2.0 and deep planners (Fabiano, Burigana,
 Dovier and Pontelli, ICAPS 2020; github.com/FrancescoFabiano/deep, folder ``exp/all``), written
@@ -24,11 +24,11 @@ Each agent has one relation, given as ``edges`` (the beliefs of mA*): ``K_a`` an
 read it. The initial models list every valuation the common knowledge of the mA* file allows;
 an agent tells worlds apart only by what the file makes it know.
 
-The robots' problem starts after A3's unseen failure in the paper's example
-(:func:`del_core.examples.robots.paper_example`): its actions are the consensus strategy's
-events (the anchor rule, the meetings a_0 and the anchor advances a_1 of each behaviour), its
-goal the consensus the paper reaches: every robot anchors on its second particles, commonly
-known, and A1 and A2 know that A3 left its first one.
+The robots' problem is the toy of :mod:`del_core.examples.robots` (consensus by common
+knowledge, not the paper's example, which is ``epiplan.epistemic.example``): it starts after
+A3's unseen failure (:func:`del_core.examples.robots.consensus_round`), its actions are the
+meetings at each route and the anchor advances, its goal every anchor on route 2, commonly
+known, with A1 and A2 knowing that A3 left route 1.
 
 >>> problem = coin_in_the_box("pl_2")
 >>> problem.plan_length, len(problem.actions), str(problem.goal)
@@ -364,29 +364,28 @@ def assembly_line() -> Problem:
                    f"{_DEEP}: Assemble/Assemble_B2/Assemble_B2__pl_5.txt")
 
 
-# -- the paper's robots --------------------------------------------------------------------------
+# -- the robots' toy consensus ------------------------------------------------------------------
 
 
-def robots_anchor(n_robots: int = 3, n_particles: int = 4) -> Problem:
-    """The paper's consensus as planning: from the team after A3's unseen failure (A3 now
-    tracks its second particle), the actions are the anchor rule ``reconsider`` and, for each
-    behaviour b, the meeting ``meet_b`` of the b-th particles (a_0) and the advance
-    ``advance_b`` of every anchor to b + 1 (a_1); the goal is the paper's f_1: every robot
-    anchors on its second particles, commonly known, and A1 and A2 know A3 left its first.
-    The literature states no plan length (the paper's own sequence has three actions)."""
-    example = robots.paper_example(n_robots, n_particles)
-    actions = [Action("reconsider", robots.reconsider_anchors(n_robots, n_particles))]
-    for behaviour in range(1, n_particles):
-        actions.append(Action(f"meet_{behaviour}", robots.meeting(behaviour, n_robots)))
-        actions.append(Action(f"advance_{behaviour}",
-                              robots.anchor_advance(behaviour, n_robots)))
+def robots_anchor(n_robots: int = 3, n_routes: int = 3) -> Problem:
+    """The toy consensus of :mod:`del_core.examples.robots` as planning: from the team after
+    the last robot's unseen failure to route 2 (A3's by default), the actions are, for each
+    route b, the meeting ``meet_b`` at route b and the advance ``advance_b`` of every anchor to
+    b + 1; the goal: every anchor on route 2, commonly known, and every other robot knows the
+    last one left route 1. No literature states a plan length; the shortest plan is
+    ``meet_1``, ``advance_1``."""
+    example = robots.consensus_round(n_robots, n_routes, {n_robots: 2})
+    actions = []
+    for route in range(1, n_routes):
+        actions.append(Action(f"meet_{route}", robots.meeting(route, n_robots)))
+        actions.append(Action(f"advance_{route}", robots.anchor_advance(route, n_robots)))
     group = ",".join(robots.robot(i) for i in range(1, n_robots + 1))
-    knows_left = " & ".join(f"K_{robots.robot(i)} !{robots.track(n_robots, i, 1)}"
+    knows_left = " & ".join(f"K_{robots.robot(i)} !{robots.track(n_robots, 1)}"
                             for i in range(1, n_robots))
     goal = _formula(f"C_{{{group}}} ({robots.anchored_on(2, n_robots)}) & {knows_left}")
-    return Problem(f"robots_{n_robots}_{n_particles}", example.after_failure, tuple(actions),
-                   goal, None, "Bramblett, Gao and Bezzo, section 'Epistemic Planning', "
-                   "paragraph 'Example' (del_core.examples.robots)")
+    return Problem(f"robots_{n_robots}_{n_routes}", example.after_failure, tuple(actions),
+                   goal, None, "a toy of consensus by common knowledge "
+                   "(del_core.examples.robots), not the paper's example")
 
 
 PROBLEMS: dict[str, Callable[..., Problem]] = {

@@ -34,8 +34,8 @@ def test_the_index_lists_every_problem_and_its_files_load():
     for entry in index.values():
         assert (FOLDER / entry["initial"]).is_file() and (FOLDER / entry["actions"]).is_file()
         parse(entry["goal"])
-    robots = index["robots_3_4"]
+    robots = index["robots_3_3"]
     model = load_model(FOLDER / robots["initial"])
     actions = load_actions(FOLDER / robots["actions"])
-    assert model.n_worlds == 64 and [a.name for a in actions][:3] == [
-        "reconsider", "meet_1", "advance_1"]
+    assert model.n_worlds == 27 and [a.name for a in actions] == [
+        "meet_1", "advance_1", "meet_2", "advance_2"]

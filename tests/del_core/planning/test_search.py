@@ -121,10 +121,13 @@ def test_the_domains_plan_lengths_against_enumeration_and_the_literature(problem
     assert shorter is None  # nothing shorter exists (enumerated up to 3 actions)
 
 
-def test_the_robots_plan_is_the_papers_strategy():
+def test_the_robots_plan_is_the_meeting_then_the_advance():
     problem = robots_anchor()
-    assert plan(problem.initial, problem.actions, problem.goal).names == (
-        "reconsider", "meet_1", "advance_1")
+    assert plan(problem.initial, problem.actions, problem.goal).names == ("meet_1", "advance_1")
+    # Advancing blindly agrees on the anchor but leaves A1 and A2 ignorant of the failure.
+    blind = plan(problem.initial, problem.actions, "C_{A1,A2,A3} (anchor(A1, 2) & anchor(A2, 2)"
+                 " & anchor(A3, 2))")
+    assert blind.names == ("advance_1",)
 
 
 def _lamp():
