@@ -1,6 +1,7 @@
 """The classic DEL puzzles as parametrised library modules, shared by tests, benchmarks and
 docs: muddy children, Sally-Anne, Russian cards, consecutive numbers, drinking logicians, sum
-and product, dining cryptographers, and the paper's three-robot consensus example."""
+and product, dining cryptographers, and a toy of robots reaching consensus by common knowledge
+(the paper's own example is ``epiplan.epistemic.example``)."""
 
 from del_core.examples import (
     consecutive_numbers,
