@@ -19,8 +19,8 @@ import pstats
 import statistics
 import time
 
-from epiplan.planner import TeamConfig
 from epiplan.missions.mission import run_mission
+from epiplan.planner import TeamConfig
 from epiplan.sim.scenarios import mission_scenario
 from epiplan.sim.truth import reachable_cells
 

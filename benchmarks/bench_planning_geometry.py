@@ -9,7 +9,15 @@ At the paper's scale (50 m x 50 m map, 0.5 m cells, 2 robots x 3 behaviours) and
   costs), "skewed" (every point nearest to one robot, so the capacities force the most
   re-assignment);
 - one robot's whole step of GAPs and forces: N_b = 3 GAPs (traversal-time costs included) and
-  the four forces plus propagation for its N_a x 3 particles, with 1500 known obstacle cells;
+  the four forces plus propagation for its N_a x 3 particles, with 1500 known obstacle cells,
+  summed as the planner sums them (each term a unit direction, the betas of ``TeamConfig``
+  and its rendezvous schedule). Since ``geometry.fields`` became that one force sum (its old
+  settings class and keyword-style ``total_force`` are gone), this is the same work (the
+  straight F1, F2 and F3 terms, the weighted sum, propagation) plus the normalisation of each
+  term, with F3 over the planner's 0.6 m obstacle influence radius (the old default was 1.5 m;
+  every particle is still measured against every obstacle cell) and t_r = 12 s now before tau
+  (repulsion; the old tau of 5 s made it attraction, at the same cost). The planner's default
+  geodesic pulls (grid distance fields) are not part of this figure;
 - one receding-horizon controller solve (825 sequences of 8 steps, safety filter included),
   with the cKDTree of the known obstacles built inside the call and passed in prebuilt.
 
@@ -29,14 +37,25 @@ from scipy.optimize import linprog
 from scipy.spatial import cKDTree
 from timing import median_milliseconds
 
+from epiplan.config import TeamConfig
 from epiplan.geometry.assignment import (
     frontier_share_bounds,
     solve_assignment,
     solve_assignment_model,
     traversal_time_costs,
 )
-from epiplan.geometry.fields import FieldSettings, propagate_particles, total_force
+from epiplan.geometry.fields import (
+    cooperative_force,
+    force_weights,
+    frontier_attraction,
+    obstacle_repulsion,
+    propagate_particles,
+    task_attraction,
+    total_force,
+    unit_directions,
+)
 from epiplan.geometry.tracking import TrackingSettings, track_particle
+from epiplan.planner.particles import rendezvous_weights
 
 BEHAVIOURS = 3
 FRONTIER_POINTS = 500
@@ -112,7 +131,8 @@ def robot_step(robot_count: int, rng: np.random.Generator) -> Callable[[], objec
     particles = rng.uniform(15.0, 35.0, (BEHAVIOURS, robot_count, 2))
     speeds = np.array([1.0, 0.5, 0.0])[:, None] * np.ones(robot_count)  # nominal, slow, stop
     common_beliefs = particles[0]
-    settings = FieldSettings()
+    config = TeamConfig()
+    no_task = np.zeros(BEHAVIOURS * robot_count, dtype=bool)
 
     def step() -> np.ndarray:
         owners = []
@@ -120,16 +140,18 @@ def robot_step(robot_count: int, rng: np.random.Generator) -> Callable[[], objec
             costs = traversal_time_costs(frontier, particles[behaviour], speeds[behaviour])
             owners.append(solve_assignment(costs).owners + behaviour * robot_count)
         stacked = particles.reshape(-1, 2)
-        forces = total_force(
-            stacked,
-            settings,
-            frontier_points=np.tile(frontier, (BEHAVIOURS, 1)),
-            frontier_owners=np.concatenate(owners),
-            common_beliefs=common_beliefs,
-            time_since_communication=12.0,
-            obstacle_points=obstacles,
+        terms = (
+            frontier_attraction(stacked, np.tile(frontier, (BEHAVIOURS, 1)),
+                                np.concatenate(owners)),
+            cooperative_force(stacked, common_beliefs, 1.0),
+            obstacle_repulsion(stacked, obstacles, config.obstacle_influence_radius),
+            task_attraction(stacked, stacked, no_task),
         )
-        return propagate_particles(stacked, forces.total, speeds.reshape(-1), 0.25)
+        frontier_weight, teammate_weight = rendezvous_weights(12.0, config)
+        weights = force_weights(no_task, frontier_weight, teammate_weight,
+                                config.obstacle_weight, config.task_weight)
+        total = total_force([unit_directions(term) for term in terms], weights)
+        return propagate_particles(stacked, total, speeds.reshape(-1), config.time_step)
 
     return step
 

@@ -18,8 +18,8 @@ import statistics
 
 import numpy as np
 
-from epiplan.planner import TeamConfig
 from epiplan.missions.mission import run_mission
+from epiplan.planner import TeamConfig
 from epiplan.sim.scenarios import mission_scenario
 
 SETTINGS = {

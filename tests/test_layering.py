@@ -1,7 +1,9 @@
 """The architecture's import rules: epiplan -> del_core, never back; inside del_core, syntax
 knows nothing of models, models nothing of semantics, semantics nothing of io, render, cli or
 examples; the product kernel stands below the checker and the update, and the checker does not
-reach up to the update; geometry knows nothing of the simulator.
+reach up to the update; geometry knows nothing of the simulator; the simulator and the planner
+never import each other (both import the contract and the configuration; only the missions and
+the command line see both).
 
 Imports inside functions count too, except in a short list of facades: methods that hand a
 call over to a higher layer on purpose (``model.check(...)`` runs the checker)."""
@@ -30,8 +32,18 @@ RULES = [
                                          "del_core.semantics.product")),
     ("del_core/semantics/checker.py", ("del_core.semantics.update", "del_core.semantics.explain",
                                        "del_core.semantics.bisimulation")),
-    ("epiplan/geometry", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic")),
-    ("epiplan/epistemic", ("epiplan.geometry", "epiplan.planner", "epiplan.sim")),
+    ("epiplan/geometry", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic",
+                          "epiplan.missions", "epiplan.contract", "epiplan.config")),
+    ("epiplan/epistemic", ("epiplan.geometry", "epiplan.planner", "epiplan.sim",
+                           "epiplan.missions")),
+    ("epiplan/sim", ("epiplan.planner", "epiplan.epistemic", "epiplan.missions")),
+    ("epiplan/planner", ("epiplan.sim", "epiplan.missions")),
+    ("epiplan/contract.py", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic",
+                             "epiplan.missions", "epiplan.geometry", "epiplan.config")),
+    ("epiplan/config.py", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic",
+                           "epiplan.missions", "epiplan.geometry", "epiplan.contract")),
+    ("epiplan/tasks.py", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic",
+                          "epiplan.missions")),
 ]
 
 FACADES = {

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from epiplan.config import METHODS, ConfigError, WorldConfig
+from epiplan.config import METHODS, ConfigError, TeamConfig, WorldConfig
 from epiplan.contract import Command, Message
 from epiplan.extras import require
 from epiplan.geometry.communication import connected_components, is_connected
@@ -87,7 +87,7 @@ class EpiplanEnv(ParallelEnv):
     def __init__(self, config: WorldConfig | None = None, scenario: MissionScenario | None = None,
                  method: str = "epistemic", failures: int = 0,
                  render_mode: str | None = None) -> None:
-        config = WorldConfig() if config is None else config
+        config = TeamConfig() if config is None else config  # the paper's defaults
         if method not in METHODS:
             raise ConfigError(f"method: one of {', '.join(METHODS)}, not {method!r}")
         if render_mode is not None:

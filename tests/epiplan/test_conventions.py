@@ -56,8 +56,11 @@ MALFORMED = {
     ),
     "task targets without flags": (
         fields.FieldError,
-        lambda: fields.total_force(np.zeros((1, 2)), fields.FieldSettings(),
-                                   task_targets=np.ones((1, 2))),
+        lambda: fields.task_attraction(np.zeros((1, 2)), np.ones((1, 2)), np.zeros(0, bool)),
+    ),
+    "total force of three forces": (
+        fields.FieldError,
+        lambda: fields.total_force([np.zeros((1, 2))] * 3, np.ones((1, 4))),
     ),
     "traverse_segments nan": (
         grid.GridError, lambda: raycast.traverse_segments([0.0, 0.0], NAN_POINT)

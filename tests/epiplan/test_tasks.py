@@ -1,4 +1,7 @@
-"""Tasks: discovery within r_o, completion within r_t, the auction, the disconnected queue."""
+"""Tasks: completion within r_t, the auction, the disconnected queue.
+
+Tasks are found by the simulator's sensor (tests/epiplan/sim/test_truth.py); a disconnected
+robot's detour to the tasks it sees is the planner's (tests/epiplan/planner/test_robot.py)."""
 
 import dataclasses
 
@@ -8,22 +11,17 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from epiplan.contract import SeenTask
 from epiplan.geometry.assignment import traversal_time_costs
-from epiplan.geometry.kinematics import unicycle_step
-from epiplan.geometry.tracking import TrackingSettings, track_particle
-from epiplan.sim.world import World
 from epiplan.tasks import (
+    DEFAULT_COMPLETION_RADIUS,
     Task,
     TaskError,
     auction_tasks,
     completed_tasks,
-    controller_goal,
-    first_task,
     queue_by_cost,
-    remove_completed,
     task_positions,
     traversal_times,
-    visible_tasks,
 )
 
 
@@ -44,38 +42,38 @@ def test_task_is_a_frozen_value():
     assert task_positions(()).shape == (0, 2)
 
 
-# --- discovery and completion ----------------------------------------------------------------
-
-
-def test_tasks_are_seen_within_the_observation_radius():
-    tasks = (Task(0, (3.0, 4.0)), Task(1, (0.0, 5.1)), Task(2, (1.0, 0.0)))
-    assert _ids(visible_tasks(tasks, np.zeros(2), 5.0)) == [0, 2]  # 5.0 exactly is seen
-    assert _ids(visible_tasks(tasks, np.zeros(2), 5.0, known={2})) == [0]
-    assert visible_tasks((), np.zeros(2)) == ()
-    with pytest.raises(TaskError, match="observation_radius"):
-        visible_tasks(tasks, np.zeros(2), -1.0)
-
-
-def test_tasks_behind_walls_are_not_seen_with_a_line_of_sight_test():
-    world = World(20.0, 20.0, (np.array([[4.0, 0.0], [5.0, 0.0], [5.0, 3.0], [4.0, 3.0]]),))
-    tasks = (Task(0, (7.0, 1.0)), Task(1, (2.0, 4.0)))  # behind the wall; in the open
-    robot = np.array([2.0, 1.0])
-    assert _ids(visible_tasks(tasks, robot, 5.0)) == [0, 1]
-    assert _ids(visible_tasks(tasks, robot, 5.0, line_of_sight=world.line_of_sight)) == [1]
-    assert visible_tasks((), robot, 5.0, line_of_sight=world.line_of_sight) == ()
+# --- completion -----------------------------------------------------------------------------
 
 
 def test_tasks_are_done_within_the_completion_radius_of_any_robot():
     tasks = (Task(0, (1.0, 0.0)), Task(1, (10.0, 0.0)), Task(2, (20.0, 0.0)))
     robots = np.array([[0.0, 0.0], [10.5, 0.0]])
-    assert _ids(completed_tasks(tasks, robots, 1.0)) == [0, 1]
+    assert _ids(completed_tasks(tasks, robots, 1.0)) == [0, 1]  # 1.0 exactly is done
     assert completed_tasks(tasks, np.zeros((0, 2)), 1.0) == ()
+    assert completed_tasks((), robots, 1.0) == ()
+    assert _ids(completed_tasks(tasks, robots, 0.6)) == [1]
+    assert _ids(completed_tasks(tasks, np.array([[0.0, 0.5]]))) == []  # r_t = 1 m: 1.118 m off
+    assert DEFAULT_COMPLETION_RADIUS == 1.0
 
 
-def test_remove_completed_splits_the_queue():
+def test_completion_keeps_the_tasks_order_and_values():
     queue = (Task(0, (5.0, 0.0)), Task(1, (0.2, 0.0)), Task(2, (0.0, 0.9)))
-    remaining, done = remove_completed(queue, np.zeros(2), 1.0)
-    assert _ids(remaining) == [0] and _ids(done) == [1, 2]
+    done = completed_tasks(queue, np.zeros((1, 2)), 1.0)
+    assert done == (queue[1], queue[2])  # the same values, in queue order
+    assert [task for task in queue if task not in done] == [queue[0]]  # what is left to do
+
+
+def test_completion_accepts_the_sensors_seen_tasks():
+    seen = (SeenTask(7, (3.0, 4.0)), SeenTask(8, (0.5, 0.5)))
+    done = completed_tasks(seen, np.array([[3.5, 4.0]]), 1.0)
+    assert done == (seen[0],) and isinstance(done[0], SeenTask)
+
+
+def test_completion_radius_is_checked():
+    with pytest.raises(TaskError, match="completion_radius"):
+        completed_tasks((Task(0, (0.0, 0.0)),), np.zeros((1, 2)), -1.0)
+    with pytest.raises(TaskError, match="completion_radius"):
+        completed_tasks((Task(0, (0.0, 0.0)),), np.zeros((1, 2)), np.nan)
 
 
 # --- the auction -----------------------------------------------------------------------------
@@ -142,31 +140,3 @@ def test_discovered_tasks_are_queued_by_increasing_cost():
     merged = queue_by_cost(queue, found, np.zeros(2), 1.0)
     assert _ids(merged) == [2, 1, 3, 0]  # each once, nearest first
     assert queue_by_cost((), (), np.zeros(2), 1.0) == ()
-
-
-def test_goal_is_the_first_task_then_the_particle():
-    particle = np.array([9.0, 9.0])
-    assert controller_goal((Task(0, (1.0, 2.0)),), particle).tolist() == [1.0, 2.0]
-    assert controller_goal((), particle).tolist() == [9.0, 9.0]
-    assert first_task(()) is None
-
-
-def test_disconnected_robot_does_the_tasks_it_finds_then_resumes_tracking():
-    settings = TrackingSettings()
-    world_tasks = (Task(0, (4.0, 1.0)), Task(1, (2.0, -1.0)), Task(2, (30.0, 30.0)))
-    particle = np.array([6.0, 0.0])
-    pose = np.array([0.0, 0.0, 0.0])
-    queue, done = (), []
-    for _ in range(200):
-        known = {task.identifier for task in (*queue, *done)}
-        found = visible_tasks(world_tasks, pose[:2], 5.0, known)
-        if found:
-            queue = queue_by_cost(queue, found, pose[:2], settings.max_speed)
-        goal = controller_goal(queue, particle)
-        command = track_particle(pose, goal, np.zeros((0, 2)), settings)
-        pose = unicycle_step(pose, command.linear_speed, command.turn_rate, settings.time_step)
-        queue, finished = remove_completed(queue, pose[:2], 1.0)
-        done.extend(finished)
-    assert _ids(done) == [1, 0]  # the nearer task first; the far one was never seen
-    assert queue == ()
-    assert np.linalg.norm(pose[:2] - particle) < 0.3  # back on its particle

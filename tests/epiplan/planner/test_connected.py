@@ -8,9 +8,9 @@ import dataclasses
 import numpy as np
 import pytest
 
+from epiplan.contract import Observation
 from epiplan.planner import RobotPlanner, TeamConfig
 from epiplan.planner.connectivity import TeamTree
-from epiplan.contract import Observation
 
 CONFIG = TeamConfig()
 

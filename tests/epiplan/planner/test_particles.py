@@ -7,10 +7,10 @@ import dataclasses
 import numpy as np
 import pytest
 
+from epiplan.contract import Message
 from epiplan.geometry.occupancy import log_odds
 from epiplan.planner import TeamConfig
 from epiplan.planner.contact import Contact
-from epiplan.contract import Message
 from epiplan.planner.particles import (
     ParticleCache,
     advance,
@@ -53,6 +53,38 @@ def test_the_weights_repel_before_tau_and_ramp_to_rendezvous_after():
     assert rendezvous_weights(0.0, CONFIG) == (3.0, -1.0)
     frontier, teammates = rendezvous_weights(CONFIG.rendezvous_threshold + 1.0, CONFIG)
     assert teammates == CONFIG.rendezvous_weight_max and frontier < 3.0
+
+
+def test_the_schedule_of_phi_i_before_at_and_after_tau():
+    tau = CONFIG.rendezvous_threshold
+    # before tau: (beta_1, -|beta_2|), the configured weights, whatever t_r
+    for t_r in (0.0, tau / 2, tau - 1e-9):
+        assert rendezvous_weights(t_r, CONFIG) == (CONFIG.frontier_weight,
+                                                   -CONFIG.teammate_weight)
+    other = dataclasses.replace(CONFIG, frontier_weight=2.0, teammate_weight=0.5)
+    assert rendezvous_weights(1.0, other) == (2.0, -0.5)
+    # at tau: neutral (k = 0), the frontier still at full weight
+    assert rendezvous_weights(tau, CONFIG) == (3.0, 0.0)
+    # after it, by hand: k = (t_r - tau) / 0.1 s, beta_2 = k 1.01^k, beta_1 = 3 x 0.99^k
+    frontier, teammates = rendezvous_weights(tau + 0.3, CONFIG)
+    assert teammates == pytest.approx(3 * 1.01**3) and frontier == pytest.approx(3 * 0.99**3)
+    assert rendezvous_weights(tau + 0.1, CONFIG)[1] == pytest.approx(1.01)
+
+
+def test_the_rendezvous_weight_grows_to_its_cap_as_the_frontier_weight_decays():
+    tau = CONFIG.rendezvous_threshold
+    times = tau + np.r_[0.0, np.geomspace(0.01, 1e6, 200)]
+    weights = np.array([rendezvous_weights(t, CONFIG) for t in times])
+    assert np.all(np.isfinite(weights))
+    assert np.all(np.diff(weights[:, 1]) >= 0) and np.all(weights[:, 1] > -1e-12)
+    assert np.all(weights[:, 1] <= CONFIG.rendezvous_weight_max)
+    assert weights[-1, 1] == CONFIG.rendezvous_weight_max  # the cap, reached and held
+    assert np.all(np.diff(weights[:, 0]) <= 0) and np.all(weights[:, 0] >= 0)
+    assert rendezvous_weights(tau + 20.0, CONFIG)[0] == pytest.approx(3 * 0.99**200)
+    capped = dataclasses.replace(CONFIG, rendezvous_weight_max=2.0)
+    assert rendezvous_weights(tau + 1.0, capped)[1] == 2.0
+    uncapped = dataclasses.replace(CONFIG, rendezvous_weight_max=20.0)
+    assert rendezvous_weights(tau + 1.0, uncapped)[1] == pytest.approx(10 * 1.01**10)
 
 
 def test_anchor_particles_40_m_apart_meet_soon_after_tau_against_the_frontier_pull():

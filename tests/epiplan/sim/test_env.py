@@ -15,9 +15,9 @@ from pettingzoo.test import parallel_api_test
 
 from epiplan.config import TeamConfig
 from epiplan.contract import Command
+from epiplan.missions.mission import run_mission
 from epiplan.planner.robot import RobotPlanner
 from epiplan.sim.env import EpiplanEnv
-from epiplan.missions.mission import run_mission
 from epiplan.sim.scenarios import MissionScenario, Scenario, mission_scenario
 from epiplan.sim.world import World
 

@@ -10,8 +10,8 @@ import json
 import numpy as np
 import pytest
 
-from epiplan.planner import RobotPlanner, TeamConfig
 from epiplan.missions.mission import StepRecord, run_mission
+from epiplan.planner import RobotPlanner, TeamConfig
 from epiplan.sim.scenarios import (
     MapSettings,
     MissionScenario,

@@ -10,9 +10,9 @@ from matplotlib.colors import to_hex
 from matplotlib.figure import Figure
 
 from epiplan.errors import MissingExtraError
-from epiplan.planner import TeamConfig
-from epiplan.sim import plots
+from epiplan.missions import plots
 from epiplan.missions.mission import run_mission
+from epiplan.planner import TeamConfig
 from epiplan.sim.scenarios import mission_scenario
 
 CONFIG = TeamConfig(time_limit=8.0)

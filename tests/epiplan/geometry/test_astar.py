@@ -280,15 +280,18 @@ def test_a_particle_trapped_by_the_field_leaves_by_astar_and_reaches_its_frontie
     occupied[26, 14:25] = True
     obstacles = cell_centers(occupied, 0.5)
     frontier = np.array([[17.0, 10.25]])
-    settings = fields.FieldSettings()
+    weights = fields.force_weights(np.array([False]), 1.0, 0.0, 10.0, 0.0)
     particle = np.array([[10.0, 10.25]])
     detector = StagnationDetector()
     free = traversable_mask(occupied)
     path, events = None, []
     for _ in range(400):
         if path is None:
-            force = fields.total_force(particle, settings, frontier, np.array([0]),
-                                       obstacle_points=obstacles).total
+            pull = fields.frontier_attraction(particle, frontier, np.array([0]))
+            push = fields.obstacle_repulsion(particle, obstacles, 1.5)
+            none = np.zeros_like(particle)
+            force = fields.total_force([fields.unit_directions(pull), none,
+                                        fields.unit_directions(push), none], weights)
             particle = fields.propagate_particles(particle, force, 1.0, 0.25)
             if detector.update(particle[0]):
                 events.append("stuck")
