@@ -167,14 +167,35 @@ def astar_path(
     width = cols + 2
     padded = np.zeros((rows + 2, width), dtype=bool)
     padded[1:-1, 1:-1] = mask
-    free = padded.ravel().tolist()
     source = (start_cell[0] + 1) * width + start_cell[1] + 1
     target = (goal_cell[0] + 1) * width + goal_cell[1] + 1
-    across = np.abs(np.arange(width) - (goal_cell[1] + 1))
-    down = np.abs(np.arange(rows + 2) - (goal_cell[0] + 1))
+    heuristic = _octile_heuristic(padded.shape, (goal_cell[0] + 1, goal_cell[1] + 1),
+                                  resolution)
+    cost, parent = _search(padded.ravel().tolist(), source, target, heuristic, width,
+                           resolution)
+    chain = [target]
+    while chain[-1] != source:
+        chain.append(parent[chain[-1]])
+    flat = np.array(chain[::-1])
+    cells = np.stack([flat // width - 1, flat % width - 1], axis=1)
+    return GridPath(cells, cell_centers(cells, resolution), float(cost[target]))
+
+
+def _octile_heuristic(shape: tuple[int, int], goal: tuple[int, int], resolution: float
+                      ) -> list[float]:
+    """The octile distance from every cell of a grid of ``shape`` to ``goal``, flat."""
+    across = np.abs(np.arange(shape[1]) - goal[1])
+    down = np.abs(np.arange(shape[0]) - goal[0])
     low = np.minimum(down[:, None], across[None, :])
     high = np.maximum(down[:, None], across[None, :])
-    heuristic = ((high + (_SQRT2 - 1.0) * low) * resolution).ravel().tolist()
+    return ((high + (_SQRT2 - 1.0) * low) * resolution).ravel().tolist()
+
+
+def _search(free: list[bool], source: int, target: int, heuristic: list[float], width: int,
+            resolution: float) -> tuple[list[float], list[int]]:
+    """A* over the flat padded grid ``free`` (rows of ``width``): path costs and parents, the
+    search stopping once ``target`` is taken from the queue. A diagonal move needs both side
+    cells free."""
     straight_moves = [(dy * width + dx, resolution) for dy, dx in _ORTHOGONAL]
     diagonal_moves = [
         (dy * width + dx, dy * width, dx, resolution * _SQRT2) for dy, dx in _DIAGONAL
@@ -214,12 +235,7 @@ def astar_path(
                 heapq.heappush(
                     frontier, (here + step + heuristic[neighbour], -(here + step), neighbour)
                 )
-    chain = [target]
-    while chain[-1] != source:
-        chain.append(parent[chain[-1]])
-    flat = np.array(chain[::-1])
-    cells = np.stack([flat // width - 1, flat % width - 1], axis=1)
-    return GridPath(cells, cell_centers(cells, resolution), float(cost[target]))
+    return cost, parent
 
 
 def grid_graph(traversable: np.ndarray, resolution: float = 0.5) -> sparse.csr_matrix:

@@ -94,7 +94,6 @@ def draw_snapshot(ax: Axes, record: StepRecord, scenario: MissionScenario, confi
     """Draw one step of a mission on ``ax`` (map, obstacles, robots, particles, anchor line,
     frontier, tasks), so a reader sees what the team knows and plans at that moment."""
     _matplotlib()
-    from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, Polygon
 
     world = scenario.world
@@ -156,12 +155,19 @@ def draw_snapshot(ax: Axes, record: StepRecord, scenario: MissionScenario, confi
     ax.set_ylabel("y (m)", fontsize=7)
     ax.set_title(f"t = {round(record.time, 2):g} s" if title is None else title, fontsize=9)
 
+    _legend(ax, colours[:len(poses)])
+
+
+def _legend(ax: Axes, colours: Sequence[Any]) -> None:
+    """The snapshot's legend, below the axes so that it hides nothing of the map."""
+    from matplotlib.lines import Line2D
+
     def marker(label: str, **style: Any) -> Line2D:
         return Line2D([], [], linestyle="none", label=label, **style)
 
-    handles = [marker(f"A{i + 1}", marker="o", markersize=5, color=colours[i],
+    handles = [marker(f"A{i + 1}", marker="o", markersize=5, color=colour,
                       markeredgecolor="black", markeredgewidth=0.5)
-               for i in range(len(poses))]
+               for i, colour in enumerate(colours)]
     handles += [
         marker("particle, behaviour 1", marker="o", markersize=4.5, color="0.3"),
         marker("slower behaviours", marker="o", markersize=5, markerfacecolor="none",
