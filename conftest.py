@@ -14,7 +14,7 @@ NEEDS = {
     "del_core/symbolic": "dd",  # symbolic extra
     "del_core/io/structures.py": "dd",  # symbolic extra: the examples build structures
     "del_core/io/smcdel.py": "dd",  # symbolic extra
-    "del_core/cli_symbolic.py": "dd",  # symbolic extra
+    "del_core/cli/symbolic.py": "dd",  # symbolic extra
     "tests/del_core/symbolic": "dd",  # symbolic extra
     "tests/del_core/cli/test_symbolic_backend.py": "dd",  # symbolic extra
     "epiplan/testing.py": "hypothesis",  # testing extra

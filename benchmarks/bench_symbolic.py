@@ -143,7 +143,7 @@ def del_check_table(sizes: list[int]) -> None:
     start = time.perf_counter()
     subprocess.run([command, "--help"], capture_output=True, check=True)
     print(f"start-up (del-check --help): {time.perf_counter() - start:.3f} s")
-    imports = [sys.executable, "-c", "import del_core.cli, del_core.cli_symbolic, "
+    imports = [sys.executable, "-c", "import del_core.cli, del_core.cli.symbolic, "
                "del_core.io.structures, del_core.symbolic.transformers, del_core.syntax.parser"]
     loading = median_seconds(lambda: subprocess.run(imports, check=True), 3)
     print(f"a process that imports what a structure file needs (dd, numpy, lark): "

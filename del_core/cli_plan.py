@@ -17,15 +17,10 @@ from typing import TYPE_CHECKING, TextIO
 
 from del_core._version import __version__
 from del_core.budget import MAX_INPUT_SIZE, Budget
-from del_core.cli import (
-    UsageError,
-    _guarded,
-    _input_size,
-    _parse_formula,
-    _shown_path,
-    _world_count,
-    _write_standard_output,
-)
+from del_core.cli.arguments import input_size, world_count
+from del_core.cli.errors import UsageError, guarded
+from del_core.cli.loading import parse_formula, shown_path
+from del_core.cli.output import write_standard_output
 from del_core.messages import size_text
 
 if TYPE_CHECKING:  # the planner (and numpy with it) loads when the files are read
@@ -95,11 +90,11 @@ def build_parser() -> argparse.ArgumentParser:
                         "agent from what it knows")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress on standard error")
-    parser.add_argument("--max-input-size", metavar="SIZE", type=_input_size,
+    parser.add_argument("--max-input-size", metavar="SIZE", type=input_size,
                         default=MAX_INPUT_SIZE,
                         help=f"read no input larger than SIZE bytes (default "
                         f"{size_text(MAX_INPUT_SIZE)})")
-    parser.add_argument("--max-worlds", metavar="N", type=_world_count,
+    parser.add_argument("--max-worlds", metavar="N", type=world_count,
                         default=Budget().max_worlds,
                         help="load or build no model with more than N worlds (default "
                         f"{Budget().max_worlds:,})")
@@ -121,12 +116,12 @@ def _load(args: argparse.Namespace
 
     budget = Budget(max_worlds=args.max_worlds)
     initial = load_model(args.initial, name=None if args.initial == "-" else
-                         _shown_path(args.initial), max_input_size=args.max_input_size,
+                         shown_path(args.initial), max_input_size=args.max_input_size,
                          budget=budget)
     actions = []
     for path in args.actions:
-        actions += load_actions(path, name=_shown_path(path), max_input_size=args.max_input_size)
-    goal = _parse_formula(args.goal, "--goal {}")
+        actions += load_actions(path, name=shown_path(path), max_input_size=args.max_input_size)
+    goal = parse_formula(args.goal, "--goal {}")
     return initial, tuple(actions), goal, budget
 
 
@@ -178,7 +173,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                         max_depth=args.max_depth, budget=limits, coordinated=args.implicit,
                         progress=None if args.quiet else _progress(sys.stderr),
                         progress_interval=PROGRESS_INTERVAL)
-        _write_standard_output(_report(result, args))
+        write_standard_output(_report(result, args))
         return 0 if result.status is Status.FOUND else 1
 
-    return _guarded(run, PROGRAM)
+    return guarded(run, PROGRAM)

@@ -294,7 +294,7 @@ def test_a_bug_is_reported_without_traceback(capsys, monkeypatch):
     def broken(*args, **kwargs):
         raise TypeError("simulated defect")
 
-    monkeypatch.setattr("del_core.cli._evaluate", broken)
+    monkeypatch.setattr("del_core.cli.explicit.evaluate", broken)
     status, out, err = run(capsys, MUDDY, "m0")
     assert status == 2 and out == ""
     assert "internal error" in err and "simulated defect" in err and "Traceback" not in err

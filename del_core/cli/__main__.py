@@ -1,0 +1,7 @@
+"""``python -m del_core.cli``: the del-check command line."""
+
+import sys
+
+from del_core.cli.check import main
+
+sys.exit(main())

@@ -1,0 +1,184 @@
+"""What ``del-check`` reads: the model file in the form the backend wants, the event models,
+the steps and the formulas, all loaded and parsed into one :class:`Plan` before anything runs.
+
+``--backend auto`` (the default) keeps each file's form: a knowledge- or belief-structure file
+or SMCDEL input is checked symbolically, a file that lists worlds explicitly; ``symbolic``
+translates a Kripke model to a structure, ``explicit`` lists a structure's worlds (within the
+world budget).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+from del_core.budget import Budget
+from del_core.cli.arguments import StepKind
+from del_core.cli.errors import UsageError
+from del_core.errors import DelError, FormulaSyntaxError
+from del_core.messages import quoted, shortened
+from del_core.syntax.formula import Formula, is_name
+
+if TYPE_CHECKING:  # the models (and numpy with them) load when a model file is read
+    from del_core.io.smcdel import Query
+    from del_core.models.events import EventModel
+    from del_core.models.kripke import KripkeModel
+    from del_core.symbolic.structures import Structure
+
+__all__ = ["LoadedInput", "Plan", "load_input", "load_plan", "parse_formula",
+           "shown_path"]
+
+#: How many characters of a file name messages show (a longer text is no file name anyway).
+_PATH_WIDTH = 240
+
+
+def shown_path(path: str) -> str:
+    """A file name as messages show it: whole, unless it is longer than any file name."""
+    return shortened(path, width=_PATH_WIDTH)
+
+
+def parse_formula(text: str, label: str) -> Formula:
+    """The formula; a syntax error names it by ``label``, whose ``{}`` stands for the text,
+    quoted shortened around the error, so the message says which argument is wrong."""
+    from del_core.syntax.parser import parse
+
+    try:
+        return parse(text)
+    except FormulaSyntaxError as error:
+        raise UsageError(f"{label.format(quoted(text, at=error.offset))}: {error}") from None
+
+
+def _split_update(text: str, label: str) -> tuple[str, str | None]:
+    """FILE or FILE:EVENT; split at the last ':' only when the whole text is not a file."""
+    if os.path.exists(text) or ":" not in text:
+        return text, None
+    path, _, event = text.rpartition(":")
+    if not event:
+        raise UsageError(f"{label}: event name missing after ':' (write FILE or FILE:EVENT)")
+    return path, event
+
+
+def _load_event_file(path: str, max_input_size: int) -> EventModel:
+    from del_core.io import load_event_model
+
+    return load_event_model(path, name=shown_path(path), max_input_size=max_input_size)
+
+
+@dataclass(frozen=True)
+class LoadedInput:
+    """A model file read for a backend: a Kripke model or a structure, its event models and
+    the queries of SMCDEL input (none for other files)."""
+
+    model: KripkeModel | Structure
+    event_models: Mapping[str, EventModel]
+    queries: tuple[Query, ...] = ()
+
+
+def load_input(source: str, backend: str, *, name: str | None = None,
+               max_input_size: int | None = None, budget: Budget | None = None) -> LoadedInput:
+    """Read MODEL in whichever form it has (within the input limit and the size budget) and
+    translate it for the chosen backend."""
+    from del_core.io.smcdel import SmcdelInput
+    from del_core.io.sources import MAX_INPUT_SIZE
+    from del_core.io.structures import StructureFile, load_any_model_file
+
+    loaded = load_any_model_file(source, name=name, budget=budget, max_input_size=(
+        MAX_INPUT_SIZE if max_input_size is None else max_input_size))
+    if isinstance(loaded, SmcdelInput):
+        result = LoadedInput(loaded.structure, {}, loaded.queries)
+    elif isinstance(loaded, StructureFile):
+        result = LoadedInput(loaded.structure, loaded.event_models)
+    else:
+        result = LoadedInput(loaded.model, loaded.event_models)
+    from del_core.models.kripke import KripkeModel
+
+    if backend == "symbolic" and isinstance(result.model, KripkeModel):
+        from del_core.extras import require
+
+        require("dd.cudd", "symbolic", "--backend symbolic")
+        from del_core.symbolic.translation import to_symbolic
+
+        return replace(result, model=to_symbolic(result.model))
+    if backend == "explicit" and not isinstance(result.model, KripkeModel):
+        from del_core.symbolic.translation import to_explicit
+
+        return replace(result, model=to_explicit(result.model))
+    return result
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Everything the command line asks for, loaded and parsed."""
+
+    model: KripkeModel | Structure
+    event_models: Mapping[str, EventModel]
+    steps: tuple[tuple[str, StepKind, object], ...]  # (label, kind, payload)
+    formulas: tuple[Formula, ...]
+    texts: tuple[str, ...]
+    budget: Budget
+    queries: tuple[Query, ...] = ()  # of SMCDEL input
+
+    def formula_label(self, index: int) -> str:
+        """How error messages name formula ``index`` (0-based): its number and its text
+        (shortened when long)."""
+        return f"formula {index + 1} ({quoted(self.texts[index])})"
+
+
+def _event_models(args: argparse.Namespace, loaded: LoadedInput) -> dict[str, EventModel]:
+    """MODEL's event models and those of ``--events``, checked against MODEL's agents."""
+    event_models: dict[str, EventModel] = dict(loaded.event_models)
+    for entry in args.events:
+        name, separator, path = entry.partition("=")
+        if not separator or not name or not path:
+            raise UsageError(f"--events {quoted(entry)}: expected NAME=FILE")
+        if not is_name(name):
+            raise UsageError(f"--events {quoted(entry)}: invalid event model name "
+                             f"{quoted(name)} (names are [A-Za-z][A-Za-z0-9_]*, not a keyword, "
+                             "not beginning with a modal prefix, as in formulas [NAME:e])")
+        event_model = _load_event_file(path, args.max_input_size)
+        difference = event_model.agents_difference(loaded.model.agents)
+        if difference:
+            raise UsageError(f"--events {quoted(entry)}: {difference}")
+        event_models[name] = event_model
+    return event_models
+
+
+def _steps(args: argparse.Namespace) -> tuple[tuple[str, StepKind, object], ...]:
+    """Each ``--announce`` and ``--update`` as (label, kind, formula or (event model, event))."""
+    steps: list[tuple[str, StepKind, object]] = []
+    for index, step in enumerate(args.steps, start=1):
+        if step.kind is StepKind.ANNOUNCE:
+            label = f"--announce {{}} (step {index})"
+            steps.append((label.format(quoted(step.text)), StepKind.ANNOUNCE,
+                          parse_formula(step.text, label)))
+        else:
+            label = f"--update {shown_path(step.text)} (step {index})"
+            path, event = _split_update(step.text, label)
+            event_model = _load_event_file(path, args.max_input_size)
+            if event is not None:
+                try:
+                    event_model.event(event)
+                except DelError as error:
+                    raise UsageError(f"{label}: {error}") from None
+            steps.append((label, StepKind.UPDATE, (event_model, event)))
+    return tuple(steps)
+
+
+def load_plan(args: argparse.Namespace) -> Plan:
+    """Everything the parsed command line names, loaded, validated and parsed, so nothing is
+    printed before every input is known to be good."""
+    budget = Budget(max_worlds=args.max_worlds)
+    loaded = load_input(args.model, args.backend, name=None if args.model == "-" else
+                        shown_path(args.model), max_input_size=args.max_input_size,
+                        budget=budget)
+    event_models = _event_models(args, loaded)
+    steps = _steps(args)
+    formulas = tuple(
+        parse_formula(text, f"formula {index} ({{}})")
+        for index, text in enumerate(args.formulas, start=1)
+    )
+    return Plan(loaded.model, event_models, steps, formulas, tuple(args.formulas), budget,
+                loaded.queries)
