@@ -60,6 +60,7 @@ from del_core.models.events import EventModel, event_model_cycle
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Relation, readonly
 from del_core.semantics.closure import TransitiveClosure
+from del_core.semantics.evaluation import evaluate
 from del_core.semantics.operators import (
     box_after_announcement,
     box_after_events,
@@ -161,9 +162,6 @@ class Product:
     event_of: np.ndarray
 
 
-_DYNAMIC = (Announcement, AnnouncementDual, EventUpdate, EventUpdateDual)
-
-
 class Checker:
     """A model and the memo of its sub-formulas' extensions.
 
@@ -195,7 +193,7 @@ class Checker:
         self._event_models: Mapping[str, EventModel] = MappingProxyType(dict(event_models or {}))
         self._budget = budget or Budget()
         self._depth = 0  # how many announcements and updates inside a formula led here
-        self._extensions: dict[Formula, np.ndarray] = {}
+        self._memo: dict[Formula, np.ndarray] = {}
         self._intersections: dict[tuple[str, tuple[str, ...]], Relation] = {}
         self._closures: dict[tuple[str, tuple[str, ...]], TransitiveClosure] = {}
         self._restrictions: dict[Formula, Restriction] = {}
@@ -243,7 +241,7 @@ class Checker:
         >>> Checker(model).extension(~Atom("p")).tolist()
         [False, True]
         """
-        return _evaluate(self, as_formula(formula))
+        return evaluate(self, as_formula(formula))
 
     def check(self, formula: Formula | str) -> bool:
         """Whether the formula holds at every designated world (a ``ModelError`` if none)."""
@@ -397,9 +395,14 @@ class Checker:
             return self.after_update(node.model).checker
         return None
 
+    def _store(self, node: Formula, inner: Checker | None) -> None:
+        """Compute the extension of ``node`` and keep it, read-only, in the memo."""
+        self._memo[node] = readonly(self._compute(node, inner))
+        self._computed += 1
+
     def _compute(self, node: Formula, inner: Checker | None) -> np.ndarray:
         """The extension of ``node`` from its operands' (already in the memo)."""
-        memo = self._extensions
+        memo = self._memo
         n = self._model.n_worlds
         match node:
             case Top():
@@ -440,58 +443,21 @@ class Checker:
                 return common_knowledge(self.closure(group, BELIEF), memo[operand])
             case Announcement(announced=announced, operand=operand):
                 assert inner is not None
-                return box_after_announcement(memo[announced], inner._extensions[operand])
+                return box_after_announcement(memo[announced], inner._memo[operand])
             case AnnouncementDual(announced=announced, operand=operand):
                 assert inner is not None
-                return diamond_after_announcement(memo[announced], inner._extensions[operand])
+                return diamond_after_announcement(memo[announced], inner._memo[operand])
             case EventUpdate(operand=operand):
                 assert inner is not None
                 product = self.after_update(node.model)
                 return box_after_events(n, product.world_of, self.chosen_events(node),
-                                        inner._extensions[operand])
+                                        inner._memo[operand])
             case EventUpdateDual(operand=operand):
                 assert inner is not None
                 product = self.after_update(node.model)
                 return diamond_after_events(n, product.world_of, self.chosen_events(node),
-                                            inner._extensions[operand])
+                                            inner._memo[operand])
         raise DelError(f"the model checker cannot evaluate a {type(node).__name__} formula")
-
-
-def _prerequisites(node: Formula) -> tuple[Formula, ...]:
-    """The sub-formulas evaluated in the same model before ``node``."""
-    if isinstance(node, (Announcement, AnnouncementDual)):
-        return (node.announced,)
-    if isinstance(node, (EventUpdate, EventUpdateDual)):
-        return ()
-    return node.children()
-
-
-def _evaluate(checker: Checker, formula: Formula) -> np.ndarray:
-    """Post-order over the distinct sub-formulas not yet in the memo, with an explicit stack of
-    (checker, formula, expanded) items; a dynamic modality moves its operand to the checker of
-    the announced or updated model."""
-    known = checker._extensions.get(formula)
-    if known is not None:
-        return known
-    stack: list[tuple[Checker, Formula, bool]] = [(checker, formula, False)]
-    while stack:
-        context, node, expanded = stack.pop()
-        memo = context._extensions
-        if node in memo:
-            continue
-        if not expanded:
-            stack.append((context, node, True))
-            stack.extend((context, child, False)
-                         for child in reversed(_prerequisites(node)) if child not in memo)
-            continue
-        inner = context._inner(node) if isinstance(node, _DYNAMIC) else None
-        if inner is not None and node.operand not in inner._extensions:  # type: ignore[attr-defined]
-            stack.append((context, node, True))
-            stack.append((inner, node.operand, False))  # type: ignore[attr-defined]
-            continue
-        memo[node] = readonly(context._compute(node, inner))
-        context._computed += 1
-    return checker._extensions[formula]
 
 
 def world_index(model: KripkeModel, world: int | str) -> int:

@@ -15,7 +15,7 @@ levels deep are fine and a formula that repeats a sub-formula builds its BDD onc
 - ``C_G φ`` and ``CB_G φ`` are greatest fixed points: X = ∧_{a∈G} □_a(φ ∧ X), from X = ⊤;
 - ``[!φ]ψ`` is φ → ψ evaluated on the structure with law θ ∧ φ, ``<!φ>ψ`` φ ∧ ψ there;
 - ``[E:e]ψ`` evaluates ψ on the product with the event model E
-  (:mod:`del_core.symbolic.transformers`) and maps its BDD back to the states before, event
+  (:mod:`del_core.symbolic.product`) and maps its BDD back to the states before, event
   by event.
 
 >>> from del_core.symbolic.structures import KnowledgeStructure
@@ -33,14 +33,16 @@ from typing import TYPE_CHECKING
 
 from del_core.errors import DelError, ModelError
 from del_core.models.events import EventModel, event_model_cycle
+from del_core.semantics.evaluation import evaluate
+from del_core.symbolic.boolean import boolean_function, connective, fold
 from del_core.symbolic.manager import manager
+from del_core.symbolic.product import transform
+from del_core.symbolic.structures import Structure
 from del_core.syntax.formula import (
-    And,
     Announcement,
     AnnouncementDual,
     AtomicFormula,
     Believes,
-    Bottom,
     CommonBelief,
     CommonKnowledge,
     DistributedKnowledge,
@@ -48,88 +50,18 @@ from del_core.syntax.formula import (
     EventUpdateDual,
     EverybodyKnows,
     Formula,
-    Iff,
-    Implies,
     Knows,
     KnowsWhether,
-    Not,
-    Or,
-    Top,
     as_formula,
 )
 
 if TYPE_CHECKING:
     from dd.cudd import Function
 
-    from del_core.symbolic.structures import State, Structure
-    from del_core.symbolic.transformers import Product
+    from del_core.symbolic.product import Product
+    from del_core.symbolic.structures import State
 
 __all__ = ["SymbolicChecker", "boolean_function"]
-
-_DYNAMIC = (Announcement, AnnouncementDual, EventUpdate, EventUpdateDual)
-
-
-def _fold(items: Iterable[Function], combine: Callable[[Function, Function], Function]
-          ) -> Function:
-    """Combine left to right (on muddy children this beats a balanced tree: the running
-    conjunction of "nobody knows" stays as small as the law, pairs of operands do not)."""
-    iterator = iter(items)
-    result = next(iterator)
-    for item in iterator:
-        result = combine(result, item)
-    return result
-
-
-def _connective(node: Formula, memo: Mapping[Formula, Function]) -> Function | None:
-    """The BDD of a Boolean connective or constant from its operands' BDDs (None otherwise)."""
-    bdd = manager()
-    match node:
-        case Top():
-            return bdd.true
-        case Bottom():
-            return bdd.false
-        case Not(operand=operand):
-            return ~memo[operand]
-        case And(operands=operands):
-            return _fold([memo[o] for o in operands], lambda x, y: x & y)
-        case Or(operands=operands):
-            return _fold([memo[o] for o in operands], lambda x, y: x | y)
-        case Implies(left=left, right=right):
-            return ~memo[left] | memo[right]
-        case Iff(left=left, right=right):
-            return memo[left].equiv(memo[right])
-    return None
-
-
-def boolean_function(formula: Formula, variables: frozenset[str],
-                     renamed: Mapping[str, str] | None = None) -> Function:
-    """The BDD of a formula without modalities over ``variables`` (atoms outside are false;
-    ``renamed`` maps an atom key to the variable that stands for it). A modal or dynamic
-    formula is a ``ModelError``: laws and relations are Boolean."""
-    bdd = manager()
-    memo: dict[Formula, Function] = {}
-    stack: list[tuple[Formula, bool]] = [(formula, False)]
-    while stack:
-        node, expanded = stack.pop()
-        if node in memo:
-            continue
-        if not expanded:
-            stack.append((node, True))
-            stack.extend((child, False) for child in node.children() if child not in memo)
-            continue
-        if isinstance(node, AtomicFormula):
-            if node.key not in variables:
-                memo[node] = bdd.false
-            else:
-                memo[node] = bdd.var(renamed.get(node.key, node.key) if renamed else node.key)
-            continue
-        value = _connective(node, memo)
-        if value is None:
-            raise ModelError(f"{node} is not a Boolean formula (a law or relation may use "
-                             "atoms and connectives only)")
-        memo[node] = value
-    return memo[formula]
-
 
 class SymbolicChecker:
     """A structure and the memo of its sub-formulas' BDDs; structures derived by
@@ -138,8 +70,6 @@ class SymbolicChecker:
 
     def __init__(self, structure: Structure,
                  event_models: Mapping[str, EventModel] | None = None) -> None:
-        from del_core.symbolic.structures import Structure
-
         if not isinstance(structure, Structure):
             raise TypeError(f"expected a knowledge or belief structure, got "
                             f"{type(structure).__name__}")
@@ -163,7 +93,7 @@ class SymbolicChecker:
 
     def extension(self, formula: Formula | str) -> Function:
         """The BDD of the states where the formula holds (meaningful on the law's states)."""
-        return _evaluate(self, as_formula(formula))
+        return evaluate(self, as_formula(formula))
 
     def check(self, formula: Formula | str) -> bool:
         """Whether the formula holds at every designated state (a ``ModelError`` if none)."""
@@ -219,8 +149,6 @@ class SymbolicChecker:
     def after_update(self, name: str) -> tuple[Product, SymbolicChecker]:
         """The product with the event model called ``name`` and its checker (built once)."""
         if name not in self._products:
-            from del_core.symbolic.transformers import transform
-
             event_model = self.event_model(name)
             cycle = event_model_cycle(name, self._event_models)
             if cycle is not None:
@@ -241,13 +169,17 @@ class SymbolicChecker:
 
     # -- one operator -----------------------------------------------------------------------
 
+    def _store(self, node: Formula, inner: SymbolicChecker | None) -> None:
+        """Compute the BDD of ``node`` and keep it in the memo."""
+        self._memo[node] = self._compute(node, inner)
+
     def _compute(self, node: Formula, inner: SymbolicChecker | None) -> Function:
         memo = self._memo
         structure = self._structure
         bdd = manager()
         if isinstance(node, AtomicFormula):
             return bdd.var(node.key) if node.key in structure.variables else bdd.false
-        value = _connective(node, memo)
+        value = connective(node, memo)
         if value is not None:
             return value
         match node:
@@ -261,7 +193,7 @@ class SymbolicChecker:
             case KnowsWhether(agent=agent, operand=operand):
                 return structure.knows_whether(agent, memo[operand])
             case EverybodyKnows(group=group, operand=operand):
-                return _fold([structure.knows(agent, memo[operand]) for agent in group],
+                return fold([structure.knows(agent, memo[operand]) for agent in group],
                                  lambda x, y: x & y)
             case DistributedKnowledge(group=group, operand=operand):
                 return structure.distributed(group, memo[operand])
@@ -282,9 +214,9 @@ class SymbolicChecker:
                 after = inner._memo[operand]
                 if isinstance(node, EventUpdate):
                     parts = [~product.precondition(e) | product.back(after, e) for e in chosen]
-                    return _fold(parts, lambda x, y: x & y)
+                    return fold(parts, lambda x, y: x & y)
                 parts = [product.precondition(e) & product.back(after, e) for e in chosen]
-                return _fold(parts, lambda x, y: x | y)
+                return fold(parts, lambda x, y: x | y)
         raise DelError(f"the symbolic checker cannot evaluate a {type(node).__name__} formula")
 
     def _inner(self, node: Formula) -> SymbolicChecker:
@@ -318,43 +250,7 @@ def _greatest_fixed_point(box: Callable[[str, Function], Function], group: tuple
     current = manager().true
     while True:
         step = operand & current
-        following = _fold([box(agent, step) for agent in group], lambda x, y: x & y)
+        following = fold([box(agent, step) for agent in group], lambda x, y: x & y)
         if following == current:
             return current
         current = following
-
-
-def _prerequisites(node: Formula) -> tuple[Formula, ...]:
-    """The sub-formulas evaluated on the same structure before ``node``."""
-    if isinstance(node, (Announcement, AnnouncementDual)):
-        return (node.announced,)
-    if isinstance(node, (EventUpdate, EventUpdateDual)):
-        return ()
-    return node.children()
-
-
-def _evaluate(checker: SymbolicChecker, formula: Formula) -> Function:
-    """Post-order over the distinct sub-formulas not yet in the memo, with an explicit stack of
-    (checker, formula, expanded) items; a dynamic modality moves its operand to the checker of
-    the announced or updated structure."""
-    known = checker._memo.get(formula)
-    if known is not None:
-        return known
-    stack: list[tuple[SymbolicChecker, Formula, bool]] = [(checker, formula, False)]
-    while stack:
-        context, node, expanded = stack.pop()
-        memo = context._memo
-        if node in memo:
-            continue
-        if not expanded:
-            stack.append((context, node, True))
-            stack.extend((context, child, False)
-                         for child in reversed(_prerequisites(node)) if child not in memo)
-            continue
-        inner = context._inner(node) if isinstance(node, _DYNAMIC) else None
-        if inner is not None and node.operand not in inner._memo:  # type: ignore[attr-defined]
-            stack.append((context, node, True))
-            stack.append((inner, node.operand, False))  # type: ignore[attr-defined]
-            continue
-        memo[node] = context._compute(node, inner)
-    return checker._memo[formula]

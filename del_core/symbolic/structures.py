@@ -33,6 +33,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 from del_core.errors import ModelError, UnknownAgentError
+from del_core.symbolic.boolean import boolean_function
 from del_core.symbolic.manager import declare, manager, primed, state_cube
 from del_core.syntax.formula import Formula, as_formula
 
@@ -48,8 +49,6 @@ State = Mapping[str, bool]
 def atom_function(formula: Formula | str, variables: Iterable[str]) -> Function:
     """The BDD of a Boolean formula over ``variables`` (an atom outside them is false); modal
     and dynamic formulas need a structure: use ``SymbolicChecker``."""
-    from del_core.symbolic.checker import boolean_function
-
     return boolean_function(as_formula(formula), frozenset(variables))
 
 
@@ -485,8 +484,6 @@ def _relation_function(value: Formula | str | Function, twins: tuple[str, ...],
     # primed atoms p' are not in the language: spell them as atoms first
     formula = parse(text.replace("'", "__primed")) if "'" in text else as_formula(value)
     renamed = {name.replace("'", "__primed"): name for name in twins}
-    from del_core.symbolic.checker import boolean_function
-
     try:
         return boolean_function(formula, frozenset(renamed), renamed)
     except ModelError as error:
