@@ -20,7 +20,8 @@ from typing import TYPE_CHECKING
 
 from del_core._version import __version__ as __version__
 
-# Each public name and the module that defines it, one a line.
+# Each public name and the module that defines it, one a line: the lazy imports of __getattr__
+# and __all__ (the names whose extras are installed) both come from this table.
 _EXPORTS = {
     "Budget": "del_core.budget",
     "from_networkx": "del_core.convert",
@@ -140,126 +141,7 @@ _EXPORTS = {
     "to_symbolic": "del_core.symbolic.translation",
 }
 
-__all__ = [
-    "MAX_WORLDS",
-    "Action",
-    "Plan",
-    "PlanningError",
-    "SearchBudget",
-    "SearchBudgetError",
-    "load_actions",
-    "plan",
-    "save_actions",
-    "And",
-    "Announcement",
-    "AnnouncementDual",
-    "Atom",
-    "AtomicFormula",
-    "Believes",
-    "BeliefStructure",
-    "Bottom",
-    "Budget",
-    "BudgetError",
-    "Checker",
-    "CommonBelief",
-    "CommonKnowledge",
-    "DelError",
-    "DistributedKnowledge",
-    "EventModel",
-    "EventUpdate",
-    "EventUpdateDual",
-    "EverybodyKnows",
-    "Explanation",
-    "Formula",
-    "FormulaError",
-    "FormulaSyntaxError",
-    "FormulaTypeError",
-    "Iff",
-    "Implies",
-    "InputTooLargeError",
-    "KnowledgeStructure",
-    "KripkeModel",
-    "Knows",
-    "KnowsWhether",
-    "ModelError",
-    "ModelFile",
-    "ModelTooLargeError",
-    "Not",
-    "NotAnAtomError",
-    "Observes",
-    "Or",
-    "OutputError",
-    "Partition",
-    "Predicate",
-    "Relation",
-    "SparseRelation",
-    "SymbolicChecker",
-    "Top",
-    "UnknownAgentError",
-    "UpdateError",
-    "agents",
-    "announce",
-    "announcement_event",
-    "atom_keys",
-    "atoms",
-    "bisimilar",
-    "bisimilar_models",
-    "bisimulation_classes",
-    "check",
-    "contradicted_agents",
-    "contract",
-    "depth",
-    "dumps_event_model",
-    "dumps_model",
-    "event_model_from_dict",
-    "event_model_names",
-    "event_model_to_dict",
-    "explain",
-    "extension",
-    "factual_change_event",
-    "frame_report",
-    "generated_submodel",
-    "from_indistinguishability",
-    "from_networkx",
-    "from_observations",
-    "holds_at",
-    "is_equivalence",
-    "is_euclidean",
-    "is_kd45",
-    "is_reflexive",
-    "is_s5",
-    "is_serial",
-    "is_symmetric",
-    "is_transitive",
-    "load_event_model",
-    "load_model",
-    "load_model_file",
-    "modal_depth",
-    "model_from_dict",
-    "model_to_dict",
-    "observed_action_event",
-    "parse",
-    "private_announcement_event",
-    "product_update",
-    "product_with_origins",
-    "reachable_worlds",
-    "rename_worlds",
-    "revise_beliefs",
-    "save_event_model",
-    "save_model",
-    "semi_private_announcement_event",
-    "size",
-    "subformulas",
-    "to_latex",
-    "to_networkx",
-    "to_explicit",
-    "to_symbolic",
-    "to_text",
-    "without_false_atoms",
-    "worlds_where",
-]
-
-if TYPE_CHECKING:  # the same names, for type checkers and editors
+if TYPE_CHECKING:  # the same names, for type checkers and editors (a test keeps them equal)
     from del_core.budget import MAX_WORLDS, Budget, ModelTooLargeError
     from del_core.convert import from_networkx, to_networkx
     from del_core.errors import (
@@ -376,8 +258,34 @@ if TYPE_CHECKING:  # the same names, for type checkers and editors
     from del_core.syntax.printer import to_text
 
 
+#: The modules whose names need an optional library, and that library (its extra installs it).
+_NEEDS = {"del_core.symbolic": "dd.cudd"}
+
+
+def _installed(library: str) -> bool:
+    """Whether ``library`` can be imported (found, not imported; a parent package is)."""
+    try:
+        return importlib.util.find_spec(library) is not None
+    except (ImportError, ValueError):  # its parent package is missing or blocked
+        return False
+
+
+def _public_names() -> list[str]:
+    """The names of the table whose modules can be imported here: without the symbolic extra
+    the symbolic backend's names are not offered to ``from del_core import *``."""
+    missing = tuple(package for package, library in _NEEDS.items() if not _installed(library))
+    return [name for name, module in _EXPORTS.items()
+            if not any(module == package or module.startswith(package + ".")
+                       for package in missing)]
+
+
 def __getattr__(name: str) -> object:
-    """Import a public name (or a submodule such as ``del_core.io``) on first use."""
+    """Import a public name (or a submodule such as ``del_core.io``) on first use; ``__all__``
+    is the table's names that the installed extras allow."""
+    if name == "__all__":
+        value: object = _public_names()
+        globals()[name] = value
+        return value
     module = _EXPORTS.get(name)
     if module is not None:
         value = getattr(importlib.import_module(module), name)
@@ -390,4 +298,4 @@ def __getattr__(name: str) -> object:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+    return sorted(set(globals()) | set(_EXPORTS))

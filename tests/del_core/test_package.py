@@ -56,6 +56,24 @@ def test_star_import_and_dir_list_every_public_name():
     assert del_core.__version__
 
 
+def test_star_import_on_the_base_install_leaves_out_the_symbolic_names():
+    # dd made unimportable, as on an install without the symbolic extra
+    code = ("import sys\n"
+            "sys.modules['dd'] = None\n"
+            "namespace = {}\n"
+            "exec('from del_core import *', namespace)\n"
+            "import del_core\n"
+            "symbolic = {'BeliefStructure', 'KnowledgeStructure', 'SymbolicChecker', "
+            "'to_explicit', 'to_symbolic'}\n"
+            "assert not symbolic & set(del_core.__all__), del_core.__all__\n"
+            "assert not symbolic & set(namespace)\n"
+            "assert {'Knows', 'KripkeModel', 'check', 'parse'} <= set(namespace)\n"
+            "assert set(del_core.__all__) | symbolic == set(del_core._EXPORTS)\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            cwd=ROOT, check=False)
+    assert result.returncode == 0, result.stderr
+
+
 def test_submodules_and_unknown_names():
     assert del_core.io.load_model is del_core.load_model
     assert del_core.semantics.checker.Checker is del_core.Checker

@@ -4,11 +4,14 @@ One page per package and per sub-package (``api/del_core.md``, ``api/del_core.sy
 each public module of it rendered by mkdocstrings (signatures with their types, docstrings),
 with only the names the module defines; the names it re-exports link to their definitions, so
 each object is documented once. Public means what Griffe calls public: listed in ``__all__``
-when the module has one, otherwise not starting with an underscore.
+when the module has one, otherwise not starting with an underscore. A package root that
+re-exports lazily computes its ``__all__`` from its table of exports (``_EXPORTS``: name ->
+module); the table, read from the source, stands for ``__all__`` then.
 """
 
 from __future__ import annotations
 
+import ast
 import json
 from collections.abc import Iterator
 from pathlib import Path
@@ -25,7 +28,18 @@ def load(root: Path) -> dict[str, griffe.Module]:
     """Each package of ``PACKAGES`` as Griffe reads it from the source tree at ``root``
     (nothing is imported), loaded together so that re-exports across them resolve."""
     loader = griffe.GriffeLoader(search_paths=[str(root)])
-    return {package: loader.load(package) for package in PACKAGES}
+    packages = {package: loader.load(package) for package in PACKAGES}
+    for package in packages.values():
+        for module in public_modules(package):
+            _read_lazy_exports(module)
+    return packages
+
+
+def _read_lazy_exports(module: griffe.Module) -> None:
+    """Give a module without a literal ``__all__`` the names of its ``_EXPORTS`` table."""
+    table = module.members.get("_EXPORTS")
+    if module.exports is None and table is not None and not table.is_alias:
+        module.exports = set(ast.literal_eval(str(table.value)))
 
 
 def public_modules(module: griffe.Module) -> Iterator[griffe.Module]:
