@@ -247,4 +247,8 @@ def test_no_function_is_too_long(package):
 
 
 def test_generated_modules_are_marked():
-    assert _generated(ROOT / "del_core" / "syntax" / "_parser_tables.py")
+    from del_core.syntax.tables import GENERATED_MARKER as WRITTEN
+    from del_core.syntax.tables import TABLES_FILE, tables_source
+
+    assert WRITTEN == GENERATED_MARKER and tables_source().startswith(GENERATED_MARKER)
+    assert _generated(TABLES_FILE)

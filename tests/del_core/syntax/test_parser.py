@@ -37,6 +37,7 @@ p, q, r, s = Atom("p"), Atom("q"), Atom("r"), Atom("s")
 
 def test_grammar_builds_in_strict_mode():
     """No shift/reduce conflict and no terminal collision (needs the interegular package)."""
+    pytest.importorskip("interegular")
     strict = build_parser(strict=True)
     assert strict.parse("<!p->q>r & K_robot_2 E_{a,b} p") == And(
         (AnnouncementDual(Implies(p, q), r), Knows("robot_2", EverybodyKnows(("a", "b"), p)))

@@ -13,6 +13,16 @@ from hypothesis import strategies as st
 from del_core.errors import FormulaSyntaxError
 from del_core.syntax import _parser_tables, tables
 from del_core.syntax import parser as parser_module
+from del_core.syntax.formula import (
+    And,
+    Announcement,
+    Atom,
+    CommonKnowledge,
+    EventUpdateDual,
+    Implies,
+    Knows,
+    Not,
+)
 from del_core.testing.formulas import formula_texts
 
 TEXTS = [
@@ -87,6 +97,25 @@ def test_tables_of_another_lark_or_that_do_not_load_fall_back_to_the_grammar(mon
     monkeypatch.setattr(_parser_tables, "TABLES", "{}")
     assert parser_module._prebuilt_parser() is None
     assert "this Lark cannot load them" in tables.stale_reasons()
+
+
+def test_under_another_lark_version_the_parser_is_built_from_the_grammar(monkeypatch):
+    monkeypatch.setattr(_parser_tables, "LARK_VERSION", "0.0")
+    builds = []
+    build = parser_module.build_parser
+    monkeypatch.setattr(parser_module, "build_parser", lambda: builds.append(1) or build())
+    parser_module._parser.cache_clear()
+    try:
+        assert parser_module._prebuilt_parser() is None
+        assert parser_module.parse("K_a p & !q") == And((Knows("a", Atom("p")), Not(Atom("q"))))
+        assert parser_module.parse("[!p]C_{a,b} q -> <E:e>r") == Implies(
+            Announcement(Atom("p"), CommonKnowledge(("a", "b"), Atom("q"))),
+            EventUpdateDual("E", "e", Atom("r")))
+        with pytest.raises(FormulaSyntaxError, match="line 1"):
+            parser_module.parse("p &")
+        assert builds == [1]
+    finally:
+        parser_module._parser.cache_clear()
 
 
 def test_a_changed_grammar_makes_the_tables_stale(monkeypatch):
