@@ -31,9 +31,13 @@ RULES = [
     ("del_core/semantics/product.py", ("del_core.semantics",)),
     ("del_core/semantics/closure.py", ("del_core.semantics",)),
     ("del_core/semantics/operators.py", ("del_core.semantics.checker", "del_core.semantics.update",
-                                         "del_core.semantics.product")),
+                                         "del_core.semantics.product",
+                                         "del_core.semantics.model_checker")),
     ("del_core/semantics/checker.py", ("del_core.semantics.update", "del_core.semantics.explain",
                                        "del_core.semantics.bisimulation")),
+    ("del_core/semantics/model_checker.py", ("del_core.semantics.update",
+                                             "del_core.semantics.explain",
+                                             "del_core.semantics.bisimulation")),
     ("epiplan/geometry", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic")),
     ("epiplan/epistemic", ("epiplan.geometry", "epiplan.planner", "epiplan.sim")),
 ]
@@ -42,9 +46,9 @@ FACADES = {
     "del_core/models/kripke.py": ("KripkeModel.check", "KripkeModel.holds_at",
                                   "KripkeModel.worlds_where", "*._repr_*_"),
     "del_core/models/events.py": ("*._repr_*_",),
-    "del_core/syntax/formula.py": ("Formula.__str__", "*._repr_*_"),
-    "del_core/symbolic/structures.py": ("Structure.check", "Structure.valid",
-                                        "Structure.holds_at"),
+    "del_core/syntax/propositional.py": ("Formula.__str__", "*._repr_*_", "as_formula"),
+    "del_core/symbolic/structure_base.py": ("Structure.check", "Structure.valid",
+                                           "Structure.holds_at"),
 }
 """Per file, the functions (qualified names, shell patterns) allowed to import upwards."""
 
@@ -220,25 +224,25 @@ def _generated(path: Path) -> bool:
         return file.readline().startswith(GENERATED_MARKER)
 
 
-def _hand_written(package: str) -> list[Path]:
-    return [path for path in sorted((ROOT / package).rglob("*.py")) if not _generated(path)]
+def _hand_written() -> list[Path]:
+    return [path for package in PACKAGES for path in sorted((ROOT / package).rglob("*.py"))
+            if not _generated(path)]
 
 
-@pytest.mark.parametrize("package", PACKAGES)
-def test_no_module_is_too_long(package):
-    offending = [
-        f"{path.relative_to(ROOT)}: {lines} lines"
-        for path in _hand_written(package)
-        if (lines := len(path.read_text().splitlines())) > MAX_MODULE_LINES
-    ]
-    assert offending == []
+HAND_WRITTEN = _hand_written()
+_MODULE_IDS = [str(path.relative_to(ROOT)) for path in HAND_WRITTEN]
 
 
-@pytest.mark.parametrize("package", PACKAGES)
-def test_no_function_is_too_long(package):
+@pytest.mark.parametrize("path", HAND_WRITTEN, ids=_MODULE_IDS)
+def test_no_module_is_too_long(path):
+    lines = len(path.read_text().splitlines())
+    assert lines <= MAX_MODULE_LINES, f"{path.relative_to(ROOT)}: {lines} lines"
+
+
+@pytest.mark.parametrize("path", HAND_WRITTEN, ids=_MODULE_IDS)
+def test_no_function_is_too_long(path):
     offending = [
         f"{path.relative_to(ROOT)}:{node.lineno}: {node.name}: {lines} lines"
-        for path in _hand_written(package)
         for node in ast.walk(ast.parse(path.read_text()))
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
         and (lines := node.end_lineno - node.lineno + 1) > MAX_FUNCTION_LINES

@@ -5,14 +5,16 @@ operators that map an extension after an update back to the worlds before it.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.semantics.closure import TransitiveClosure
+from del_core.syntax.formula import And, Bottom, Formula, Iff, Implies, Not, Or, Top
 
 __all__ = [
+    "boolean_connective",
     "knows",
     "knows_whether",
     "everybody_knows",
@@ -24,6 +26,45 @@ __all__ = [
     "box_after_events",
     "diamond_after_events",
 ]
+
+
+# -- Boolean connectives -----------------------------------------------------------------------
+
+
+def boolean_connective(node: Formula, memo: Mapping[Formula, np.ndarray], n_worlds: int
+                       ) -> np.ndarray | None:
+    """The extension of a constant or a Boolean connective from its operands' (in ``memo``),
+    or None when ``node`` is neither: the connectives are elementwise operations.
+
+    >>> import numpy as np
+    >>> from del_core.syntax.formula import Atom
+    >>> p, q = Atom("p"), Atom("q")
+    >>> memo = {p: np.array([True, False]), q: np.array([True, True])}
+    >>> boolean_connective(p & ~q, {**memo, ~q: ~memo[q]}, 2).tolist()
+    [False, False]
+    """
+    match node:
+        case Top():
+            return np.ones(n_worlds, dtype=bool)
+        case Bottom():
+            return np.zeros(n_worlds, dtype=bool)
+        case Not(operand=operand):
+            return ~memo[operand]
+        case And(operands=operands):
+            result = memo[operands[0]].copy()
+            for operand in operands[1:]:
+                result &= memo[operand]
+            return result
+        case Or(operands=operands):
+            result = memo[operands[0]].copy()
+            for operand in operands[1:]:
+                result |= memo[operand]
+            return result
+        case Implies(left=left, right=right):
+            return ~memo[left] | memo[right]
+        case Iff(left=left, right=right):
+            return memo[left] == memo[right]
+    return None
 
 
 # -- boxes and their group forms ---------------------------------------------------------------

@@ -59,7 +59,7 @@ if TYPE_CHECKING:
     from dd.cudd import Function
 
     from del_core.symbolic.product import Product
-    from del_core.symbolic.structures import State
+    from del_core.symbolic.structure_base import State
 
 __all__ = ["SymbolicChecker", "boolean_function"]
 

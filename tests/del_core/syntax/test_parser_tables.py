@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from del_core.errors import FormulaSyntaxError
-from del_core.syntax import _parser_tables, tables
+from del_core.syntax import _parser_tables, parse_errors, tables
 from del_core.syntax import parser as parser_module
 from del_core.syntax.formula import (
     And,
@@ -43,11 +43,11 @@ def _answer(text: str) -> str:
 def _answers_with(monkeypatch: pytest.MonkeyPatch, parser, texts) -> list[str]:
     with monkeypatch.context() as patch:
         patch.setattr(parser_module, "_parser", lambda: parser)
-        parser_module._terminal_names.cache_clear()
-        parser_module._relexer.cache_clear()
+        parse_errors._terminal_names.cache_clear()
+        parse_errors._relexer.cache_clear()
         answers = [_answer(text) for text in texts]
-    parser_module._terminal_names.cache_clear()
-    parser_module._relexer.cache_clear()
+    parse_errors._terminal_names.cache_clear()
+    parse_errors._relexer.cache_clear()
     return answers
 
 
