@@ -91,6 +91,47 @@ def _graph_agents(graph: nx.Graph, agents: Iterable[str] | None) -> tuple[str, .
     return tuple(sorted(labelled))
 
 
+def _edge_pairs(graph: nx.Graph, members: tuple[str, ...], position: dict[Hashable, int]
+                ) -> dict[tuple[str, str], tuple[list[int], list[int]]]:
+    """Per (agent, kind), the rows and columns of its relation's entries: each edge's ends
+    (both ways in an undirected graph), for its agent or, without one, for every agent."""
+    pairs: dict[tuple[str, str], tuple[list[int], list[int]]] = {
+        (agent, kind): ([], []) for agent in members for kind in KINDS}
+    for u, v, data in graph.edges(data=True):
+        kind = data.get("kind", "knowledge")
+        if kind not in KINDS:
+            raise ModelError(f"edge {u!r} -> {v!r}: unknown kind {kind!r} (expected knowledge "
+                             "or belief)")
+        agent = data.get("agent")
+        if agent is not None and agent not in members:
+            raise ModelError(f"edge {u!r} -> {v!r}: unknown agent {agent!r} (the agents: "
+                             f"{', '.join(members) or 'none'})")
+        ends = [(position[u], position[v])]
+        if not graph.is_directed():
+            ends.append((position[v], position[u]))
+        for owner in (members if agent is None else (agent,)):
+            rows, columns = pairs[(owner, kind)]
+            for w, x in ends:
+                rows.append(w)
+                columns.append(x)
+    return pairs
+
+
+def _designated_worlds(graph: nx.Graph, nodes: list[Hashable], position: dict[Hashable, int],
+                       designated: Iterable[Hashable] | None) -> list[int]:
+    """The designated worlds: the given nodes, else those marked ``designated``, else all."""
+    if designated is not None:
+        chosen = []
+        for node in designated:
+            if node not in position:
+                raise ModelError(f"designated: {node!r} is not a node of the graph")
+            chosen.append(position[node])
+    else:
+        chosen = [k for k, node in enumerate(nodes) if graph.nodes[node].get("designated")]
+        chosen = chosen or list(range(len(nodes)))
+    return chosen
+
+
 def from_networkx(graph: nx.Graph, agents: Iterable[str] | None = None,
                   designated: Iterable[Hashable] | None = None) -> KripkeModel:
     """A Kripke model from a graph: nodes are worlds (named ``str(node)``, in node order),
@@ -119,25 +160,7 @@ def from_networkx(graph: nx.Graph, agents: Iterable[str] | None = None,
         raise ModelError("two nodes have the same name (str(node)); world names must differ")
     position = {node: k for k, node in enumerate(nodes)}
     members = _graph_agents(graph, agents)
-    pairs: dict[tuple[str, str], tuple[list[int], list[int]]] = {
-        (agent, kind): ([], []) for agent in members for kind in KINDS}
-    for u, v, data in graph.edges(data=True):
-        kind = data.get("kind", "knowledge")
-        if kind not in KINDS:
-            raise ModelError(f"edge {u!r} -> {v!r}: unknown kind {kind!r} (expected knowledge "
-                             "or belief)")
-        agent = data.get("agent")
-        if agent is not None and agent not in members:
-            raise ModelError(f"edge {u!r} -> {v!r}: unknown agent {agent!r} (the agents: "
-                             f"{', '.join(members) or 'none'})")
-        ends = [(position[u], position[v])]
-        if not graph.is_directed():
-            ends.append((position[v], position[u]))
-        for owner in (members if agent is None else (agent,)):
-            rows, columns = pairs[(owner, kind)]
-            for w, x in ends:
-                rows.append(w)
-                columns.append(x)
+    pairs = _edge_pairs(graph, members, position)
     n = len(names)
 
     def relation(agent: str, kind: str) -> Relation:
@@ -154,15 +177,7 @@ def from_networkx(graph: nx.Graph, agents: Iterable[str] | None = None,
     atoms = tuple(sorted(set().union(*true_keys)))
     valuation = np.array([[atom in keys for atom in atoms] for keys in true_keys],
                          dtype=bool).reshape(n, len(atoms))
-    if designated is not None:
-        chosen = []
-        for node in designated:
-            if node not in position:
-                raise ModelError(f"designated: {node!r} is not a node of the graph")
-            chosen.append(position[node])
-    else:
-        chosen = [k for k, node in enumerate(nodes) if graph.nodes[node].get("designated")]
-        chosen = chosen or list(range(n))
+    chosen = _designated_worlds(graph, nodes, position, designated)
     return KripkeModel(
         agents=members,
         world_names=names,

@@ -160,13 +160,30 @@ def _figure(drawing: _Drawing):
     beside the curve; loops are small circles at the box's corner; the legend stands outside
     the drawing, right of it.
     """
+    edges = _labelled_edges(drawing)
+    figure, axes, points, span = _canvas(drawing, edges)
+    nodes = {}
+    for node, label in enumerate(drawing.labels):
+        x, y = points[node]
+        nodes[node] = axes.text(x, y, label, ha="center", va="center", fontsize=_FONT_SIZE,
+                                zorder=4, bbox={"boxstyle": "round,pad=0.4", "fc": "white",
+                                                "ec": "black", "lw": 1.0})
+    _fit_boxes(figure, axes, list(nodes.values()), margin=0.08 * span)
+    boxes = _Boxes(axes, points, nodes, axes.transData.inverted())
+    boxes.add_rings(sorted(drawing.designated))
+    edge_labels = [boxes.draw_edge(*edge) for edge in edges]
+    return figure, {"nodes": nodes, "rings": boxes.rings, "edge_labels": edge_labels,
+                    "legend": _legend(axes, drawing)}
+
+
+def _canvas(drawing: _Drawing, edges: list):
+    """The figure, its axes, the nodes' positions (a spring layout) and the layout's span: a
+    figure sized for a grid of about sqrt(n) labels a side, with room between them."""
     import matplotlib.pyplot as plt
     import networkx as nx
-    from matplotlib.patches import Ellipse, FancyBboxPatch
 
     graph = nx.Graph()
     graph.add_nodes_from(range(drawing.size))
-    edges = _labelled_edges(drawing)
     graph.add_edges_from((s, t) for s, t, *_ in edges if s != t)
     positions = (nx.spring_layout(graph, seed=0, k=2.0 / np.sqrt(drawing.size))
                  if drawing.size > 1 else {0: np.zeros(2)})
@@ -186,70 +203,69 @@ def _figure(drawing: _Drawing):
     axes.set_xlim(low[0] - margin, high[0] + margin)
     axes.set_ylim(low[1] - margin, high[1] + margin)
     axes.set_axis_off()
-    nodes = {}
-    for node, label in enumerate(drawing.labels):
-        x, y = points[node]
-        nodes[node] = axes.text(x, y, label, ha="center", va="center", fontsize=_FONT_SIZE,
-                                zorder=4, bbox={"boxstyle": "round,pad=0.4", "fc": "white",
-                                                "ec": "black", "lw": 1.0})
-    _fit_boxes(figure, axes, list(nodes.values()), margin=0.08 * span)
-    to_data = axes.transData.inverted()
-    # The double ring of a designated node: a second box, a few pixels outside the first.
-    rings = {}
-    for node in sorted(drawing.designated):
-        inner = nodes[node].get_bbox_patch().get_window_extent()
-        (x0, y0), (x1, y1) = to_data.transform(
-            [(inner.x0 - _RING_PIXELS, inner.y0 - _RING_PIXELS),
-             (inner.x1 + _RING_PIXELS, inner.y1 + _RING_PIXELS)])
-        rings[node] = axes.add_patch(FancyBboxPatch(
-            (x0, y0), x1 - x0, y1 - y0, boxstyle="round,pad=0,rounding_size=0.01",
-            mutation_aspect=(y1 - y0) / max(x1 - x0, 1e-12), fc="white", ec="black", lw=1.0,
-            zorder=3))
+    return figure, axes, points, span
 
-    def outer_box(node: int):
-        if node in rings:
-            return rings[node].get_window_extent()
-        return nodes[node].get_bbox_patch().get_window_extent()
 
-    def corner(node: int) -> np.ndarray:
-        box = outer_box(node)
-        return to_data.transform((box.x1, box.y1))
+class _Boxes:
+    """The node boxes on the axes (with the rings of designated nodes), and the edges drawn
+    between their borders."""
 
-    def border(node: int, towards: np.ndarray) -> np.ndarray:
+    def __init__(self, axes, points: np.ndarray, nodes: dict, to_data) -> None:
+        self.axes, self.points, self.nodes, self.to_data = axes, points, nodes, to_data
+        self.rings: dict = {}
+        self.pair_count: dict[tuple[int, int], int] = {}
+
+    def add_rings(self, designated: list[int]) -> None:
+        """The double ring of a designated node: a second box, a few pixels outside the first."""
+        from matplotlib.patches import FancyBboxPatch
+
+        for node in designated:
+            inner = self.nodes[node].get_bbox_patch().get_window_extent()
+            (x0, y0), (x1, y1) = self.to_data.transform(
+                [(inner.x0 - _RING_PIXELS, inner.y0 - _RING_PIXELS),
+                 (inner.x1 + _RING_PIXELS, inner.y1 + _RING_PIXELS)])
+            self.rings[node] = self.axes.add_patch(FancyBboxPatch(
+                (x0, y0), x1 - x0, y1 - y0, boxstyle="round,pad=0,rounding_size=0.01",
+                mutation_aspect=(y1 - y0) / max(x1 - x0, 1e-12), fc="white", ec="black",
+                lw=1.0, zorder=3))
+
+    def outer_box(self, node: int):
+        """The node's outermost box (its ring if designated), in display units."""
+        if node in self.rings:
+            return self.rings[node].get_window_extent()
+        return self.nodes[node].get_bbox_patch().get_window_extent()
+
+    def corner(self, node: int) -> np.ndarray:
+        """The top right corner of the node's outer box, in data units."""
+        box = self.outer_box(node)
+        return self.to_data.transform((box.x1, box.y1))
+
+    def border(self, node: int, towards: np.ndarray) -> np.ndarray:
         """Where the line from the node's centre to ``towards`` leaves its (outer) box."""
-        box = to_data.transform(outer_box(node))
+        box = self.to_data.transform(self.outer_box(node))
         half = np.abs(box[1] - box[0]) / 2
-        direction = towards - points[node]
+        direction = towards - self.points[node]
         scale = min((half[k] / abs(direction[k]) for k in (0, 1) if direction[k] != 0),
                     default=0.0)
-        return points[node] + min(scale, 1.0) * direction
+        return self.points[node] + min(scale, 1.0) * direction
 
-    edge_labels = []
-    pair_count: dict[tuple[int, int], int] = {}
-    for source, target, agent, colour, undirected, is_belief in edges:
+    def draw_edge(self, source: int, target: int, agent: str, colour: str, undirected: bool,
+                  is_belief: bool):
+        """Draw one edge (a loop, or a curve bent apart from its parallel edges) and return
+        its label."""
         style = "--" if is_belief else "-"
         text = _edge_label(agent, is_belief)
         if source == target:
-            seen = pair_count.get((source, source), 0)
-            pair_count[(source, source)] = seen + 1
-            # A small circle (round on screen: its radius in data units per axis) at the box's
-            # top right corner, the next loop of the node beside it.
-            rx, ry = np.abs(to_data.transform((_LOOP_PIXELS, _LOOP_PIXELS))
-                            - to_data.transform((0.0, 0.0)))
-            centre = corner(source) + np.array([rx * (0.6 + 2.4 * seen), 0.0])
-            axes.add_patch(Ellipse(tuple(centre), 2 * rx, 2 * ry, fill=False, ec=colour,
-                                   ls=style, lw=1.0, zorder=2))
-            edge_labels.append(axes.text(centre[0] + 1.2 * rx, centre[1] + ry, text,
-                                         color=colour, fontsize=_FONT_SIZE - 1, zorder=5))
-            continue
+            return self._draw_loop(source, colour, style, text)
+        axes, points = self.axes, self.points
         key = (min(source, target), max(source, target))
-        seen = pair_count.get(key, 0)
-        pair_count[key] = seen + 1
+        seen = self.pair_count.get(key, 0)
+        self.pair_count[key] = seen + 1
         # Parallel edges of one pair bend apart: +r, -r, +2r, ... (sides fixed by the pair).
         rad = 0.18 * (1 + seen // 2) * (1 if seen % 2 == 0 else -1)
         rad = rad if source < target else -rad
-        start = border(source, points[target])
-        end = border(target, points[source])
+        start = self.border(source, points[target])
+        end = self.border(target, points[source])
         curve = {"shrinkA": 0, "shrinkB": 0, "connectionstyle": f"arc3,rad={rad}"}
         axes.annotate("", xy=end, xytext=start, zorder=1,
                       arrowprops={**curve, "arrowstyle": "-", "linestyle": style, "lw": 1.2,
@@ -261,18 +277,37 @@ def _figure(drawing: _Drawing):
         # The middle of the quadratic curve lies half of rad beside the chord's middle.
         offset = 0.5 * rad * np.array([end[1] - start[1], start[0] - end[0]])
         where = (start + end) / 2 + offset
-        edge_labels.append(axes.text(where[0], where[1], text, color=colour, ha="center",
-                                     va="center", fontsize=_FONT_SIZE - 1, zorder=5,
-                                     bbox={"boxstyle": "round,pad=0.1", "fc": "white",
-                                           "ec": "none", "alpha": 0.8}))
+        return axes.text(where[0], where[1], text, color=colour, ha="center", va="center",
+                         fontsize=_FONT_SIZE - 1, zorder=5,
+                         bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none",
+                               "alpha": 0.8})
+
+    def _draw_loop(self, node: int, colour: str, style: str, text: str):
+        """A small circle (round on screen: its radius in data units per axis) at the box's
+        top right corner, the next loop of the node beside it; returns its label."""
+        from matplotlib.patches import Ellipse
+
+        seen = self.pair_count.get((node, node), 0)
+        self.pair_count[(node, node)] = seen + 1
+        rx, ry = np.abs(self.to_data.transform((_LOOP_PIXELS, _LOOP_PIXELS))
+                        - self.to_data.transform((0.0, 0.0)))
+        centre = self.corner(node) + np.array([rx * (0.6 + 2.4 * seen), 0.0])
+        self.axes.add_patch(Ellipse(tuple(centre), 2 * rx, 2 * ry, fill=False, ec=colour,
+                                    ls=style, lw=1.0, zorder=2))
+        return self.axes.text(centre[0] + 1.2 * rx, centre[1] + ry, text, color=colour,
+                              fontsize=_FONT_SIZE - 1, zorder=5)
+
+
+def _legend(axes, drawing: _Drawing):
+    """The agents' colours (and the dashes of belief), outside the drawing, right of it."""
+    import matplotlib.pyplot as plt
+
     handles = [plt.Line2D([], [], color=PALETTE[i % len(PALETTE)], label=agent)
                for i, agent in enumerate(drawing.agents)]
     if any(agent in drawing.belief for agent in drawing.agents):
         handles.append(plt.Line2D([], [], color="black", ls="--", label="belief (B)"))
-    legend = axes.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
-                         borderaxespad=0.0, fontsize=_FONT_SIZE, frameon=False)
-    return figure, {"nodes": nodes, "rings": rings, "edge_labels": edge_labels,
-                    "legend": legend}
+    return axes.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                       borderaxespad=0.0, fontsize=_FONT_SIZE, frameon=False)
 
 
 def _fit_boxes(figure, axes, texts, margin: float) -> None:

@@ -51,7 +51,7 @@ from del_core.syntax.formula import (
 )
 
 if TYPE_CHECKING:
-    from lark import Lark
+    from lark import Lark, Token
 
     from del_core.symbolic.structures import KnowledgeStructure
 
@@ -111,128 +111,133 @@ def _xor(left: Formula, right: Formula) -> Formula:
     return Not(Iff(left, right))
 
 
+class _FormulaRules:
+    """Tree nodes to formulas, applied while parsing (no second pass): the methods of the
+    Lark transformer :func:`_make_transformer` builds (Lark is imported only then)."""
+
+    def int_list(self, items: list[Token]) -> list[Token]:
+        return list(items)
+
+    def names(self, items: list[Token]) -> tuple[str, ...]:
+        for item in items:
+            if not is_name(str(item)):
+                raise _Unsupported(f"agent name {str(item)!r} is not a name of our "
+                                   "language (it is a keyword or has a modal prefix)",
+                                   item.line, item.column)
+        return tuple(str(item) for item in items)
+
+    def group(self, items: list[tuple[str, ...]]) -> tuple[str, ...]:
+        return items[0]
+
+    def form_list(self, items: list[Formula]) -> list[Formula]:
+        return list(items)
+
+    def top(self, _: list[Any]) -> Formula:
+        return Top()
+
+    def bot(self, _: list[Any]) -> Formula:
+        return Bottom()
+
+    def variable(self, items: list[Token]) -> Formula:
+        return variable_atom(items[0])
+
+    def parenthesised(self, items: list[list[Formula]]) -> Formula | list[Formula]:
+        formulas = items[0]
+        return formulas[0] if len(formulas) == 1 else formulas
+
+    def all_of(self, items: list[list[Formula]]) -> Formula:
+        return _conjunction(items[0])
+
+    def any_of(self, items: list[list[Formula]]) -> Formula:
+        return _disjunction(items[0])
+
+    def parity(self, items: list[list[Formula]]) -> Formula:
+        result = items[0][0]
+        for formula in items[0][1:]:
+            result = _xor(result, formula)
+        return result
+
+    def one_of(self, items: list[list[Formula]]) -> Formula:
+        formulas = items[0]
+        return _disjunction([
+            _conjunction([f if i == j else Not(f) for j, f in enumerate(formulas)])
+            for i in range(len(formulas))])
+
+    def implies(self, items: list[Formula]) -> Formula:
+        return Implies(items[0], items[1])
+
+    def iff(self, items: list[Formula]) -> Formula:
+        return Iff(items[0], items[1])
+
+    def conj(self, items: list[Formula]) -> Formula:
+        left = items[0].operands if isinstance(items[0], And) else (items[0],)
+        return And((*left, items[1]))
+
+    def disj(self, items: list[Formula]) -> Formula:
+        left = items[0].operands if isinstance(items[0], Or) else (items[0],)
+        return Or((*left, items[1]))
+
+    def neg(self, items: list[Any]) -> Formula:
+        return Not(items[1])
+
+    def _agent(self, token: Token) -> str:
+        if not is_name(str(token)):
+            raise _Unsupported(f"agent name {str(token)!r} is not a name of our language",
+                               token.line, token.column)
+        return str(token)
+
+    def knows(self, items: list[Any]) -> Formula:
+        return Knows(self._agent(items[0]), items[-1])
+
+    def knows_whether(self, items: list[Any]) -> Formula:
+        agent, operand = self._agent(items[0]), items[-1]
+        if isinstance(operand, list):  # "a knows whether (f, g)": each of them
+            return _conjunction([KnowsWhether(agent, f) for f in operand])
+        return KnowsWhether(agent, operand)
+
+    def common(self, items: list[Any]) -> Formula:
+        return CommonKnowledge(items[0], items[-1])
+
+    def common_whether(self, items: list[Any]) -> Formula:
+        return Or((CommonKnowledge(items[0], items[-1]),
+                   CommonKnowledge(items[0], Not(items[-1]))))
+
+    def distributed(self, items: list[Any]) -> Formula:
+        return DistributedKnowledge(items[0], items[-1])
+
+    def distributed_whether(self, items: list[Any]) -> Formula:
+        return Or((DistributedKnowledge(items[0], items[-1]),
+                   DistributedKnowledge(items[0], Not(items[-1]))))
+
+    def announce(self, items: list[Formula]) -> Formula:
+        return Announcement(items[0], items[1])
+
+    def announce_dual(self, items: list[Formula]) -> Formula:
+        return AnnouncementDual(items[0], items[1])
+
+    def announce_whether(self, items: list[Formula]) -> Formula:
+        return And((Announcement(items[0], items[1]),
+                    Announcement(Not(items[0]), items[1])))
+
+    def announce_whether_dual(self, items: list[Formula]) -> Formula:
+        return Or((AnnouncementDual(items[0], items[1]),
+                   AnnouncementDual(Not(items[0]), items[1])))
+
+    def __default__(self, data: Any, children: list[Any], meta: Any) -> Any:
+        if str(data) in ("group_announcement", "quantifier"):
+            what = ("announcements to a group ([alice ! f])" if data == "group_announcement"
+                    else "Boolean quantifiers (ForAll, Exists)")
+            token = next(c for c in _tokens(children))
+            raise _Unsupported(f"SMCDEL's {what} have no counterpart in del_core's "
+                               "language", token.line, token.column)
+        return super().__default__(data, children, meta)
+
+
 def _make_transformer() -> Any:
-    from lark import Token, Transformer
+    from lark import Transformer
 
-    class ToFormulas(Transformer):
-        """Tree nodes to formulas, applied while parsing (no second pass)."""
-
-        def int_list(self, items: list[Token]) -> list[Token]:
-            return list(items)
-
-        def names(self, items: list[Token]) -> tuple[str, ...]:
-            for item in items:
-                if not is_name(str(item)):
-                    raise _Unsupported(f"agent name {str(item)!r} is not a name of our "
-                                       "language (it is a keyword or has a modal prefix)",
-                                       item.line, item.column)
-            return tuple(str(item) for item in items)
-
-        def group(self, items: list[tuple[str, ...]]) -> tuple[str, ...]:
-            return items[0]
-
-        def form_list(self, items: list[Formula]) -> list[Formula]:
-            return list(items)
-
-        def top(self, _: list[Any]) -> Formula:
-            return Top()
-
-        def bot(self, _: list[Any]) -> Formula:
-            return Bottom()
-
-        def variable(self, items: list[Token]) -> Formula:
-            return variable_atom(items[0])
-
-        def parenthesised(self, items: list[list[Formula]]) -> Formula | list[Formula]:
-            formulas = items[0]
-            return formulas[0] if len(formulas) == 1 else formulas
-
-        def all_of(self, items: list[list[Formula]]) -> Formula:
-            return _conjunction(items[0])
-
-        def any_of(self, items: list[list[Formula]]) -> Formula:
-            return _disjunction(items[0])
-
-        def parity(self, items: list[list[Formula]]) -> Formula:
-            result = items[0][0]
-            for formula in items[0][1:]:
-                result = _xor(result, formula)
-            return result
-
-        def one_of(self, items: list[list[Formula]]) -> Formula:
-            formulas = items[0]
-            return _disjunction([
-                _conjunction([f if i == j else Not(f) for j, f in enumerate(formulas)])
-                for i in range(len(formulas))])
-
-        def implies(self, items: list[Formula]) -> Formula:
-            return Implies(items[0], items[1])
-
-        def iff(self, items: list[Formula]) -> Formula:
-            return Iff(items[0], items[1])
-
-        def conj(self, items: list[Formula]) -> Formula:
-            left = items[0].operands if isinstance(items[0], And) else (items[0],)
-            return And((*left, items[1]))
-
-        def disj(self, items: list[Formula]) -> Formula:
-            left = items[0].operands if isinstance(items[0], Or) else (items[0],)
-            return Or((*left, items[1]))
-
-        def neg(self, items: list[Any]) -> Formula:
-            return Not(items[1])
-
-        def _agent(self, token: Token) -> str:
-            if not is_name(str(token)):
-                raise _Unsupported(f"agent name {str(token)!r} is not a name of our language",
-                                   token.line, token.column)
-            return str(token)
-
-        def knows(self, items: list[Any]) -> Formula:
-            return Knows(self._agent(items[0]), items[-1])
-
-        def knows_whether(self, items: list[Any]) -> Formula:
-            agent, operand = self._agent(items[0]), items[-1]
-            if isinstance(operand, list):  # "a knows whether (f, g)": each of them
-                return _conjunction([KnowsWhether(agent, f) for f in operand])
-            return KnowsWhether(agent, operand)
-
-        def common(self, items: list[Any]) -> Formula:
-            return CommonKnowledge(items[0], items[-1])
-
-        def common_whether(self, items: list[Any]) -> Formula:
-            return Or((CommonKnowledge(items[0], items[-1]),
-                       CommonKnowledge(items[0], Not(items[-1]))))
-
-        def distributed(self, items: list[Any]) -> Formula:
-            return DistributedKnowledge(items[0], items[-1])
-
-        def distributed_whether(self, items: list[Any]) -> Formula:
-            return Or((DistributedKnowledge(items[0], items[-1]),
-                       DistributedKnowledge(items[0], Not(items[-1]))))
-
-        def announce(self, items: list[Formula]) -> Formula:
-            return Announcement(items[0], items[1])
-
-        def announce_dual(self, items: list[Formula]) -> Formula:
-            return AnnouncementDual(items[0], items[1])
-
-        def announce_whether(self, items: list[Formula]) -> Formula:
-            return And((Announcement(items[0], items[1]),
-                        Announcement(Not(items[0]), items[1])))
-
-        def announce_whether_dual(self, items: list[Formula]) -> Formula:
-            return Or((AnnouncementDual(items[0], items[1]),
-                       AnnouncementDual(Not(items[0]), items[1])))
-
-        def __default__(self, data: Any, children: list[Any], meta: Any) -> Any:
-            if str(data) in ("group_announcement", "quantifier"):
-                what = ("announcements to a group ([alice ! f])" if data == "group_announcement"
-                        else "Boolean quantifiers (ForAll, Exists)")
-                token = next(c for c in _tokens(children))
-                raise _Unsupported(f"SMCDEL's {what} have no counterpart in del_core's "
-                                   "language", token.line, token.column)
-            return super().__default__(data, children, meta)
+    class ToFormulas(_FormulaRules, Transformer):
+        """The rules as a Lark transformer."""
 
     return ToFormulas()
 

@@ -238,13 +238,6 @@ def _expand(task: _Task) -> tuple[bool, str, list[_Task]]:
     checker, w, node = task.checker, task.world, task.formula
     holds = _value(checker, w, node)
     model = checker.model
-    names = model.world_names
-
-    def at(world: int, formula: Formula, path: tuple[tuple[str, str], ...] = ()) -> _Task:
-        return _Task(checker, world, formula, path, task.after)
-
-    def value(formula: Formula) -> bool:
-        return _value(checker, w, formula)
 
     match node:
         case Top() | Bottom():
@@ -252,22 +245,61 @@ def _expand(task: _Task) -> tuple[bool, str, list[_Task]]:
         case AtomicFormula():
             unknown = node.key not in model.atoms
             return holds, "the model never mentions it" if unknown else "", []
+        case Announcement(announced=announced, operand=operand) | AnnouncementDual(
+                announced=announced, operand=operand):
+            if not _value(checker, w, announced):
+                return holds, "", [_at(task, w, announced)]
+            restriction = checker.after_announcement(announced)
+            inner = int(np.searchsorted(restriction.kept, w))
+            after = f"{task.after}[!{announced}]"
+            return holds, "", [_at(task, w, announced),
+                               _Task(restriction.checker, inner, operand, (), after)]
+        case EventUpdate(operand=operand) | EventUpdateDual(operand=operand):
+            return _expand_event(task, node, operand, holds)
+    for expand in (_expand_boolean, _expand_agent, _expand_group):
+        expanded = expand(task, node, holds)
+        if expanded is not None:
+            return expanded
+    raise TypeError(f"cannot explain a {type(node).__name__} formula")
+
+
+def _at(task: _Task, world: int, formula: Formula, path: tuple[tuple[str, str], ...] = ()
+        ) -> _Task:
+    """A sub-task on the task's model: ``formula`` at ``world``, reached along ``path``."""
+    return _Task(task.checker, world, formula, path, task.after)
+
+
+def _expand_boolean(task: _Task, node: Formula, holds: bool
+                    ) -> tuple[bool, str, list[_Task]] | None:
+    """A negation or a connective: the operands that decide its value."""
+    checker, w = task.checker, task.world
+    match node:
         case Not(operand=operand):
-            return holds, "", [at(w, operand)]
+            return holds, "", [_at(task, w, operand)]
         case And(operands=operands):
             if holds:
-                return holds, "", [at(w, operand) for operand in operands]
-            return holds, "", [at(w, next(o for o in operands if not value(o)))]
+                return holds, "", [_at(task, w, operand) for operand in operands]
+            return holds, "", [_at(task, w, next(o for o in operands if not _value(checker, w, o)))]
         case Or(operands=operands):
             if not holds:
-                return holds, "", [at(w, operand) for operand in operands]
-            return holds, "", [at(w, next(o for o in operands if value(o)))]
+                return holds, "", [_at(task, w, operand) for operand in operands]
+            return holds, "", [_at(task, w, next(o for o in operands if _value(checker, w, o)))]
         case Implies(left=left, right=right):
             if not holds:
-                return holds, "", [at(w, left), at(w, right)]
-            return holds, "", [at(w, left) if not value(left) else at(w, right)]
+                return holds, "", [_at(task, w, left), _at(task, w, right)]
+            decisive = left if not _value(checker, w, left) else right
+            return holds, "", [_at(task, w, decisive)]
         case Iff(left=left, right=right):
-            return holds, "", [at(w, left), at(w, right)]
+            return holds, "", [_at(task, w, left), _at(task, w, right)]
+    return None
+
+
+def _expand_agent(task: _Task, node: Formula, holds: bool
+                  ) -> tuple[bool, str, list[_Task]] | None:
+    """``K_a``, ``B_a``, ``Kw_a``: the worlds the agent considers possible, or the witnesses."""
+    checker, w = task.checker, task.world
+    names = checker.model.world_names
+    match node:
         case Knows(agent=agent, operand=operand) | Believes(agent=agent, operand=operand):
             kind = KNOWLEDGE if isinstance(node, Knows) else BELIEF
             successors = checker.relations((agent,), kind)[0].successors(w)
@@ -278,7 +310,7 @@ def _expand(task: _Task) -> tuple[bool, str, list[_Task]]:
                 return holds, (f"{operand} holds at every world {agent} {verb} possible: "
                                f"{_listing(names, successors)}"), []
             witness = _failing_successor(checker, w, successors, operand)
-            return holds, "", [at(witness, operand, ((agent, names[witness]),))]
+            return holds, "", [_at(task, witness, operand, ((agent, names[witness]),))]
         case KnowsWhether(agent=agent, operand=operand):
             successors = checker.relations((agent,))[0].successors(w)
             values = checker.extension(operand)[successors]
@@ -288,13 +320,22 @@ def _expand(task: _Task) -> tuple[bool, str, list[_Task]]:
                                f"possible: {_listing(names, successors)}"), []
             true_world = int(successors[values][0])
             false_world = int(successors[~values][0])
-            return holds, "", [at(true_world, operand, ((agent, names[true_world]),)),
-                               at(false_world, operand, ((agent, names[false_world]),))]
+            return holds, "", [_at(task, true_world, operand, ((agent, names[true_world]),)),
+                               _at(task, false_world, operand, ((agent, names[false_world]),))]
+    return None
+
+
+def _expand_group(task: _Task, node: Formula, holds: bool
+                  ) -> tuple[bool, str, list[_Task]] | None:
+    """``E_G``, ``D_G``, ``C_G``, ``CB_G``: the ignorant agent, the common successors, or a path."""
+    checker, w = task.checker, task.world
+    names = checker.model.world_names
+    match node:
         case EverybodyKnows(group=group, operand=operand):
             if holds:
-                return holds, "", [at(w, Knows(agent, operand)) for agent in group]
-            ignorant = next(a for a in group if not value(Knows(a, operand)))
-            return holds, "", [at(w, Knows(ignorant, operand))]
+                return holds, "", [_at(task, w, Knows(agent, operand)) for agent in group]
+            ignorant = next(a for a in group if not _value(checker, w, Knows(a, operand)))
+            return holds, "", [_at(task, w, Knows(ignorant, operand))]
         case DistributedKnowledge(group=group, operand=operand):
             successors = checker.intersection(group).successors(w)
             label = "{" + ",".join(group) + "}"
@@ -304,7 +345,7 @@ def _expand(task: _Task) -> tuple[bool, str, list[_Task]]:
                 return holds, (f"{operand} holds at every world all of {label} consider "
                                f"possible: {_listing(names, successors)}"), []
             witness = _failing_successor(checker, w, successors, operand)
-            return holds, "", [at(witness, operand, ((label, names[witness]),))]
+            return holds, "", [_at(task, witness, operand, ((label, names[witness]),))]
         case CommonKnowledge(group=group, operand=operand) | CommonBelief(
                 group=group, operand=operand):
             kind = KNOWLEDGE if isinstance(node, CommonKnowledge) else BELIEF
@@ -316,19 +357,8 @@ def _expand(task: _Task) -> tuple[bool, str, list[_Task]]:
             steps = closure.path_to(w, ~checker.extension(operand))
             assert steps is not None, "a false C or CB has a path to a failing world"
             path = tuple((agent, names[v]) for agent, v in steps)
-            return holds, "", [at(steps[-1][1], operand, path)]
-        case Announcement(announced=announced, operand=operand) | AnnouncementDual(
-                announced=announced, operand=operand):
-            if not value(announced):
-                return holds, "", [at(w, announced)]
-            restriction = checker.after_announcement(announced)
-            inner = int(np.searchsorted(restriction.kept, w))
-            after = f"{task.after}[!{announced}]"
-            return holds, "", [at(w, announced),
-                               _Task(restriction.checker, inner, operand, (), after)]
-        case EventUpdate(operand=operand) | EventUpdateDual(operand=operand):
-            return _expand_event(task, node, operand, holds)
-    raise TypeError(f"cannot explain a {type(node).__name__} formula")
+            return holds, "", [_at(task, steps[-1][1], operand, path)]
+    return None
 
 
 def _failing_successor(checker: Checker, world: int, successors: np.ndarray,
