@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -24,10 +24,8 @@ from del_core import Believes, Checker, EventModel, Formula, Knows, KripkeModel
 from epiplan.epistemic.events import advance_event, meeting_event
 from epiplan.epistemic.names import TeamShape
 
-if TYPE_CHECKING:
-    from epiplan.epistemic.state import EpistemicState
-
-__all__ = ["Decisions", "Strategy", "PaperStrategy", "PAPER_STRATEGY", "Queries", "queries"]
+__all__ = ["PAPER_STRATEGY", "Decisions", "PaperStrategy", "Queries", "RobotModel", "Strategy",
+           "queries"]
 
 
 @dataclass(frozen=True)
@@ -98,6 +96,21 @@ def tracked_behaviours(shape: TeamShape, model: KripkeModel) -> np.ndarray:
     return tracks
 
 
+class RobotModel(Protocol):
+    """What a strategy reads of a robot's epistemic state (an
+    :class:`~epiplan.epistemic.state.EpistemicState` is one): the team's shape, the robot, and
+    a checker over the robot's own model."""
+
+    @property
+    def shape(self) -> TeamShape: ...
+
+    @property
+    def robot(self) -> int: ...
+
+    @property
+    def checker(self) -> Checker: ...
+
+
 @runtime_checkable
 class Strategy(Protocol):
     """What a consensus strategy decides: the meeting and advance event models, the
@@ -118,7 +131,7 @@ class Strategy(Protocol):
         """A rank per world, lower is more likely: what a contradicted robot comes to believe."""
         ...
 
-    def decisions(self, state: EpistemicState) -> Decisions:
+    def decisions(self, state: RobotModel) -> Decisions:
         """What the robot of ``state`` decides from its model."""
         ...
 
@@ -142,7 +155,7 @@ class PaperStrategy:
     def plausibility(self, shape: TeamShape, model: KripkeModel) -> np.ndarray:
         return tracked_behaviours(shape, model).sum(axis=1)
 
-    def decisions(self, state: EpistemicState) -> Decisions:
+    def decisions(self, state: RobotModel) -> Decisions:
         asked = queries(state.shape, state.robot)
         checker = state.checker
         track = _the_one(checker, asked.own)
