@@ -242,6 +242,10 @@ def _summary(result: Any, written: Sequence[Path]) -> str:
              f"coverage {result.coverage:.1%}, tasks {result.tasks_done}/{result.tasks_total}, "
              f"rendezvous {result.rendezvous}, collisions {result.collisions}, "
              f"consensus violations {result.consensus_violations}",
+             f"meetings {result.meetings} ({result.meetings_attended} attended), advances "
+             f"{result.advances} ({result.advances_unfailed} with no failure), separations "
+             f"{result.separations} ({result.reunions_late} reunited late), lag p90 "
+             f"{result.lag_p90:.2f} m, apart {result.time_apart:.0%} of the time",
              f"{result.steps} steps in {result.wall_seconds:.1f} s"]
     lines += [f"wrote {path}" for path in written]
     return "\n".join(lines)

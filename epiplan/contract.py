@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Command", "Message", "Observation", "SeenTask"]
+__all__ = ["Command", "Meeting", "Message", "Observation", "Report", "SeenTask"]
 
 
 @dataclass(frozen=True)
@@ -84,3 +84,29 @@ class Command:
 
     linear_speed: float
     turn_rate: float
+
+
+@dataclass(frozen=True)
+class Meeting:
+    """A meeting a_0 a planner applied: the anchor particles ``anchor`` of the contact at time
+    ``contact`` met, and ``present`` are the robots it counted present (itself if it was at
+    its particle, and the teammates it heard say so)."""
+
+    contact: float
+    anchor: int
+    present: frozenset[int]
+
+
+@dataclass(frozen=True, eq=False)
+class Report:
+    """What a planner reports of its step for measures and pictures, never for teammates:
+    the behaviour it tracks, its anchor, its own particles ``own_particles`` ``(B, 2)``
+    (p_ii,b for every behaviour b, None before the first contact) and the meeting it applied
+    this step, if any."""
+
+    robot: int
+    time: float
+    track: int
+    anchor: int | None
+    own_particles: np.ndarray | None
+    meeting: Meeting | None = None

@@ -18,6 +18,7 @@ communication graph at the nominal range is connected, for every method), or at 
 
 from __future__ import annotations
 
+import math
 import time as clock
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -28,6 +29,7 @@ import numpy as np
 from del_core import KripkeModel
 from epiplan.config import METHODS, ConfigError, TeamConfig
 from epiplan.geometry.grid import CellState
+from epiplan.missions.measures import RendezvousMeasures
 from epiplan.planner.particles import ParticleCache
 from epiplan.planner.robot import RobotPlanner
 from epiplan.sim.env import EpiplanEnv
@@ -57,12 +59,22 @@ class MissionResult:
     rendezvous: int
     steps: int
     wall_seconds: float
+    meetings: int = 0
+    meetings_attended: int = 0
+    advances: int = 0
+    advances_unfailed: int = 0
+    separations: int = 0
+    reunions_late: int = 0
+    lag_p90: float = math.nan
+    time_apart: float = 0.0
     coverage_curve: tuple[tuple[float, float], ...] = field(default=(), repr=False)
 
     def to_dict(self, curve: bool = False) -> dict[str, Any]:
         """The result as plain values (the coverage curve only when asked)."""
         values = asdict(self)
         values.pop("coverage_curve")
+        if math.isnan(values["lag_p90"]):
+            values["lag_p90"] = None  # the team never parted: JSON has no NaN
         if curve:
             values["coverage_curve"] = [list(point) for point in self.coverage_curve]
         return values
@@ -121,6 +133,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
     _, infos = env.reset()
     agents = env.possible_agents
     counts = {"collisions": 0, "consensus": 0, "rendezvous": 0}
+    measures = RendezvousMeasures(robots, config.max_speed, 0.0)
     was_connected = True
     curve: list[tuple[float, float]] = []
     steps = round(config.time_limit / config.time_step)
@@ -148,6 +161,8 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
         _, _, _, _, infos = env.step(actions)
         counts["collisions"] += int(infos[agents[0]]["collision"])
         counts["consensus"] += int(_disagree(planners))
+        measures.step(now + config.time_step, truth.poses, truth.caps, team_connected,
+                      [planner.report() for planner in planners])
         if on_step is not None:
             on_step(_record(now + config.time_step, truth.poses, planners, team_connected,
                             truth.seen, truth.done, events))
@@ -164,7 +179,8 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
         coverage=round(truth.coverage, 6), tasks_total=len(truth.tasks),
         tasks_done=len(truth.done), collisions=counts["collisions"],
         consensus_violations=counts["consensus"], rendezvous=counts["rendezvous"], steps=step,
-        wall_seconds=round(clock.perf_counter() - started, 3), coverage_curve=tuple(curve))
+        wall_seconds=round(clock.perf_counter() - started, 3), **measures.values(),
+        coverage_curve=tuple(curve))
 
 
 def _disagree(planners: list[RobotPlanner]) -> bool:

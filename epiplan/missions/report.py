@@ -24,6 +24,7 @@ and meeting), so a gap to the ideal method shows whether exploring or gathering 
 from __future__ import annotations
 
 import json
+import math
 import os
 import statistics
 from collections import defaultdict
@@ -171,12 +172,37 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]], title: str = "Sweep summ
                          f"{len(mine)} | {median:g} | {q1:g} - {q3:g} | {to_ideal} | "
                          f"{bound:.2f} |")
         lines.append("")
+        lines += _rendezvous_table(group, methods)
         lines += [claim.line() for claim in claims(group)]
         lines.append("")
         lines += _losses(group)
         if curves and goal is not None and (split := _split_lines(group, curves, goal, methods)):
             lines += ["Where the time goes:", "", *split, ""]
     return "\n".join(lines)
+
+
+def _rendezvous_table(group: Sequence[Mapping[str, Any]], methods: Sequence[str]) -> list[str]:
+    """What happened to the rendezvous, per method (``epiplan.missions.measures``): counts
+    summed over the missions, attendance pooled, lag and time apart as medians."""
+    if any(row.get("meetings") is None for row in group):
+        return []  # a sweep written before these were measured
+    lines = ["| method | meetings | attended | advances | unfailed advances | separations | "
+             "late reunions | lag p90 m | time apart |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for method in methods:
+        mine = [r for r in group if r["method"] == method]
+        total = {name: sum(int(r[name]) for r in mine) for name in (
+            "meetings", "meetings_attended", "advances", "advances_unfailed", "separations",
+            "reunions_late")}
+        lags = [float(r["lag_p90"]) for r in mine if not math.isnan(float(r["lag_p90"]))]
+        lag = f"{statistics.median(lags):.2f}" if lags else "-"
+        apart = statistics.median(float(r["time_apart"]) for r in mine)
+        met, came = total["meetings"], total["meetings_attended"]
+        attended = f"{came} ({came / met:.0%})" if met else "0"
+        lines.append(f"| {method} | {total['meetings']} | {attended} | {total['advances']} | "
+                     f"{total['advances_unfailed']} | {total['separations']} | "
+                     f"{total['reunions_late']} | {lag} | {apart:.0%} |")
+    return [*lines, ""]
 
 
 def _figure(width: float, height: float) -> Any:

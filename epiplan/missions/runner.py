@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from epiplan.missions.grid import Mission, Sweep, SweepError, row_key
+from epiplan.missions.measures import MEASURES
 
 __all__ = ["COLUMNS", "SweepOutcome", "read_results", "run_mission_row", "run_sweep"]
 
@@ -26,9 +27,10 @@ __all__ = ["COLUMNS", "SweepOutcome", "read_results", "run_mission_row", "run_sw
 #: ``bound`` is the physical bound free area / (2 x lidar range x top speed x robots) of its map.
 COLUMNS = ("map", "seed", "method", "failures", "robots", "comm_range", "mission_time",
            "complete", "coverage", "tasks_total", "tasks_done", "collisions",
-           "consensus_violations", "rendezvous", "steps", "wall_seconds", "bound")
+           "consensus_violations", "rendezvous", "steps", "wall_seconds", "bound", *MEASURES)
 
 _RESULTS, _CURVES, _SPEC = "results.csv", "coverage.jsonl", "sweep.json"
+_FRACTIONS = ("lag_p90", "time_apart")
 
 
 def run_mission_row(mission: Mission, sweep: Sweep) -> tuple[dict[str, Any], list[list[float]]]:
@@ -87,6 +89,10 @@ def _typed(row: dict[str, str], path: Any) -> dict[str, Any]:
         for name in ("comm_range", "mission_time", "coverage", "wall_seconds", "bound"):
             values[name] = float(row[name])
         values["complete"] = {"true": True, "false": False}[row["complete"]]
+        for name in MEASURES:  # absent from sweeps written before they were measured
+            text = row.get(name)
+            values[name] = None if text in (None, "") else (
+                float(text) if name in _FRACTIONS else int(text))
         return values
     except (KeyError, ValueError, TypeError) as error:
         raise SweepError(f"{os.fspath(path)}: a row is malformed ({error}): {row}") from None
@@ -123,7 +129,7 @@ def _prepare(sweep: Sweep, out: Path, resume: bool) -> list[dict[str, Any]]:
 
 
 def _format(row: dict[str, Any]) -> dict[str, str]:
-    return {c: (str(row[c]).lower() if isinstance(row[c], bool) else
+    return {c: ("" if row[c] is None else str(row[c]).lower() if isinstance(row[c], bool) else
                 f"{row[c]:g}" if isinstance(row[c], float) else str(row[c])) for c in COLUMNS}
 
 

@@ -32,7 +32,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from epiplan.config import METHODS, ConfigError, TeamConfig
-from epiplan.contract import Command, Message, Observation, SeenTask
+from epiplan.contract import Command, Meeting, Message, Observation, Report, SeenTask
 from epiplan.epistemic import Decisions, EpistemicState, TeamShape
 from epiplan.geometry.astar import (
     StagnationDetector,
@@ -96,6 +96,7 @@ class RobotPlanner:
         self._failed_to: int | None = None
         self._sent: Message | None = None
         self._met: tuple[bytes, int] | None = None
+        self._meeting: Meeting | None = None  # the a_0 applied this step, for the report
         self._stagnation = StagnationDetector(config.stagnation_window,
                                               config.stagnation_threshold)
         self._path: np.ndarray | None = None
@@ -127,6 +128,13 @@ class RobotPlanner:
             return self.pose[:2].copy()
         return self.particles.position(self.robot, self.decisions().track).copy()
 
+    def report(self) -> Report:
+        """What the planner decided this step, for the mission's measures (not a message)."""
+        decisions = self.decisions()
+        own = None if self.particles is None else self.particles.positions[self.robot - 1]
+        return Report(self.robot, self.time, decisions.track, decisions.anchor, own,
+                      self._meeting)
+
     # -- phase 1 -------------------------------------------------------------------------------
 
     def observe(self, observation: Observation) -> Message:
@@ -142,6 +150,7 @@ class RobotPlanner:
             self.tasks.setdefault(task.identifier, task)
         self._note_done(self.pose[:2])
         self._failed_to = None
+        self._meeting = None
         self.log = []
         cap = float(observation.speed_cap)
         if cap < self.speed_cap:
@@ -266,6 +275,8 @@ class RobotPlanner:
         assert self._sent is not None
         present = self._sent.present
         seen = {m.sender for m in messages if m.present} if present else set()
+        self._meeting = Meeting(self.particles.contact.time, anchor,
+                                frozenset(seen | ({self.robot} if present else set())))
         self.epistemic = self.epistemic.met(present, seen)
         self.log.append(f"meeting of particles {anchor}: " + ("present" if present else "absent")
                         + ", anchor now " + str(self.decisions().anchor))

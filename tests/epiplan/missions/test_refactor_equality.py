@@ -1,7 +1,7 @@
 """Missions are a function of (configuration, scenario, method, seed): the fixture holds what
 `epiplan simulate --json` printed (less ``wall_seconds``) for seeds 0-5, every method, 0 and 2
 failures, with a 50 s time limit, recorded before the planner and the simulator were put
-behind one contract. Any change to what a mission does shows here, field by field; a change
+behind one contract (the fields a mission measures since are not in it). Any change to what a mission does shows here, field by field; a change
 meant to alter missions re-records the fixture and says why."""
 
 from __future__ import annotations
@@ -30,5 +30,4 @@ def test_a_mission_measures_what_it_measured_before(row):
                                 CONFIG.behaviour_speeds)
     measured = run_mission(CONFIG, scenario, row["method"], scenario.seed).to_dict()
     expected = {key: value for key, value in row.items() if key != "wall_seconds"}
-    measured.pop("wall_seconds")
-    assert measured == expected
+    assert {key: measured[key] for key in expected} == expected
