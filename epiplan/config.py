@@ -38,6 +38,7 @@ __all__ = ["METHODS", "ConfigError", "PlannerConfig", "TeamConfig", "WorldConfig
 METHODS = ("epistemic", "connected", "ideal")
 _CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight"),
             "group_events": ("auto", "on", "off"), "rendezvous_pull": ("geodesic", "straight")}
+_RANGES = {"meeting_grace": (0.0, 10.0)}  # fields with a closed range of their own
 GROUP_EVENTS_UP_TO = 3  # robots: "auto" applies group events in teams this small
 
 
@@ -100,6 +101,8 @@ class PlannerConfig:
     # authors' 7.5 m of 10 m: particles see each other as robots would (paper), so a meeting
     # puts robots at their particles within range (at 5 m, 7.5 m meetings passed unheard)
     presence_fraction: float = 0.25  # ours: present within a quarter of the communication range
+    meeting_grace: float = 8.0  # ours: a meeting is judged this long after the anchor particles
+    # meet (at most 10 s; 0: at once), so robots at their particles come into range first
     gap_reading: str = "paper"  # ours: "paper" (one GAP per particle) or "behaviour"
     frontier_pull: str = "geodesic"  # ours: F1 along grid paths ("straight": eq:gotofront)
     rendezvous_pull: str = "geodesic"  # ours: F2 after tau along grid paths to the cell C reaches
@@ -172,6 +175,12 @@ def _check_fields(config: Any, kind: type) -> None:
             if value not in _CHOICES[field.name]:
                 options = " or ".join(repr(c) for c in _CHOICES[field.name])
                 raise ConfigError(f"{field.name}: {options}, not {value!r}")
+        elif field.name in _RANGES:
+            low, high = _RANGES[field.name]
+            if isinstance(value, bool) or not isinstance(value, int | float) or not (
+                    low <= value <= high):
+                raise ConfigError(f"{field.name}: a number from {low:g} to {high:g} s, not "
+                                  f"{value!r}")
         elif field.name == "line_of_sight":
             if not isinstance(value, bool):
                 raise ConfigError(f"line_of_sight: true or false, not {value!r}")

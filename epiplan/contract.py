@@ -88,25 +88,31 @@ class Command:
 
 @dataclass(frozen=True)
 class Meeting:
-    """A meeting a_0 a planner applied: the anchor particles ``anchor`` of the contact at time
-    ``contact`` met, and ``present`` are the robots it counted present (itself if it was at
-    its particle, and the teammates it heard say so)."""
+    """A meeting of the anchor particles ``anchor`` of the contact at time ``contact``, which
+    started (the particles within the meeting distance) at ``start``; ``present``: the robots
+    the planner counted present when it judged the meeting (itself if it was at its particle,
+    and the teammates it heard say so; everyone when the team reunited in the grace period,
+    the paper's case iv)."""
 
     contact: float
     anchor: int
-    present: frozenset[int]
+    start: float
+    present: frozenset[int] = frozenset()
 
 
 @dataclass(frozen=True, eq=False)
 class Report:
     """What a planner reports of its step for measures and pictures, never for teammates:
-    the behaviour it tracks, its anchor, its own particles ``own_particles`` ``(B, 2)``
-    (p_ii,b for every behaviour b, None before the first contact) and the meeting it applied
-    this step, if any."""
+    the behaviour it tracks, its anchor, the time of the contact its particles come from, its
+    own particles ``own_particles`` ``(B, 2)`` (p_ii,b for every behaviour b; None before the
+    first contact), the meeting it judged this step (a_0, or a reunion in the grace period)
+    and the meeting in its grace period, if any."""
 
     robot: int
     time: float
     track: int
     anchor: int | None
+    contact: float | None
     own_particles: np.ndarray | None
     meeting: Meeting | None = None
+    pending: Meeting | None = None

@@ -4,12 +4,14 @@ The mission driver feeds :class:`RendezvousMeasures` every step with the true po
 speed caps, whether the true communication graph is connected, and each planner's
 :class:`~epiplan.contract.Report` (never a log line). The measures:
 
-- a **meeting** is a distinct (contact, anchor) pair at which at least one robot applies a_0;
-  ``meetings`` counts them;
+- a **meeting** is a distinct (contact, anchor) pair at which at least one robot applies a_0
+  (a reunion of the whole team in a meeting's grace period is a_0 with everyone there, the
+  paper's case iv); ``meetings`` counts them;
 - ``meetings_attended``: meetings at which every robot that had not failed by then was in
   truth within :data:`ATTENDANCE_DISTANCE` (2.5 m, a quarter of the paper's 10 m range,
   whatever presence rule the planner uses) of its own anchor particle p_ii,a at some step
-  from the meeting to the end of the protocol's grace period;
+  from the meeting's start to the end of the protocol's grace period, while the particles
+  still came from the meeting's contact;
 - an **advance** is a step at which the team's anchor index increases (a jump of k counts
   once); ``advances_unfailed``: advances at which no robot judged absent (outside the present
   set of an a_0 applied at that step) had failed in truth, that is, advances no failure
@@ -24,11 +26,11 @@ speed caps, whether the true communication graph is connected, and each planner'
 >>> from epiplan.contract import Meeting, Report
 >>> measures = RendezvousMeasures(robots=2, nominal_speed=2.0, grace=0.0)
 >>> own = np.zeros((3, 2))
->>> apart = [Report(1, 1.0, 1, 1, own), Report(2, 1.0, 1, 1, own)]
+>>> apart = [Report(1, 1.0, 1, 1, 0.0, own), Report(2, 1.0, 1, 1, 0.0, own)]
 >>> measures.step(1.0, np.zeros((2, 3)), np.array([2.0, 2.0]), False, apart)
->>> met = Meeting(0.0, 1, frozenset({1}))
+>>> met = Meeting(0.0, 1, 2.0, frozenset({1}))
 >>> measures.step(2.0, np.zeros((2, 3)), np.array([2.0, 2.0]), False,
-...               [Report(1, 2.0, 2, 2, own, met), Report(2, 2.0, 2, 2, own)])
+...               [Report(1, 2.0, 2, 2, 0.0, own, met), Report(2, 2.0, 2, 2, 0.0, own)])
 >>> measures.step(3.0, np.zeros((2, 3)), np.array([2.0, 2.0]), True, apart)
 >>> values = measures.values()
 >>> values["meetings"], values["advances"], values["advances_unfailed"], values["reunions_late"]
@@ -58,12 +60,15 @@ MEASURES = ("meetings", "meetings_attended", "advances", "advances_unfailed", "s
 
 @dataclass
 class _Meeting:
-    """A meeting seen so far: when it was first applied, its anchor, and who attended."""
+    """A meeting seen so far (pending or judged): its start, its anchor, who attended, and
+    whether a planner has judged it."""
 
-    time: float
+    contact: float
+    start: float
     anchor: int
-    expected: frozenset[int]  # robots (0-based) not failed in truth at the meeting
+    expected: frozenset[int]  # robots (0-based) not failed in truth at the start
     attended: set[int] = field(default_factory=set)
+    judged: bool = False
 
 
 class RendezvousMeasures:
@@ -97,11 +102,14 @@ class RendezvousMeasures:
         self._steps += 1
         self._separation(connected)
         applied = [r.meeting for r in reports if r.meeting is not None]
-        for meeting in applied:
+        for meeting in [*applied, *(r.pending for r in reports if r.pending is not None)]:
             key = (meeting.contact, meeting.anchor)
             if key not in self._meetings:
                 expected = frozenset(int(i) for i in np.flatnonzero(~failed))
-                self._meetings[key] = _Meeting(time, meeting.anchor, expected)
+                self._meetings[key] = _Meeting(meeting.contact, meeting.start, meeting.anchor,
+                                               expected)
+        for meeting in applied:
+            self._meetings[(meeting.contact, meeting.anchor)].judged = True
         self._attendance(time, poses, reports)
         anchors = [r.anchor for r in reports if r.anchor is not None]
         anchor = max(anchors) if anchors else None
@@ -132,11 +140,12 @@ class RendezvousMeasures:
 
     def _attendance(self, time: float, poses: np.ndarray, reports: Sequence[Report]) -> None:
         for meeting in self._meetings.values():
-            if time > meeting.time + self.grace + 1e-9:
+            if time > meeting.start + self.grace + 1e-9:
                 continue
             for report in reports:
                 i = report.robot - 1
-                if report.own_particles is None or i not in meeting.expected:
+                if (report.own_particles is None or i not in meeting.expected
+                        or report.contact != meeting.contact):
                     continue
                 particle = report.own_particles[meeting.anchor - 1]
                 if np.linalg.norm(poses[i, :2] - particle) <= ATTENDANCE_DISTANCE:
@@ -144,10 +153,11 @@ class RendezvousMeasures:
 
     def values(self) -> dict[str, float | int]:
         """The measures (module docstring), as plain numbers."""
-        attended = sum(m.attended >= m.expected for m in self._meetings.values())
+        judged = [m for m in self._meetings.values() if m.judged]
+        attended = sum(m.attended >= m.expected for m in judged)
         lag = float(np.percentile(self._lags, 90)) if self._lags else math.nan
         return {
-            "meetings": len(self._meetings), "meetings_attended": attended,
+            "meetings": len(judged), "meetings_attended": attended,
             "advances": self._advances, "advances_unfailed": self._advances_unfailed,
             "separations": self._separations, "reunions_late": self._late,
             "lag_p90": round(lag, 3), "time_apart": round(self._apart_steps

@@ -28,6 +28,7 @@ its task queue, and nothing else: it learns about the world only from its
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -57,6 +58,18 @@ _PATH_STEPS = 40  # an A* detour is followed at most this many steps before repl
 _PATH_MARGIN = 0.05  # m: A* cells keep this beyond the controller's obstacle radius
 _CONNECTIVITY_MARGIN = 0.5  # m the connected baseline keeps inside the communication range
 _TETHER_BAND = 1.0  # m: within this of a tree edge's disc edge, connected robots regroup
+
+
+@dataclass(frozen=True)
+class _PendingMeeting:
+    """A meeting of the anchor particles in its grace period: its key (contact, anchor), when
+    it started, whether the robot has been at its particle, and who said they were at theirs."""
+
+    key: tuple[bytes, int]
+    anchor: int
+    start: float
+    present: bool = False
+    heard: frozenset[int] = frozenset()
 
 
 class RobotPlanner:
@@ -96,6 +109,8 @@ class RobotPlanner:
         self._failed_to: int | None = None
         self._sent: Message | None = None
         self._met: tuple[bytes, int] | None = None
+        self._pending: _PendingMeeting | None = None  # a meeting in its grace period
+        self._earliest_meeting = 0.0  # no meeting starts before (after an advance)
         self._meeting: Meeting | None = None  # the a_0 applied this step, for the report
         self._stagnation = StagnationDetector(config.stagnation_window,
                                               config.stagnation_threshold)
@@ -131,9 +146,13 @@ class RobotPlanner:
     def report(self) -> Report:
         """What the planner decided this step, for the mission's measures (not a message)."""
         decisions = self.decisions()
-        own = None if self.particles is None else self.particles.positions[self.robot - 1]
-        return Report(self.robot, self.time, decisions.track, decisions.anchor, own,
-                      self._meeting)
+        particles = self.particles
+        own = None if particles is None else particles.positions[self.robot - 1]
+        contact = None if particles is None else particles.contact.time
+        pending = None if self._pending is None or contact is None else Meeting(
+            contact, self._pending.anchor, self._pending.start)
+        return Report(self.robot, self.time, decisions.track, decisions.anchor, contact, own,
+                      self._meeting, pending)
 
     # -- phase 1 -------------------------------------------------------------------------------
 
@@ -166,6 +185,8 @@ class RobotPlanner:
             self.particles is not None and decisions.track == decisions.anchor
             and np.linalg.norm(self.pose[:2] - self.tracked_particle())
             <= self.config.presence_distance)
+        if self._pending is not None and self._pending.anchor == decisions.anchor:
+            present = present or self._pending.present  # at its particle once in the grace
         log_odds = self.grid.log_odds.copy()
         log_odds.setflags(write=False)
         obstacles = self.hits.copy()
@@ -207,7 +228,12 @@ class RobotPlanner:
         return self._command(messages, everyone)
 
     def _contact(self, messages: list[Message]) -> None:
-        """The whole team is connected: share everything, reset particles and the model."""
+        """The whole team is connected: share everything, reset particles and the model. A
+        meeting in its grace period ends so, everyone there (the paper's case iv)."""
+        if self._pending is not None and self.particles is not None:
+            self._meeting = Meeting(self.particles.contact.time, self._pending.anchor,
+                                    self._pending.start, frozenset(range(1, self.config.robots
+                                                                           + 1)))
         contact = Contact.from_messages(self.config, self.time, messages)
         caps = contact.speed_caps
         if not self.epistemic.connected or self.contact is None or (
@@ -222,7 +248,7 @@ class RobotPlanner:
         self.hits = contact.hits.copy()
         self.done |= contact.done
         self.queue = ()
-        self._met = None
+        self._met, self._pending, self._earliest_meeting = None, None, 0.0
 
     def _apart(self, messages: list[Message]) -> None:
         """The team is apart: separation, groups, failures seen, meetings."""
@@ -258,8 +284,13 @@ class RobotPlanner:
         self._queue_tasks()
 
     def _meet(self, messages: list[Message]) -> None:
-        """a_0 when the anchor particles are pairwise within the observation distance, once per
-        anchor and contact."""
+        """a_0 for the anchor particles, once per anchor and contact: the meeting starts when
+        they are pairwise within the meeting distance (no sooner than the robots could have
+        reached them after an advance), and is judged when its grace period ends, with the
+        robot present if it was at its particle at some step of it and the teammates it heard
+        say so. Everything that times it comes from the shared particles, so every robot
+        judges the same meeting at the same step; a whole-team contact in the grace reunites
+        the team instead."""
         decisions = self.decisions()
         anchor = decisions.anchor
         if anchor is None or self.particles is None:
@@ -267,19 +298,39 @@ class RobotPlanner:
         key = (self.particles.contact.digest, anchor)
         if self._met == key:
             return
-        beliefs = self.particles.common_beliefs(anchor)
-        gaps = np.linalg.norm(beliefs[:, None, :] - beliefs[None, :, :], axis=2)
-        if gaps.max() > self.config.meeting_distance:
-            return
-        self._met = key
         assert self._sent is not None
-        present = self._sent.present
-        seen = {m.sender for m in messages if m.present} if present else set()
-        self._meeting = Meeting(self.particles.contact.time, anchor,
+        pending = self._pending
+        if pending is None or pending.key != key:
+            beliefs = self.particles.common_beliefs(anchor)
+            gaps = np.linalg.norm(beliefs[:, None, :] - beliefs[None, :, :], axis=2)
+            if gaps.max() > self.config.meeting_distance or self.time < self._earliest_meeting:
+                return
+            pending = _PendingMeeting(key, anchor, self.time)
+        present = pending.present or self._sent.present
+        heard = pending.heard | {m.sender for m in messages if m.present}
+        self._pending = pending = _PendingMeeting(key, anchor, pending.start, present, heard)
+        if self.time < pending.start + self.config.meeting_grace - 1e-9:
+            return
+        self._met, self._pending = key, None
+        seen = set(heard) if present else set()
+        self._meeting = Meeting(self.particles.contact.time, anchor, pending.start,
                                 frozenset(seen | ({self.robot} if present else set())))
         self.epistemic = self.epistemic.met(present, seen)
+        after = self.decisions().anchor
+        if after is not None and after > anchor:
+            self._earliest_meeting = self.time + self._catch_up(anchor, after)
         self.log.append(f"meeting of particles {anchor}: " + ("present" if present else "absent")
-                        + ", anchor now " + str(self.decisions().anchor))
+                        + ", anchor now " + str(after))
+
+    def _catch_up(self, before: int, after: int) -> float:
+        """After the anchor moved from ``before`` to ``after``: the longest any robot needs
+        to go from its ``before`` particle to its ``after`` particle at the ``before``
+        behaviour's speed (from the shared particles and speeds, so commonly known)."""
+        assert self.particles is not None
+        speeds = self.config.particle_speed_factor * np.asarray(self.epistemic.speeds)
+        gaps = np.linalg.norm(self.particles.positions[:, before - 1]
+                              - self.particles.positions[:, after - 1], axis=1)
+        return float((gaps / np.maximum(speeds[:, before - 1], 1e-9)).max())
 
     def _queue_tasks(self) -> None:
         """While apart, the robot does the open tasks it knows that no teammate was given."""
