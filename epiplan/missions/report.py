@@ -194,7 +194,8 @@ def _rendezvous_table(group: Sequence[Mapping[str, Any]], methods: Sequence[str]
         total = {name: sum(int(r[name]) for r in mine) for name in (
             "meetings", "meetings_attended", "advances", "advances_unfailed", "separations",
             "reunions_late")}
-        lags = [float(r["lag_p90"]) for r in mine if not math.isnan(float(r["lag_p90"]))]
+        lags = [float(r["lag_p90"]) for r in mine
+                if r["lag_p90"] is not None and not math.isnan(float(r["lag_p90"]))]
         lag = f"{statistics.median(lags):.2f}" if lags else "-"
         apart = statistics.median(float(r["time_apart"]) for r in mine)
         met, came = total["meetings"], total["meetings_attended"]
