@@ -69,7 +69,7 @@ class _PendingMeeting:
     anchor: int
     start: float
     present: bool = False
-    heard: frozenset[int] = frozenset()
+    heard: tuple[tuple[int, bool], ...] = ()  # (teammate, its latest word on being there)
 
 
 class RobotPlanner:
@@ -185,7 +185,7 @@ class RobotPlanner:
             self.particles is not None and decisions.track == decisions.anchor
             and np.linalg.norm(self.pose[:2] - self.tracked_particle())
             <= self.config.presence_distance)
-        if self._pending is not None and self._pending.anchor == decisions.anchor:
+        if self._pending is not None and decisions.track == self._pending.anchor:
             present = present or self._pending.present  # at its particle once in the grace
         log_odds = self.grid.log_odds.copy()
         log_odds.setflags(write=False)
@@ -284,13 +284,14 @@ class RobotPlanner:
         self._queue_tasks()
 
     def _meet(self, messages: list[Message]) -> None:
-        """a_0 for the anchor particles, once per anchor and contact: the meeting starts when
-        they are pairwise within the meeting distance (no sooner than the robots could have
-        reached them after an advance), and is judged when its grace period ends, with the
-        robot present if it was at its particle at some step of it and the teammates it heard
-        say so. Everything that times it comes from the shared particles, so every robot
-        judges the same meeting at the same step; a whole-team contact in the grace reunites
-        the team instead."""
+        """a_0 for the anchor particles, once per anchor and contact: the meeting starts when they
+        are pairwise within the meeting distance, once the particles seek each other
+        (t_r >= tau) and no sooner than the robots could have reached them after an
+        advance, and is judged when its grace period ends, with the robot present if it
+        was at its particle at some step of it (and still tracks it) and the teammates
+        whose latest word in it was that they are. Everything that times it comes from
+        the shared particles, so every robot judges the same meeting at the same step; a
+        whole-team contact in the grace reunites the team instead."""
         decisions = self.decisions()
         anchor = decisions.anchor
         if anchor is None or self.particles is None:
@@ -303,16 +304,19 @@ class RobotPlanner:
         if pending is None or pending.key != key:
             beliefs = self.particles.common_beliefs(anchor)
             gaps = np.linalg.norm(beliefs[:, None, :] - beliefs[None, :, :], axis=2)
-            if gaps.max() > self.config.meeting_distance or self.time < self._earliest_meeting:
+            too_soon = self.time < max(self._earliest_meeting, self.particles.contact.time
+                                       + self.config.rendezvous_threshold)
+            if gaps.max() > self.config.meeting_distance or too_soon:
                 return
             pending = _PendingMeeting(key, anchor, self.time)
-        present = pending.present or self._sent.present
-        heard = pending.heard | {m.sender for m in messages if m.present}
-        self._pending = pending = _PendingMeeting(key, anchor, pending.start, present, heard)
+        present = self._sent.present or (pending.present and decisions.track == anchor)
+        heard = dict(pending.heard) | {m.sender: m.present for m in messages}
+        self._pending = pending = _PendingMeeting(key, anchor, pending.start, present,
+                                                  tuple(sorted(heard.items())))
         if self.time < pending.start + self.config.meeting_grace - 1e-9:
             return
         self._met, self._pending = key, None
-        seen = set(heard) if present else set()
+        seen = {j for j, there in heard.items() if there} if present else set()
         self._meeting = Meeting(self.particles.contact.time, anchor, pending.start,
                                 frozenset(seen | ({self.robot} if present else set())))
         self.epistemic = self.epistemic.met(present, seen)

@@ -9,6 +9,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from epiplan.contract import Meeting
 from epiplan.planner import Command, Message, Observation, RobotPlanner, SeenTask, TeamConfig
 
 SIZE = 20.0  # m: every planner's map is SIZE x SIZE
@@ -152,18 +153,39 @@ def to_the_meeting(planners: list[RobotPlanner]) -> float:
 
 
 RENDEZVOUS_SOON = dataclasses.replace(CONFIG, rendezvous_threshold=0.5)  # tau: 0.5 s, not 40
+GRACE = CONFIG.meeting_grace  # s: a meeting is judged this long after it starts (8 s)
+STEP = CONFIG.time_step
+TOLERANCE = 1e-9  # s: the planner's own slack on the end of the grace
+
+
+def in_grace(time: float, start: float, grace: float = GRACE) -> bool:
+    """Whether a step at ``time`` is inside the grace of a meeting started at ``start`` (the
+    meeting is judged at the first step at or after start + grace)."""
+    return time < start + grace - TOLERANCE
+
+
+def away_from(planner: RobotPlanner, metres: float) -> np.ndarray:
+    """A point ``metres`` above the particle the robot tracks (off it, whatever its heading)."""
+    return planner.tracked_particle() + np.array([0.0, metres])
 
 
 def test_anchor_particles_meeting_with_a_teammate_absent_advance_the_anchor():
-    """When the anchor particles meet and a teammate is not heard there (it is away from its
-    particle), a_0 then a_1: every robot moves on to the next particles, the present one and
-    the absent one alike, so their common belief stays the same."""
+    """When the anchor particles meet and a teammate is not at its particle for the whole
+    grace period (nobody hears it there), the meeting is judged when the grace ends: a_0 then
+    a_1, every robot moves on to the next particles at the same step, the present one and the
+    absent one alike, so their common belief stays the same. Before that the anchor stays."""
     first, second = connected_team(APART_START, RENDEZVOUS_SOON)
-    time = to_the_meeting([first, second])
-    here, _ = apart_step(first, time)
-    away = second.tracked_particle() + np.array([0.0, 2.0 * CONFIG.presence_distance])
-    absent, _ = apart_step(second, time, position=away)
-    assert here.present and not absent.present
+    start = time = to_the_meeting([first, second])
+    while in_grace(time, start):
+        here, _ = apart_step(first, time)
+        absent, _ = apart_step(second, time, position=away_from(
+            second, 2.0 * CONFIG.presence_distance))
+        assert here.present and not absent.present
+        assert first.decisions().anchor == second.decisions().anchor == 1
+        assert not any("meeting" in entry for entry in first.log + second.log)
+        time += STEP
+    apart_step(first, time)
+    apart_step(second, time, position=away_from(second, 2.0 * CONFIG.presence_distance))
     assert first.decisions().anchor == second.decisions().anchor == 2
     assert first.decisions().track == second.decisions().track == 2
     assert "meeting of particles 1: present, anchor now 2" in first.log
@@ -173,8 +195,9 @@ def test_anchor_particles_meeting_with_a_teammate_absent_advance_the_anchor():
 
 def test_anchor_particles_meeting_with_everyone_present_keep_the_anchor():
     """The same meeting with every robot on its particle: they are then within range, hear
-    each other (every teammate's message says present) and reunite, so the anchor stays at
-    the first particles and no a_1 is applied."""
+    each other (every teammate's message says present) and reunite at the step the meeting
+    would start, so the anchor stays at the first particles, no a_1 is applied and no meeting
+    is pending or judged (a reunion inside a grace period is pinned below)."""
     first, second = connected_team(APART_START, RENDEZVOUS_SOON)
     time = to_the_meeting([first, second])
     mine = first.observe(observation(time, first.tracked_particle()))
@@ -187,39 +210,329 @@ def test_anchor_particles_meeting_with_everyone_present_keep_the_anchor():
         assert planner.connected and "reunion: particles reset" in planner.log
         assert planner.decisions().anchor == planner.decisions().track == 1
         assert not any("meeting" in entry for entry in planner.log)
+        assert planner.report().meeting is None and planner.report().pending is None
 
 
 @pytest.mark.parametrize("teammate_present", [True, False])
 def test_a_heard_teammate_is_not_the_whole_team_at_a_meeting(teammate_present):
-    """Three robots: at a meeting robot 1 hears robot 2 (its message saying present or not)
-    but not robot 3, so someone is missing either way and the anchor advances: a teammate's
-    word that it is present does not make a part of the team the whole of it."""
-    config = TeamConfig(robots=3)
+    """Three robots: through a meeting's grace period robot 1 hears robot 2 (its message
+    saying present or not) but never robot 3, so someone is missing either way and the anchor
+    advances when the grace ends: a teammate's word that it is present does not make a part
+    of the team the whole of it."""
+    config = TeamConfig(robots=3, rendezvous_threshold=STEP)  # particles seek each other at once
     planners = connected_team([[5.0, 10.0], [6.0, 10.0], [7.0, 10.0]], config)
     first, second = planners[:2]
-    mine = first.observe(observation(0.25, first.tracked_particle()))
-    theirs = second.observe(observation(0.25, second.tracked_particle()))
-    assert mine.present and theirs.present
-    first.act([dataclasses.replace(theirs, present=teammate_present)])
-    assert "communication with A2" in first.log
+    start = time = STEP  # the particles start within the meeting distance
+    while True:
+        mine = first.observe(observation(time, first.tracked_particle()))
+        theirs = second.observe(observation(time, second.tracked_particle()))
+        assert mine.present and theirs.present
+        first.act([dataclasses.replace(theirs, present=teammate_present)])
+        second.act([mine])
+        if time == start:
+            assert "communication with A2" in first.log
+        if not in_grace(time, start):
+            break
+        assert first.decisions().anchor == 1
+        assert first.report().pending == Meeting(0.0, 1, start)
+        time += STEP
     assert "meeting of particles 1: present, anchor now 2" in first.log
+    assert first.report().meeting == Meeting(
+        0.0, 1, start, frozenset({1, 2} if teammate_present else {1}))
     assert first.decisions().anchor == first.decisions().track == 2
     assert first.decisions().believed == {2: 2, 3: 2}
 
 
 def test_meetings_at_the_last_particles_keep_the_anchor():
-    """Particles left close together meet at every anchor in turn, one meeting per step; at
-    the last particles a meeting someone misses changes nothing: there is no particle left to
-    advance to, so the anchor stays at the last one."""
-    planner = connected_team(CLOSE_START)[0]
+    """Particles left close together meet at every anchor in turn, each judged a grace period
+    after it starts; at the last particles a meeting someone misses changes nothing: there is
+    no particle left to advance to, so the anchor stays at the last one, and that meeting is
+    judged once per anchor and contact, not repeated."""
+    planner = connected_team(CLOSE_START, RENDEZVOUS_SOON)[0]
+    judged: list[tuple[float, int, int]] = []  # (time, anchor met, anchor after)
+    time = 0.0
+    while time < 36.0:
+        time += STEP
+        apart_step(planner, time)
+        meeting = planner.report().meeting
+        if meeting is not None:
+            judged.append((time, meeting.anchor, planner.decisions().anchor))
+            assert time >= meeting.start + GRACE - TOLERANCE
+    assert [(anchor, after) for _, anchor, after in judged] == [(1, 2), (2, 3), (3, 3)]
+    assert "meeting of particles 3: present, anchor now 3" not in planner.log  # long ago
+    assert planner.decisions().anchor == planner.decisions().track == 3
+    assert planner.report().pending is None  # the last meeting is not started again
+    assert time - judged[-1][0] > GRACE  # ... for longer than a grace period
+
+
+# -- (d2) meetings under the grace period -------------------------------------------------------
+
+
+def until_pending(planners: list[RobotPlanner], time: float, where=None, caps=None) -> float:
+    """Step the robots apart (hearing nobody; robot i at ``where[i](planner)`` if given, else
+    on its particle; ``caps[i]`` its speed cap) until a meeting is pending; its start."""
+    for _ in range(80):
+        time += STEP
+        for i, planner in enumerate(planners):
+            position = None if where is None or where[i] is None else where[i](planner)
+            apart_step(planner, time, position=position,
+                       speed_cap=None if caps is None else caps[i])
+        pendings = {planner.report().pending for planner in planners}
+        if pendings != {None}:
+            assert len(pendings) == 1  # every robot starts the same meeting at the same step
+            (pending,) = pendings
+            assert pending is not None and pending.start == time
+            return time
+    raise AssertionError("no meeting started")
+
+
+def test_a_robot_behind_its_particle_at_the_start_that_reaches_it_is_not_judged_absent():
+    """A nominal robot 4 m behind its particle when the meeting starts (beyond the presence
+    distance) walks onto it within the grace period; the two robots then come within range and
+    the whole team is in contact: the meeting ends as a reunion with everyone present, and the
+    anchor never advances. Judged at once (grace 0) the same robot is absent and the anchor
+    moves on at the start: the grace is what saves the lagging robot."""
+    def behind(planner: RobotPlanner) -> np.ndarray:
+        return away_from(planner, 4.0)
+
+    instant = connected_team(APART_START, dataclasses.replace(RENDEZVOUS_SOON,
+                                                              meeting_grace=0.0))
+    at_once = to_the_meeting(instant)
+    apart_step(instant[0], at_once)
+    apart_step(instant[1], at_once, position=behind(instant[1]))
+    assert "meeting of particles 1: absent, anchor now 2" in instant[1].log
+    assert instant[1].decisions().anchor == 2
+
+    first, second = connected_team(APART_START, RENDEZVOUS_SOON)
+    start = time = to_the_meeting([first, second])
+    offset = 4.0
+    reached = None
+    while offset > 0.0:  # second walks 0.5 m a step onto its particle; nobody heard
+        here, _ = apart_step(first, time)
+        assert here.present
+        there, _ = apart_step(second, time, position=away_from(second, offset))
+        assert there.present == (offset <= CONFIG.presence_distance)
+        if there.present and reached is None:
+            reached = time
+        for planner in (first, second):
+            assert planner.decisions().anchor == 1 and planner.report().meeting is None
+            assert planner.report().pending == Meeting(0.0, 1, start)
+        offset -= 0.5
+        time += STEP
+    assert reached is not None and in_grace(time, start)
+    mine = first.observe(observation(time, first.tracked_particle()))
+    theirs = second.observe(observation(time, second.tracked_particle()))
+    assert np.linalg.norm(mine.pose[:2] - theirs.pose[:2]) <= CONFIG.communication_range
+    first.act([theirs])
+    second.act([mine])
+    for planner in (first, second):
+        assert planner.connected and planner.decisions().anchor == 1
+        assert planner.report().meeting == Meeting(0.0, 1, start, frozenset({1, 2}))
+        assert planner.report().pending is None
+        assert not any("absent" in entry for entry in planner.log)
+
+
+def test_a_robot_at_its_particle_once_in_the_grace_stays_present():
+    """A robot on its particle at one step of the grace and off it (beyond the presence
+    distance) at every other says present from that step to the end of the grace, and judges
+    itself present; before it reached the particle its message said absent."""
+    first, second = connected_team(APART_START, RENDEZVOUS_SOON)
+    start = time = to_the_meeting([first, second])
+    visit = start + 2.0
+    said = []
+    while True:
+        apart_step(first, time)
+        off = 0.0 if time == visit else 2.0 * CONFIG.presence_distance
+        message, _ = apart_step(second, time, position=away_from(second, off))
+        said.append((time, message.present))
+        if not in_grace(time, start):
+            break
+        time += STEP
+    assert all(present == (when >= visit) for when, present in said)
+    assert "meeting of particles 1: present, anchor now 2" in second.log
+    assert second.report().meeting == Meeting(0.0, 1, start, frozenset({2}))
+
+
+def test_a_failed_robot_is_judged_absent_and_both_advance_at_the_same_step():
+    """Robot 2 fails (1 m/s) before the meeting and tracks its slower particle: its message
+    never says present, so at the anchor-1 meeting it is judged absent, by itself and by robot
+    1, and both anchors move to 2 at the same step, the grace period after the start."""
+    first, second = connected_team(APART_START, RENDEZVOUS_SOON)
+    for planner in (first, second):  # apart first: a cap at this step would be a connected
+        apart_step(planner, STEP)    # failure, known to robot 2 alone (see the report)
+    start = until_pending([first, second], STEP, caps=[None, 1.0])
+    assert second.decisions().track == 2 and first.decisions().track == 1
+    time = start + STEP
     anchors = []
-    for step in range(1, 5):
-        apart_step(planner, 0.25 * step)
-        anchors.append(planner.decisions().anchor)
-    assert anchors == [2, 3, 3, 3]
-    assert planner.decisions().track == 3
-    apart_step(planner, 1.25)  # once per anchor and contact: the last meeting is not repeated
-    assert not any("meeting" in entry for entry in planner.log)
+    while True:
+        apart_step(first, time)
+        message, _ = apart_step(second, time, speed_cap=1.0)
+        assert not message.present
+        anchors.append((time, first.decisions().anchor, second.decisions().anchor))
+        if not in_grace(time, start):
+            break
+        time += STEP
+    assert all(entry[1:] == (1, 1) for entry in anchors[:-1])
+    assert anchors[-1][1:] == (2, 2) and anchors[-1][0] >= start + GRACE - TOLERANCE
+    assert first.report().meeting == Meeting(0.0, 1, start, frozenset({1}))
+    assert second.report().meeting == Meeting(0.0, 1, start, frozenset())
+    assert "meeting of particles 1: absent, anchor now 2" in second.log
+    assert second.decisions().track == 2
+
+
+def catch_up(planner: RobotPlanner, positions: np.ndarray, before: int, after: int) -> float:
+    """The longest any robot needs from its ``before`` particle to its ``after`` one at the
+    ``before`` particle speed, from the particles ``positions`` the meeting was judged on."""
+    speeds = planner.config.particle_speed_factor * np.asarray(planner.epistemic.speeds)
+    gaps = np.linalg.norm(positions[:, before - 1] - positions[:, after - 1], axis=1)
+    return float((gaps / speeds[:, before - 1]).max())
+
+
+@pytest.mark.parametrize("grace", [1.0, GRACE])
+def test_after_an_advance_no_meeting_starts_before_the_robots_can_catch_up(grace):
+    """After an advance the next anchor particles are within the meeting distance at once, but
+    the robots need time to get from their old particles to the new ones, so the pending
+    meeting for the new anchor appears only at the first step from the judging step plus that
+    catch-up time (checked over ``report().pending`` step by step). A 1 s grace leaves the
+    particles further apart when the meeting is judged, so the catch-up spans several steps;
+    the default 8 s grace is checked too."""
+    config = dataclasses.replace(RENDEZVOUS_SOON, meeting_grace=grace)
+    first, second = connected_team(APART_START, config)
+    start = until_pending([first, second], 0.0)
+    time, judged, earliest, waited = start, None, None, []
+    while time < start + grace + 20.0:
+        time += STEP
+        positions = first.particles.positions.copy()  # what the step's meeting is judged on
+        for planner in (first, second):
+            apart_step(planner, time, position=away_from(planner, 0.0) if planner is first
+                       else away_from(planner, 2.0 * CONFIG.presence_distance))
+        report = first.report()
+        if judged is None and report.meeting is not None:
+            assert report.meeting.anchor == 1 and report.anchor == 2
+            judged = time
+            earliest = time + catch_up(first, positions, 1, 2)
+            continue
+        if judged is None:
+            continue
+        if report.pending is not None:
+            assert report.pending.anchor == 2 and report.pending.start == time
+            break
+        assert time < earliest - TOLERANCE, "a meeting could have started by now"
+        beliefs = first.particles.common_beliefs(2)
+        waited.append(float(np.linalg.norm(beliefs[0] - beliefs[1])))
+    assert judged is not None and earliest is not None
+    assert earliest > judged  # the catch-up takes time
+    assert report.pending is not None and time >= earliest - TOLERANCE
+    assert time - earliest < STEP  # ... and the meeting starts as soon as it allows
+    assert waited and max(waited) <= config.meeting_distance  # the rule held it back
+
+
+def test_anchors_change_only_by_an_advance_or_a_reset():
+    """Over a hand-driven run (apart, robot 2 off its particle, a failure, two meetings it
+    misses, a whole-team contact, apart again) every change of ``decisions().anchor`` is at a
+    step where the robot judged a meeting with someone absent (the anchor increases) or was in
+    whole-team contact (the anchor resets to 1), and there are both kinds."""
+    first, second = connected_team(APART_START, RENDEZVOUS_SOON)
+    planners = (first, second)
+    anchors = {planner.robot: planner.decisions().anchor for planner in planners}
+    changes = {"advance": 0, "reset": 0}
+    contact_at = 24.0
+    time = 0.0
+    while time < 30.0:
+        time += STEP
+        cap = 1.0 if time >= 15.0 else None
+        if time == contact_at:  # everyone hears everyone
+            messages = [first.observe(observation(time, first.tracked_particle())),
+                        second.observe(observation(time, first.tracked_particle()
+                                                   + np.array([1.0, 0.0]), cap or 2.0))]
+            for planner in planners:
+                planner.act([m for m in messages if m.sender != planner.robot])
+        else:
+            apart_step(first, time)
+            apart_step(second, time, position=away_from(second, 2.0 * CONFIG.presence_distance),
+                       speed_cap=cap)
+        for planner in planners:
+            anchor = planner.decisions().anchor
+            if anchor == anchors[planner.robot]:
+                continue
+            meeting = planner.report().meeting
+            absent = meeting is not None and meeting.present != frozenset({1, 2})
+            if absent and not planner.connected:
+                assert anchor > anchors[planner.robot]
+                changes["advance"] += 1
+            else:
+                assert time == contact_at and planner.connected and anchor == 1, (
+                    f"A{planner.robot}'s anchor changed at {time} s without an advance or reset")
+                changes["reset"] += 1
+            anchors[planner.robot] = anchor
+    assert changes["advance"] >= 4 and changes["reset"] == 2  # both robots, both kinds
+
+
+def test_the_report_names_the_pending_meeting_the_judged_one_and_the_contact():
+    """``report()``: the contact time is that of the last whole-team contact (0 at the start,
+    the reunion's step after one, kept while apart); while a meeting is in its grace period it
+    is ``pending`` with its start and nobody counted yet; at the judging step it is
+    ``meeting``, with who was counted present, and no longer pending; track and anchor are
+    the decisions'; the own particles are the robot's row of the particles."""
+    first, second = connected_team(APART_START, RENDEZVOUS_SOON)
+    report = first.report()
+    assert (report.robot, report.time, report.contact) == (1, 0.0, 0.0)
+    assert report.meeting is None and report.pending is None
+    np.testing.assert_array_equal(report.own_particles, first.particles.positions[0])
+    start = time = to_the_meeting([first, second])
+    while in_grace(time, start):
+        apart_step(first, time)
+        apart_step(second, time, position=away_from(second, 2.0 * CONFIG.presence_distance))
+        report = first.report()
+        assert report.time == time and report.contact == 0.0
+        assert report.pending == Meeting(0.0, 1, start, frozenset())
+        assert report.meeting is None
+        time += STEP
+    apart_step(first, time)
+    apart_step(second, time, position=away_from(second, 2.0 * CONFIG.presence_distance))
+    report = first.report()
+    assert report.meeting == Meeting(0.0, 1, start, frozenset({1}))
+    assert report.pending is None
+    assert (report.track, report.anchor) == (first.decisions().track, 2)
+    apart_step(first, time + STEP)
+    assert first.report().meeting is None  # the meeting of this step only
+    reunion = time + 2 * STEP
+    for _ in range(2):  # two steps in contact: the contact is the latest
+        messages = [first.observe(observation(reunion, first.tracked_particle())),
+                    second.observe(observation(reunion, first.tracked_particle()
+                                               + np.array([1.0, 0.0])))]
+        for planner in (first, second):
+            planner.act([m for m in messages if m.sender != planner.robot])
+        assert first.report().contact == reunion and first.report().anchor == 1
+        reunion += STEP
+    last = reunion - STEP
+    apart_step(first, reunion)
+    report = first.report()
+    assert report.contact == last and report.time == reunion
+    np.testing.assert_array_equal(report.own_particles, first.particles.positions[0])
+
+
+def test_a_robot_that_fails_in_the_grace_is_not_present_any_more():
+    """Three robots, robots 1 and 2 in a group on their particles when the meeting starts;
+    robot 2 fails (1 m/s) at the fourth step and tracks its slower particle. It is no longer
+    at its anchor particle, so its message should stop saying present, and robot 1 should
+    judge the meeting (robot 2 and 3 absent) without an error."""
+    config = TeamConfig(robots=3, rendezvous_threshold=STEP)  # particles seek each other at once
+    first, second, third = connected_team([[5.0, 10.0], [6.0, 10.0], [7.0, 10.0]], config)
+    start = time = STEP
+    while True:
+        cap = 1.0 if time >= start + 3 * STEP else CONFIG.max_speed
+        mine = first.observe(observation(time, first.tracked_particle()))
+        theirs = second.observe(observation(time, second.tracked_particle(), cap))
+        if second.decisions().track != 1:
+            assert not theirs.present
+        first.act([theirs])
+        second.act([mine])
+        apart_step(third, time)
+        if not in_grace(time, start):
+            break
+        time += STEP
+    assert first.decisions().anchor == 2
 
 
 # -- (e) task detours ---------------------------------------------------------------------------
