@@ -28,7 +28,6 @@ its task queue, and nothing else: it learns about the world only from its
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -47,6 +46,7 @@ from epiplan.geometry.raycast import scan_cells
 from epiplan.geometry.tracking import TrackingSettings, track_particle
 from epiplan.planner.connectivity import TeamTree
 from epiplan.planner.contact import Contact
+from epiplan.planner.meetings import PendingMeeting, catch_up_time
 from epiplan.planner.particles import ParticleCache, Particles, advance, reset
 from epiplan.tasks import Task, completed_tasks, queue_by_cost
 
@@ -58,18 +58,6 @@ _PATH_STEPS = 40  # an A* detour is followed at most this many steps before repl
 _PATH_MARGIN = 0.05  # m: A* cells keep this beyond the controller's obstacle radius
 _CONNECTIVITY_MARGIN = 0.5  # m the connected baseline keeps inside the communication range
 _TETHER_BAND = 1.0  # m: within this of a tree edge's disc edge, connected robots regroup
-
-
-@dataclass(frozen=True)
-class _PendingMeeting:
-    """A meeting of the anchor particles in its grace period: its key (contact, anchor), when
-    it started, whether the robot has been at its particle, and who said they were at theirs."""
-
-    key: tuple[bytes, int]
-    anchor: int
-    start: float
-    present: bool = False
-    heard: tuple[tuple[int, bool], ...] = ()  # (teammate, its latest word on being there)
 
 
 class RobotPlanner:
@@ -109,7 +97,7 @@ class RobotPlanner:
         self._failed_to: int | None = None
         self._sent: Message | None = None
         self._met: tuple[bytes, int] | None = None
-        self._pending: _PendingMeeting | None = None  # a meeting in its grace period
+        self._pending: PendingMeeting | None = None  # a meeting in its grace period
         self._earliest_meeting = 0.0  # no meeting starts before (after an advance)
         self._meeting: Meeting | None = None  # the a_0 applied this step, for the report
         self._stagnation = StagnationDetector(config.stagnation_window,
@@ -308,10 +296,10 @@ class RobotPlanner:
                                        + self.config.rendezvous_threshold)
             if gaps.max() > self.config.meeting_distance or too_soon:
                 return
-            pending = _PendingMeeting(key, anchor, self.time)
+            pending = PendingMeeting(key, anchor, self.time)
         present = self._sent.present or (pending.present and decisions.track == anchor)
         heard = dict(pending.heard) | {m.sender: m.present for m in messages}
-        self._pending = pending = _PendingMeeting(key, anchor, pending.start, present,
+        self._pending = pending = PendingMeeting(key, anchor, pending.start, present,
                                                   tuple(sorted(heard.items())))
         if self.time < pending.start + self.config.meeting_grace - 1e-9:
             return
@@ -322,19 +310,11 @@ class RobotPlanner:
         self.epistemic = self.epistemic.met(present, seen)
         after = self.decisions().anchor
         if after is not None and after > anchor:
-            self._earliest_meeting = self.time + self._catch_up(anchor, after)
+            speeds = self.config.particle_speed_factor * np.asarray(self.epistemic.speeds)
+            self._earliest_meeting = self.time + catch_up_time(self.particles.positions, speeds,
+                                                               anchor, after)
         self.log.append(f"meeting of particles {anchor}: " + ("present" if present else "absent")
                         + ", anchor now " + str(after))
-
-    def _catch_up(self, before: int, after: int) -> float:
-        """After the anchor moved from ``before`` to ``after``: the longest any robot needs
-        to go from its ``before`` particle to its ``after`` particle at the ``before``
-        behaviour's speed (from the shared particles and speeds, so commonly known)."""
-        assert self.particles is not None
-        speeds = self.config.particle_speed_factor * np.asarray(self.epistemic.speeds)
-        gaps = np.linalg.norm(self.particles.positions[:, before - 1]
-                              - self.particles.positions[:, after - 1], axis=1)
-        return float((gaps / np.maximum(speeds[:, before - 1], 1e-9)).max())
 
     def _queue_tasks(self) -> None:
         """While apart, the robot does the open tasks it knows that no teammate was given."""

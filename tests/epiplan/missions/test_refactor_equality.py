@@ -1,9 +1,9 @@
 """Missions are a function of (configuration, scenario, method, seed): the fixture holds what
 `epiplan simulate --json` printed (less ``wall_seconds``) for seeds 0-5, every method, 0 and 2
 failures, with a 50 s time limit, recorded before the planner and the simulator were put behind
-one contract (the fields a mission measures since are not in it). Any change to what a mission
-does shows here, field by field; a change meant to alter missions re-records the fixture and
-says why."""
+one contract, and again when the rendezvous measures were added (the other fields unchanged).
+Any change to what a mission does shows here, field by field; a change meant to alter missions
+re-records the fixture and says why."""
 
 from __future__ import annotations
 
