@@ -20,9 +20,10 @@ FIXTURE = Path(__file__).parent / "fixtures" / "simulate_50s.jsonl"
 CONFIG = TeamConfig(time_limit=50.0)
 ROWS = [json.loads(line) for line in FIXTURE.read_text().splitlines()]
 CASES = [pytest.param(row, id=f"{row['method']}-seed{row['seed']}-{row['failures']}f",
-                      marks=[pytest.mark.slow] if row["failures"] else [])
+                      marks=[pytest.mark.slow] if row["failures"] or row["seed"] > 1 else [])
          for row in ROWS]
-"""Without failures in every run of the suite; with two failures behind the ``slow`` marker."""
+"""Seeds 0 and 1 without failures, every method, in every run of the suite; the rest (seeds
+2-5, and two failures) behind the ``slow`` marker."""
 
 
 @pytest.mark.parametrize("row", CASES)
