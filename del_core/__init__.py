@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
-from typing import TYPE_CHECKING
 
 from del_core._version import __version__ as __version__
 
@@ -140,123 +139,6 @@ _EXPORTS = {
     "to_explicit": "del_core.symbolic.translation",
     "to_symbolic": "del_core.symbolic.translation",
 }
-
-if TYPE_CHECKING:  # the same names, for type checkers and editors (a test keeps them equal)
-    from del_core.budget import MAX_WORLDS, Budget, ModelTooLargeError
-    from del_core.convert import from_networkx, to_networkx
-    from del_core.errors import (
-        BudgetError,
-        DelError,
-        FormulaError,
-        FormulaSyntaxError,
-        FormulaTypeError,
-        InputTooLargeError,
-        ModelError,
-        NotAnAtomError,
-        OutputError,
-        PlanningError,
-        SearchBudgetError,
-        UnknownAgentError,
-        UpdateError,
-    )
-    from del_core.io import (
-        ModelFile,
-        dumps_event_model,
-        dumps_model,
-        event_model_from_dict,
-        event_model_to_dict,
-        load_actions,
-        load_event_model,
-        load_model,
-        load_model_file,
-        model_from_dict,
-        model_to_dict,
-        save_actions,
-        save_event_model,
-        save_model,
-    )
-    from del_core.models.builders import from_indistinguishability, from_observations
-    from del_core.models.event_builders import (
-        announcement_event,
-        factual_change_event,
-        observed_action_event,
-        private_announcement_event,
-        semi_private_announcement_event,
-    )
-    from del_core.models.events import EventModel
-    from del_core.models.frames import (
-        frame_report,
-        is_equivalence,
-        is_euclidean,
-        is_kd45,
-        is_reflexive,
-        is_s5,
-        is_serial,
-        is_symmetric,
-        is_transitive,
-    )
-    from del_core.models.kripke import KripkeModel
-    from del_core.models.relations import Partition, Relation, SparseRelation
-    from del_core.models.renaming import rename_worlds
-    from del_core.models.submodels import (
-        generated_submodel,
-        reachable_worlds,
-        without_false_atoms,
-    )
-    from del_core.planning.actions import Action
-    from del_core.planning.plans import Plan
-    from del_core.planning.search import SearchBudget, plan
-    from del_core.semantics.bisimulation import (
-        bisimilar,
-        bisimilar_models,
-        bisimulation_classes,
-        contract,
-    )
-    from del_core.semantics.checker import Checker, check, extension, holds_at, worlds_where
-    from del_core.semantics.explain import Explanation, explain
-    from del_core.semantics.revision import contradicted_agents, revise_beliefs
-    from del_core.semantics.update import announce, product_update, product_with_origins
-    from del_core.symbolic import BeliefStructure, KnowledgeStructure, SymbolicChecker
-    from del_core.symbolic.translation import to_explicit, to_symbolic
-    from del_core.syntax.analysis import (
-        agents,
-        atom_keys,
-        atoms,
-        depth,
-        event_model_names,
-        modal_depth,
-        size,
-        subformulas,
-    )
-    from del_core.syntax.formula import (
-        And,
-        Announcement,
-        AnnouncementDual,
-        Atom,
-        AtomicFormula,
-        Believes,
-        Bottom,
-        CommonBelief,
-        CommonKnowledge,
-        DistributedKnowledge,
-        EventUpdate,
-        EventUpdateDual,
-        EverybodyKnows,
-        Formula,
-        Iff,
-        Implies,
-        Knows,
-        KnowsWhether,
-        Not,
-        Observes,
-        Or,
-        Predicate,
-        Top,
-    )
-    from del_core.syntax.latex import to_latex
-    from del_core.syntax.parser import parse
-    from del_core.syntax.printer import to_text
-
 
 #: The modules whose names need an optional library, and that library (its extra installs it).
 _NEEDS = {"del_core.symbolic": "dd.cudd"}

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-import ast
 import importlib
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -24,22 +24,12 @@ def _loaded_after(code: str) -> set[str]:
     return set(result.stdout.splitlines()[-1].split())
 
 
-def _type_checking_names() -> set[str]:
-    tree = ast.parse((ROOT / "del_core" / "__init__.py").read_text())
-    names: set[str] = set()
-    for node in tree.body:
-        if isinstance(node, ast.If) and getattr(node.test, "id", None) == "TYPE_CHECKING":
-            for statement in node.body:
-                assert isinstance(statement, ast.ImportFrom)
-                for alias in statement.names:
-                    assert del_core._EXPORTS[alias.name] == statement.module, alias.name
-                    names.add(alias.name)
-    return names
-
-
-def test_all_the_table_and_the_type_checking_imports_agree():
+def test_all_and_the_table_agree_and_name_each_export_once():
+    source = (ROOT / "del_core" / "__init__.py").read_text()
     assert len(del_core.__all__) == len(set(del_core.__all__))
-    assert set(del_core.__all__) == set(del_core._EXPORTS) == _type_checking_names()
+    assert set(del_core.__all__) == set(del_core._EXPORTS)
+    for name in del_core._EXPORTS:  # the table's line is the one place a name stands
+        assert len(re.findall(rf"[\"']{name}[\"']", source)) == 1, name
 
 
 @pytest.mark.parametrize("name", del_core.__all__)
