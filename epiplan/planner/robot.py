@@ -96,6 +96,7 @@ class RobotPlanner:
         self.log: list[str] = []  # what changed the robot's model this step, in words
         self._failed_to: int | None = None
         self._sent: Message | None = None
+        self._acted = False  # act has run since the last observe
         self._met: tuple[bytes, int] | None = None
         self._pending: PendingMeeting | None = None  # a meeting in its grace period
         self._earliest_meeting = 0.0  # no meeting starts before (after an advance)
@@ -183,6 +184,7 @@ class RobotPlanner:
                              decisions.track, self._failed_to, present, log_odds, obstacles,
                              tuple(sorted(self.tasks.values(), key=lambda t: t.identifier)),
                              frozenset(self.done))
+        self._acted = False
         return self._sent
 
     def _note_done(self, position: np.ndarray) -> None:
@@ -194,9 +196,13 @@ class RobotPlanner:
     # -- phase 2 -------------------------------------------------------------------------------
 
     def act(self, inbox: Sequence[Message]) -> Command:
-        """Read the teammates' messages of this step; return the command."""
-        if self._sent is None:
-            raise ConfigError(f"robot A{self.robot}: act before observe")
+        """Read the teammates' messages of this step; return the command. Once a step: a
+        second ``act`` before the next ``observe`` would move the particles twice."""
+        if self._sent is None or self._acted:
+            raise ConfigError(f"robot A{self.robot}: act before observe" if self._sent is None
+                              else f"robot A{self.robot}: act twice in one step (observe "
+                              "first)")
+        self._acted = True
         messages = [m for m in inbox if m.sender != self.robot]
         for message in messages:
             self.done |= message.done

@@ -572,3 +572,16 @@ def test_a_task_a_teammate_reports_done_is_no_detour():
     assert 3 in first.done and first.connected
     apart_step(first, 0.5)
     assert mine.tasks == (task,) and not first.detouring
+
+
+def test_act_twice_in_one_step_is_an_error_naming_the_robot():
+    """A second act without an observe would advance the particles again and part this robot's
+    copy from its teammates': it is refused, and the next observe opens the next step."""
+    first = connected_team(APART_START)[0]
+    mine = first.observe(observation(STEP, first.tracked_particle()))
+    first.act([])
+    with pytest.raises(Exception, match="robot A1: act twice in one step"):
+        first.act([])
+    first.observe(observation(2 * STEP, first.tracked_particle()))
+    first.act([])
+    assert mine.sender == 1
