@@ -192,19 +192,29 @@ def _evenly_spaced(count: int, panels: int) -> list[int]:
 
 
 def save_snapshots(records: Sequence[StepRecord], scenario: MissionScenario, config: TeamConfig,
-                   path: str | os.PathLike[str], panels: int = 4) -> None:
-    """Save ``panels`` snapshots side by side, evenly spaced from the first record to the last,
-    as a PNG or SVG (by the suffix of ``path``), to show how a mission unfolded."""
+                   path: str | os.PathLike[str], panels: int = 4,
+                   times: Sequence[float] | None = None,
+                   titles: Sequence[str] | None = None) -> None:
+    """Save ``panels`` snapshots side by side, evenly spaced from the first record to the last
+    (or the records nearest ``times``, titled ``titles``, to show a mission's events), as a
+    PNG or SVG (by the suffix of ``path``), to show how a mission unfolded."""
     fmt = _suffix(path, (".png", ".svg"))
     if not records:
         raise PlotError("save_snapshots: no records to draw")
     if panels < 1:
         raise PlotError(f"save_snapshots: panels must be at least 1, not {panels}")
-    chosen = _evenly_spaced(len(records), panels)
+    if times is None:
+        chosen = _evenly_spaced(len(records), panels)
+    else:
+        stamps = np.array([record.time for record in records])
+        chosen = [int(np.argmin(np.abs(stamps - time))) for time in times]
+    if titles is not None and len(titles) != len(chosen):
+        raise PlotError(f"save_snapshots: {len(chosen)} panels but {len(titles)} titles")
     figure = _figure(_PANEL_INCHES * len(chosen), _PANEL_INCHES + 0.8)
     axes = figure.subplots(1, len(chosen), squeeze=False)[0]
     for index, (ax, at) in enumerate(zip(axes, chosen, strict=True)):
-        draw_snapshot(ax, records[at], scenario, config)
+        draw_snapshot(ax, records[at], scenario, config,
+                      None if titles is None else titles[index])
         if index and ax.get_legend() is not None:
             ax.get_legend().remove()  # one legend is enough: every panel uses the same marks
     figure.savefig(os.fspath(path), format=fmt, dpi=_DPI, bbox_inches="tight", pad_inches=0.08)

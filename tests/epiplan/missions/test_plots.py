@@ -71,6 +71,21 @@ def test_save_snapshots_writes_png_and_svg(mission, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["snapshots.png", "snapshots.svg"]
 
 
+def test_snapshots_at_given_times_show_the_nearest_records_with_their_titles(mission, tmp_path,
+                                                                            monkeypatch):
+    records, scenario, _ = mission
+    drawn = []
+    monkeypatch.setattr(plots, "draw_snapshot",
+                        lambda ax, record, *rest: drawn.append((record.time, rest[-1])))
+    wanted = (records[1].time + 0.01, records[-1].time)
+    plots.save_snapshots(records, scenario, CONFIG, tmp_path / "events.png", times=wanted,
+                         titles=("a meeting", "the end"))
+    assert drawn == [(records[1].time, "a meeting"), (records[-1].time, "the end")]
+    with pytest.raises(plots.PlotError, match="2 panels but 1 titles"):
+        plots.save_snapshots(records, scenario, CONFIG, tmp_path / "x.png", times=wanted,
+                             titles=("one",))
+
+
 def test_save_snapshots_refuses_bad_requests_before_writing(mission, tmp_path):
     records, scenario, _ = mission
     for path, given, panels in ((tmp_path / "a.jpeg", records, 4),
