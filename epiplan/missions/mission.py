@@ -10,7 +10,8 @@ reachable free cells (cells whose centre is at least a robot radius from every o
 connected to the start, computed once from the ground truth), tasks done, collisions (steps with
 a robot's disc in an obstacle or in another robot's disc), consensus violations (steps where two
 robots' copies of a particle differ by more than 1e-9 m, or their anchors differ), and
-rendezvous (whole-team reconnections after a disconnection).
+rendezvous (whole-team reconnections after a disconnection), and the rendezvous measures of
+:mod:`epiplan.missions.measures` from the truth and each planner's report.
 
 A mission ends when the coverage goal is reached, every task is done and the team has met (the
 communication graph at the nominal range is connected, for every method), or at the time limit.

@@ -225,9 +225,9 @@ class RobotPlanner:
         """The whole team is connected: share everything, reset particles and the model. A
         meeting in its grace period ends so, everyone there (the paper's case iv)."""
         if self._pending is not None and self.particles is not None:
+            everyone = frozenset(range(1, self.config.robots + 1))
             self._meeting = Meeting(self.particles.contact.time, self._pending.anchor,
-                                    self._pending.start, frozenset(range(1, self.config.robots
-                                                                           + 1)))
+                                    self._pending.start, everyone)
         contact = Contact.from_messages(self.config, self.time, messages)
         caps = contact.speed_caps
         if not self.epistemic.connected or self.contact is None or (
