@@ -101,10 +101,11 @@ class PlannerConfig:
     # authors' 7.5 m of 10 m: particles see each other as robots would (paper), so a meeting
     # puts robots at their particles within range (at 5 m, 7.5 m meetings passed unheard)
     presence_fraction: float = 0.25  # ours: present within a quarter of the communication range
-    meeting_grace: float = 4.0  # ours: a meeting is judged this long after the anchor particles
-    # meet (at most 10 s; 0: at once), so robots at their particles come into range first;
-    # calibrated on seeds 100-109: 0 / 4 / 8 / 10 s gave 16 / 1 / 2 / 1 advances no failure
-    # explains and medians 134.5 / 135.5 / 135.5 / 135.5 s
+    meeting_grace: float = 8.0  # ours: a meeting is judged this long after the anchor particles
+    # meet (at most 10 s; 0: at once), and they wait there meanwhile, so robots behind them
+    # catch up and come into range first; calibrated on seeds 100-109 (0 / 1 failures):
+    # 4 s left 3 missions with an advance no failure explains, 8 s one, with 6 / 10 and
+    # 17 / 21 meetings attended
     gap_reading: str = "paper"  # ours: "paper" (one GAP per particle) or "behaviour"
     frontier_pull: str = "geodesic"  # ours: F1 along grid paths ("straight": eq:gotofront)
     rendezvous_pull: str = "geodesic"  # ours: F2 after tau along grid paths to the cell C reaches

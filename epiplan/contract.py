@@ -14,7 +14,7 @@ members of a connected component thus all act on the same messages, hence the sa
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -92,12 +92,14 @@ class Meeting:
     started (the particles within the meeting distance) at ``start``; ``present``: the robots
     the planner counted present when it judged the meeting (itself if it was at its particle,
     and the teammates it heard say so; everyone when the team reunited in the grace period,
-    the paper's case iv)."""
+    the paper's case iv); ``particle``: where the robot's own anchor particle stood when it
+    judged the meeting (for measures: a reunion resets the particles at that very step)."""
 
     contact: float
     anchor: int
     start: float
     present: frozenset[int] = frozenset()
+    particle: tuple[float, float] | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True, eq=False)

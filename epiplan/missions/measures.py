@@ -108,8 +108,15 @@ class RendezvousMeasures:
                 expected = frozenset(int(i) for i in np.flatnonzero(~failed))
                 self._meetings[key] = _Meeting(meeting.contact, meeting.start, meeting.anchor,
                                                expected)
-        for meeting in applied:
-            self._meetings[(meeting.contact, meeting.anchor)].judged = True
+        for report in reports:
+            if (meeting := report.meeting) is None:
+                continue
+            seen = self._meetings[(meeting.contact, meeting.anchor)]
+            seen.judged = True
+            i = report.robot - 1
+            if meeting.particle is not None and i in seen.expected and np.linalg.norm(
+                    poses[i, :2] - np.asarray(meeting.particle)) <= ATTENDANCE_DISTANCE:
+                seen.attended.add(i)  # at its particle when it judged (a reunion resets them)
         self._attendance(time, poses, reports)
         anchors = [r.anchor for r in reports if r.anchor is not None]
         anchor = max(anchors) if anchors else None

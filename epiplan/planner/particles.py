@@ -315,30 +315,32 @@ def _swept(seen: np.ndarray, centres: np.ndarray, config: TeamConfig) -> np.ndar
 
 def advance(particles: Particles, *, anchor: int, time: float, tick: int,
             speeds: Mapping[int, tuple[float, ...]] | np.ndarray, connected: bool,
-            config: TeamConfig, together: bool = False,
+            config: TeamConfig, together: bool = False, hold: bool = False,
             cache: ParticleCache | None = None) -> Particles:
     """The particles one step later (module docstring). ``time`` is the mission time, ``tick``
     the step count (the GAP is re-solved when ``tick`` is a multiple of the assignment period
     or nothing is held); ``speeds[j - 1][b - 1]``, robot j's behaviours as the team shared them;
     ``connected``: the whole team is connected now, so tasks attract (F4) and only the first
-    particles move (the others are reset at every contact and never tracked meanwhile)."""
+    particles move (the others are reset at every contact and never tracked meanwhile);
+    ``hold``: a meeting of the anchor particles is in its grace period, so they wait where they
+    are (robots behind them catch up at the meeting place) while the others go on."""
     speed_array = np.asarray(speeds, dtype=float)
     key = hashlib.blake2b(digest_size=16)
-    for part in (particles.digest, np.array([anchor, tick, connected, together]).tobytes(),
+    for part in (particles.digest, np.array([anchor, tick, connected, together, hold]).tobytes(),
                  np.float64(time).tobytes(), speed_array.tobytes()):
         key.update(part)
     digest = key.digest()
     if cache is not None and (hit := cache.get(digest)) is not None:
         return hit
     result = _advanced(particles, anchor, time, tick, speed_array, connected, config, together,
-                       digest)
+                       hold, digest)
     if cache is not None:
         cache.put(digest, result)
     return result
 
 
 def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds: np.ndarray,
-              connected: bool, config: TeamConfig, together: bool, digest: bytes
+              connected: bool, config: TeamConfig, together: bool, hold: bool, digest: bytes
               ) -> Particles:
     contact = particles.contact
     robots, behaviours = particles.positions.shape[:2]
@@ -346,12 +348,13 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
     frontier_cells = np.flatnonzero(frontier)
     held_empty = all(len(share) == 0 for row in particles.shares for share in row)
     particle_speeds = config.particle_speed_factor * speeds
-    moving = [(j, b) for j in range(robots) for b in range(1 if connected else behaviours)]
+    active = [(j, b) for j in range(robots) for b in range(1 if connected else behaviours)]
+    moving = [(j, b) for j, b in active if not (hold and b == anchor - 1)]
     solving = tick % config.assignment_period == 0 or held_empty
     if solving:
         shares = _solve_shares(particles, frontier_cells, anchor, particle_speeds, config,
                                together)
-        fields = (_share_fields(contact, shares, moving) if config.frontier_pull == "geodesic"
+        fields = (_share_fields(contact, shares, active) if config.frontier_pull == "geodesic"
                   else particles.fields)
     else:
         flat = frontier.reshape(-1)

@@ -217,17 +217,24 @@ class RobotPlanner:
         self.particles = advance(
             self.particles, anchor=decisions.anchor, time=self.time, tick=self.tick,
             speeds=np.array(self.epistemic.speeds), connected=everyone, config=self.config,
-            together=self.method == "connected", cache=self.cache)
+            together=self.method == "connected", cache=self.cache,
+            hold=self._holding(decisions.anchor))
         self.tick += 1
         return self._command(messages, everyone)
 
     def _contact(self, messages: list[Message]) -> None:
         """The whole team is connected: share everything, reset particles and the model. A
         meeting in its grace period ends so, everyone there (the paper's case iv)."""
-        if self._pending is not None and self.particles is not None:
-            everyone = frozenset(range(1, self.config.robots + 1))
-            self._meeting = Meeting(self.particles.contact.time, self._pending.anchor,
-                                    self._pending.start, everyone)
+        if self.particles is not None and not self.epistemic.connected:
+            anchor = self.decisions().anchor
+            if self._pending is not None:
+                self._meeting = self._judged(self._pending.anchor, self._pending.start,
+                                             frozenset(range(1, self.config.robots + 1)))
+            elif anchor is not None and self._met != (self.particles.contact.digest, anchor) \
+                    and self._meeting_opens(anchor, self.config.communication_range
+                                            + 2 * self.config.presence_distance):
+                self._meeting = self._judged(anchor, self.time,
+                                             frozenset(range(1, self.config.robots + 1)))
         contact = Contact.from_messages(self.config, self.time, messages)
         caps = contact.speed_caps
         if not self.epistemic.connected or self.contact is None or (
@@ -296,11 +303,7 @@ class RobotPlanner:
         assert self._sent is not None
         pending = self._pending
         if pending is None or pending.key != key:
-            beliefs = self.particles.common_beliefs(anchor)
-            gaps = np.linalg.norm(beliefs[:, None, :] - beliefs[None, :, :], axis=2)
-            too_soon = self.time < max(self._earliest_meeting, self.particles.contact.time
-                                       + self.config.rendezvous_threshold)
-            if gaps.max() > self.config.meeting_distance or too_soon:
+            if not self._meeting_opens(anchor):
                 return
             pending = PendingMeeting(key, anchor, self.time)
         present = self._sent.present or (pending.present and decisions.track == anchor)
@@ -311,8 +314,8 @@ class RobotPlanner:
             return
         self._met, self._pending = key, None
         seen = {j for j, there in heard.items() if there} if present else set()
-        self._meeting = Meeting(self.particles.contact.time, anchor, pending.start,
-                                frozenset(seen | ({self.robot} if present else set())))
+        self._meeting = self._judged(anchor, pending.start,
+                                     frozenset(seen | ({self.robot} if present else set())))
         self.epistemic = self.epistemic.met(present, seen)
         after = self.decisions().anchor
         if after is not None and after > anchor:
@@ -321,6 +324,32 @@ class RobotPlanner:
                                                                anchor, after)
         self.log.append(f"meeting of particles {anchor}: " + ("present" if present else "absent")
                         + ", anchor now " + str(after))
+
+    def _meeting_opens(self, anchor: int, distance: float | None = None) -> bool:
+        """Whether a meeting of the anchor particles starts now: they are pairwise within
+        ``distance`` (the meeting distance by default), the particles seek each other (t_r >=
+        tau), and the robots could have reached them since the last advance. A reunion is the
+        meeting itself (case iv) when the particles are within the range and twice the
+        presence distance: robots present at them could be in contact."""
+        assert self.particles is not None
+        beliefs = self.particles.common_beliefs(anchor)
+        gaps = np.linalg.norm(beliefs[:, None, :] - beliefs[None, :, :], axis=2)
+        too_soon = self.time < max(self._earliest_meeting, self.particles.contact.time
+                                   + self.config.rendezvous_threshold)
+        limit = self.config.meeting_distance if distance is None else distance
+        return bool(gaps.max() <= limit and not too_soon)
+
+    def _holding(self, anchor: int | None) -> bool:
+        """Whether the anchor particles wait for their robots: a meeting of theirs is in its
+        grace period, so the robots behind them catch up at the meeting place (everything
+        that decides it comes from the shared particles, so every robot holds alike)."""
+        return self._pending is not None and self._pending.anchor == anchor
+
+    def _judged(self, anchor: int, start: float, present: frozenset[int]) -> Meeting:
+        """The report of a meeting judged now, with where the robot's anchor particle stands."""
+        assert self.particles is not None
+        x, y = self.particles.position(self.robot, anchor)
+        return Meeting(self.particles.contact.time, anchor, start, present, (float(x), float(y)))
 
     def _queue_tasks(self) -> None:
         """While apart, the robot does the open tasks it knows that no teammate was given."""

@@ -196,8 +196,9 @@ def test_anchor_particles_meeting_with_a_teammate_absent_advance_the_anchor():
 def test_anchor_particles_meeting_with_everyone_present_keep_the_anchor():
     """The same meeting with every robot on its particle: they are then within range, hear
     each other (every teammate's message says present) and reunite at the step the meeting
-    would start, so the anchor stays at the first particles, no a_1 is applied and no meeting
-    is pending or judged (a reunion inside a grace period is pinned below)."""
+    starts, the paper's case iv: the anchor stays at the first particles, no a_1 is applied,
+    and the report is a meeting with everyone present at the particle it was about (a reunion
+    inside a grace period is pinned below)."""
     first, second = connected_team(APART_START, RENDEZVOUS_SOON)
     time = to_the_meeting([first, second])
     mine = first.observe(observation(time, first.tracked_particle()))
@@ -210,7 +211,11 @@ def test_anchor_particles_meeting_with_everyone_present_keep_the_anchor():
         assert planner.connected and "reunion: particles reset" in planner.log
         assert planner.decisions().anchor == planner.decisions().track == 1
         assert not any("meeting" in entry for entry in planner.log)
-        assert planner.report().meeting is None and planner.report().pending is None
+        report = planner.report()
+        assert report.pending is None
+        assert report.meeting == Meeting(0.0, 1, time, frozenset({1, 2}))
+        assert np.allclose(report.meeting.particle, mine.pose[:2] if planner is first
+                           else theirs.pose[:2])
 
 
 @pytest.mark.parametrize("teammate_present", [True, False])
