@@ -248,3 +248,22 @@ def test_counts_are_bounded_by_what_they_count(steps):
     assert 0 <= values["meetings_attended"] <= values["meetings"]
     assert 0 <= values["reunions_late"] <= values["separations"]
     assert 0.0 <= values["time_apart"] <= 1.0
+
+
+def test_a_reunion_judged_at_once_counts_attendance_at_the_particle_it_was_about():
+    """A meeting judged at the very step the team reunites (its particles reset at once) is
+    attended by the robots within the attendance distance of the particle the report names,
+    not of the reset particles: one robot 1 m off it attends, one 4 m off it does not."""
+    everyone = frozenset({1, 2})
+    near = Meeting(0.0, 1, 5.0, everyone, (1.0, 0.0))
+    far = Meeting(0.0, 1, 5.0, everyone, (14.0, 0.0))
+    m = measures()
+    m.step(5.0, poses((0.0, 0.0), (10.0, 0.0)), CAPS, True,
+           [report(1, 5.0, contact=5.0, meeting=near), report(2, 5.0, contact=5.0, meeting=far)])
+    assert m.values()["meetings"] == 1 and m.values()["meetings_attended"] == 0
+    m = measures()
+    near_too = Meeting(0.0, 1, 5.0, everyone, (11.0, 0.0))
+    m.step(5.0, poses((0.0, 0.0), (10.0, 0.0)), CAPS, True,
+           [report(1, 5.0, contact=5.0, meeting=near),
+            report(2, 5.0, contact=5.0, meeting=near_too)])
+    assert m.values()["meetings_attended"] == 1

@@ -168,3 +168,23 @@ def test_no_frontier_inside_a_known_outline_even_where_particles_predict_seen():
     swept[45:55, 45:55] = True  # a particle passing by predicts part of the inside seen
     assert not predicted_frontier(contact, swept)[inside].any()
     assert predicted_frontier(contact, contact.known).sum() == 0  # nothing else unknown
+
+
+@pytest.mark.parametrize("anchor", [1, 2])
+def test_held_particles_of_the_anchor_stand_still_and_the_others_move(anchor):
+    """``hold`` (a meeting in its grace): the anchor behaviour's particles of every robot stay
+    where they are, every other particle moves as it would, and the step is a different one
+    for caches (its digest differs from the step without hold)."""
+    contact = contact_at([(20.0, 10.0), (30.0, 10.0)])
+    particles = run_apart(contact, 1.0)[-1]
+    speeds = np.array([CONFIG.behaviour_speeds] * 2)
+    step = {"anchor": anchor, "time": 1.25, "tick": 4, "speeds": speeds, "connected": False,
+            "config": CONFIG}
+    free = advance(particles, **step)
+    held = advance(particles, hold=True, **step)
+    a = anchor - 1
+    assert np.array_equal(held.positions[:, a], particles.positions[:, a])
+    assert not np.array_equal(free.positions[:, a], particles.positions[:, a])
+    others = [b for b in range(3) if b != a]
+    assert np.array_equal(held.positions[:, others], free.positions[:, others])
+    assert held.digest != free.digest

@@ -590,3 +590,47 @@ def test_act_twice_in_one_step_is_an_error_naming_the_robot():
     first.observe(observation(2 * STEP, first.tracked_particle()))
     first.act([])
     assert mine.sender == 1
+
+
+def test_anchor_particles_wait_for_their_robots_through_the_grace_while_the_others_go_on():
+    """From the step a meeting starts until it is judged, the anchor particles of every robot
+    stand still (a robot behind its particle catches up at the meeting place), the particles
+    of the other behaviours keep moving, and both robots hold alike; once the meeting is
+    judged (the teammate absent, so the anchor advances) the particles move again."""
+    first, second = connected_team(APART_START, RENDEZVOUS_SOON)
+    start = time = to_the_meeting([first, second])
+    apart_step(first, time)
+    apart_step(second, time, position=away_from(second, 2.0 * CONFIG.presence_distance))
+    held = first.particles.positions.copy()
+    time += STEP
+    while in_grace(time, start):
+        apart_step(first, time)
+        apart_step(second, time, position=away_from(second, 2.0 * CONFIG.presence_distance))
+        now = first.particles.positions
+        assert np.array_equal(now[:, 0], held[:, 0])  # the anchor particles wait
+        assert not np.array_equal(now[:, 1:], held[:, 1:])  # the others go on
+        assert np.array_equal(now, second.particles.positions)
+        held = now.copy()
+        time += STEP
+    apart_step(first, time)
+    apart_step(second, time, position=away_from(second, 2.0 * CONFIG.presence_distance))
+    assert first.decisions().anchor == 2
+    moved = first.particles.positions
+    apart_step(first, time + STEP)
+    assert not np.array_equal(first.particles.positions[:, 0], moved[:, 0])
+
+
+def test_a_reunion_out_of_any_grace_is_no_meeting_before_tau():
+    """Robots that come into range before tau reunite without a meeting: the particles do not
+    seek each other yet, so no meeting is reported (chance encounters are not rendezvous)."""
+    first, second = connected_team(APART_START)  # tau 40 s
+    time = STEP
+    for _ in range(4):
+        for planner in (first, second):
+            apart_step(planner, time)
+        time += STEP
+    mine = first.observe(observation(time, first.tracked_particle()))
+    theirs = second.observe(observation(time, [first.tracked_particle()[0] + 5.0, 10.0]))
+    first.act([theirs])
+    second.act([mine])
+    assert first.connected and first.report().meeting is None
