@@ -90,6 +90,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "agent from what it knows")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress on standard error")
+    parser.add_argument("--progress", action="store_true",
+                        help="progress lines on standard error even when it is not a terminal")
     parser.add_argument("--max-input-size", metavar="SIZE", type=input_size,
                         default=MAX_INPUT_SIZE,
                         help=f"read no input larger than SIZE bytes (default "
@@ -107,6 +109,14 @@ def _progress(stream: TextIO) -> Callable[[SearchStatistics], None]:
     def report(statistics: SearchStatistics) -> None:
         print(f"{PROGRAM}: searching: {statistics}", file=stream, flush=True)
     return report
+
+
+def _shows_progress(args: argparse.Namespace) -> bool:
+    """Progress lines go to a terminal (or anywhere with ``--progress``), never with
+    ``--quiet``: a log or a test reading standard error sees the same text on any machine."""
+    if args.quiet:
+        return False
+    return bool(args.progress or (hasattr(sys.stderr, "isatty") and sys.stderr.isatty()))
 
 
 def _load(args: argparse.Namespace
@@ -171,7 +181,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         limits = SearchBudget(args.max_nodes, args.max_seconds, budget)
         result = search(initial, actions, goal, search=args.search, heuristic=args.heuristic,
                         max_depth=args.max_depth, budget=limits, coordinated=args.implicit,
-                        progress=None if args.quiet else _progress(sys.stderr),
+                        progress=_progress(sys.stderr) if _shows_progress(args) else None,
                         progress_interval=PROGRESS_INTERVAL)
         write_standard_output(_report(result, args))
         return 0 if result.status is Status.FOUND else 1

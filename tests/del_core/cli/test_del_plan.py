@@ -92,8 +92,22 @@ def test_the_installed_command_shows_progress_on_long_searches(tmp_path):
         [sys.executable, "-c", "import sys; import del_core.cli_plan as c; "
          "c.PROGRESS_INTERVAL = 0.0; sys.exit(c.main(sys.argv[1:]))",
          str(grapevine / "initial.json"), "--actions", str(grapevine / "actions.json"),
-         "--goal", "B_a sb & B_b sc"], capture_output=True, text=True, timeout=300,
-        cwd=tmp_path, check=False)
+         "--goal", "B_a sb & B_b sc", "--progress"], capture_output=True, text=True,
+        timeout=300, cwd=tmp_path, check=False)
     assert result.returncode == 0, result.stderr
     assert result.stderr.startswith("del-plan: searching: ")
+
+
+def test_no_progress_lines_when_standard_error_is_not_a_terminal(tmp_path):
+    """Without ``--progress`` a pipe gets no progress line, however long the search takes (here
+    reports are due at once), so what a script or a test reads does not depend on the speed
+    of the machine."""
+    grapevine = PLANNING / "grapevine_3"
+    result = subprocess.run(
+        [sys.executable, "-c", "import sys; import del_core.cli_plan as c; "
+         "c.PROGRESS_INTERVAL = 0.0; sys.exit(c.main(sys.argv[1:]))",
+         str(grapevine / "initial.json"), "--actions", str(grapevine / "actions.json"),
+         "--goal", "B_a sb & B_b sc"], capture_output=True, text=True, timeout=300,
+        cwd=tmp_path, check=False)
+    assert result.returncode == 0 and result.stderr == ""
     assert result.stdout.splitlines()[:2] == ["share_b_sb_1@a+c", "share_c_sc_1@a+b"]
