@@ -287,6 +287,8 @@ class Team:
             steps += may_fail_unseen(self.shape.robots, None, self.shape,
                                      "observer: after the advance")
         observer = apply_events(observer, steps, self.shape, self.strategy)
+        if everyone:  # a reunion: the caps are shared, as at any contact
+            states = tuple(s.reunited(self.caps) for s in states)
         return replace(self, states=states, observer=observer, connected=everyone,
                        reunions=self.reunions + everyone)
 

@@ -103,6 +103,21 @@ def test_a_reunion_resets_particles_and_behaviours():
     assert team.apply(Separation()).state(1).decisions().believed[3] == 1
 
 
+def test_a_meeting_with_everyone_present_shares_the_caps_as_a_reunion_does():
+    """A2 fails while apart, both move on to the second particles, and meet there with
+    everyone present: the team reunites, and every robot then knows A2's behaviours from its
+    cap (1 m/s), as after any reunion, so A2 tracks a particle it can follow."""
+    team = Team.start(2)
+    for event in (Separation(), Failure(2, 1.0), Meeting(), Meeting()):
+        team = team.apply(event)
+    assert team.connected
+    assert all(s.speeds[1] == (1.0, 0.5, 0.5) for s in team.states)
+    by_reunion = Team.start(2)
+    for event in (Separation(), Failure(2, 1.0), Reunion()):
+        by_reunion = by_reunion.apply(event)
+    assert [s.speeds for s in team.states] == [s.speeds for s in by_reunion.states]
+
+
 def test_the_whole_team_talking_is_a_reunion():
     team = _apart(3).apply(Communication({1, 2, 3}))
     assert team.connected and team.reunions == 1
