@@ -17,12 +17,15 @@ this module.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from numbers import Real
 from typing import Any
 
 import numpy as np
 
 from epiplan.config import METHODS, ConfigError, TeamConfig, WorldConfig
 from epiplan.contract import Command, Message
+from epiplan.errors import EpiplanError
 from epiplan.extras import require
 from epiplan.geometry.communication import connected_components, is_connected
 from epiplan.geometry.kinematics import wrap_angle
@@ -32,7 +35,12 @@ from epiplan.sim.truth import GroundTruth
 ParallelEnv = require("pettingzoo", "planner", "epiplan.sim.env").ParallelEnv
 spaces = require("gymnasium.spaces", "planner", "epiplan.sim.env")
 
-__all__ = ["EpiplanEnv"]
+__all__ = ["EnvError", "EpiplanEnv"]
+
+
+class EnvError(EpiplanError):
+    """A misuse of the env: an action, a seed or a message of the wrong kind, an unknown agent,
+    a step before the first reset; the message names what and where."""
 
 
 class EpiplanEnv(ParallelEnv):
@@ -135,6 +143,8 @@ class EpiplanEnv(ParallelEnv):
             dict[str, dict[str, np.ndarray]], dict[str, dict[str, Any]]]:
         """Start a mission; the observations and infos at time 0."""
         if seed is not None:
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+                raise EnvError(f"reset: seed is a whole number >= 0, not {_shown(seed)}")
             self._seed = int(seed)
         config = self.config
         scenario = self.fixed_scenario or mission_scenario(
@@ -147,11 +157,15 @@ class EpiplanEnv(ParallelEnv):
         observations, infos, _ = self._sense()
         return observations, infos
 
-    def send(self, agent: str, message: Message | None) -> None:
+    def send(self, agent: str, message: Message | Any | None) -> None:
         """Post ``agent``'s message for this step (None withdraws it); it reaches the other
-        agents of its component, in their ``infos[...]["messages"]``, at once."""
+        agents of its component, in their ``infos[...]["messages"]``, at once. The env never
+        reads a message: a planner of one's own may send any value."""
+        if self.scenario is None:
+            raise EnvError("send before reset: call reset() first")
         if agent not in self._outbox:
-            raise ConfigError(f"send: {agent!r} is not an agent of this step")
+            raise EnvError(f"send: {_shown(agent)} is not an agent of this step")
+
         self._outbox[agent] = message
         for other in self._components[agent]:
             self._inboxes[other][:] = [
@@ -192,12 +206,21 @@ class EpiplanEnv(ParallelEnv):
             dict[str, dict[str, np.ndarray]], dict[str, float], dict[str, bool],
             dict[str, bool], dict[str, dict[str, Any]]]:
         """Move every robot by its action for one time step, then sense."""
+        if self.scenario is None:
+            raise EnvError("step before reset: call reset() first")
+        if not isinstance(actions, Mapping):
+            raise EnvError(f"step: actions are a dict from agent to action, not "
+                           f"{type(actions).__name__}")
+        unknown = [agent for agent in actions if agent not in self.possible_agents]
+        if unknown:
+            raise EnvError(f"step: no agent {_shown(unknown[0])} (agents: "
+                           f"{', '.join(self.possible_agents)})")
         if not self.agents:
             return {}, {}, {}, {}, {}
         config = self.config
         before = self._truth.coverage
         self._collision = self._truth.move(
-            [_command(actions.get(agent)) for agent in self.possible_agents])
+            [_command(actions.get(agent), agent) for agent in self.possible_agents])
         self._step += 1
         observations, infos, complete = self._sense()
         reward = self._truth.coverage - before
@@ -259,13 +282,29 @@ def _float32(*values: float) -> np.ndarray:
     return np.array(values, dtype=np.float32)
 
 
-def _command(action: Any) -> tuple[float, float]:
-    """(v, omega) of an action: a ``Command``, a pair, or nothing (stand still)."""
+def _shown(value: Any, limit: int = 40) -> str:
+    """``repr(value)``, shortened to ``limit`` characters for a message."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def _command(action: Any, agent: str) -> tuple[float, float]:
+    """(v, omega) of ``agent``'s action: a ``Command``, a pair of real numbers, or nothing
+    (stand still); anything else is refused with the agent named."""
     if action is None:
         return 0.0, 0.0
     if isinstance(action, Command):
-        return float(action.linear_speed), float(action.turn_rate)
-    values = np.asarray(action, dtype=float).reshape(-1)
-    if values.shape != (2,):
-        raise ConfigError(f"an action is (v, omega), got shape {values.shape}")
-    return float(values[0]), float(values[1])
+        values = [action.linear_speed, action.turn_rate]
+    elif isinstance(action, (str, bytes, Mapping)):
+        raise EnvError(f"step: {agent}'s action is (v, omega), not {type(action).__name__} "
+                       f"{_shown(action)}")
+    else:
+        values = list(np.asarray(action, dtype=object).reshape(-1))
+    if len(values) != 2 or not all(isinstance(v, (Real, np.floating, np.integer))
+                                   and not isinstance(v, (bool, np.bool_)) for v in values):
+        raise EnvError(f"step: {agent}'s action is (v, omega), two real numbers, not "
+                       f"{_shown(action)}")
+    v, omega = float(values[0]), float(values[1])
+    if not (np.isfinite(v) and np.isfinite(omega)):
+        raise EnvError(f"step: {agent}'s action must be finite, not ({v}, {omega})")
+    return v, omega

@@ -17,7 +17,7 @@ from epiplan.config import TeamConfig
 from epiplan.contract import Command
 from epiplan.missions.mission import run_mission
 from epiplan.planner.robot import RobotPlanner
-from epiplan.sim.env import EpiplanEnv
+from epiplan.sim.env import EnvError, EpiplanEnv
 from epiplan.sim.scenarios import MissionScenario, Scenario, mission_scenario
 from epiplan.sim.world import World
 
@@ -137,3 +137,42 @@ def test_the_embedding_example_runs(capsys):
     runpy.run_path(str(ROOT / "examples" / "embed_planner.py"), run_name="__main__")
     printed = capsys.readouterr().out
     assert "coverage" in printed and "complete: False" in printed
+
+
+@pytest.mark.parametrize(("action", "message"), [
+    ("fast", r"robot_1's action is \(v, omega\), not str 'fast'"),
+    ({"v": 1.0}, r"robot_1's action is \(v, omega\), not dict"),
+    (1 + 2j, r"two real numbers, not \(1\+2j\)"),
+    (("1", "0"), r"two real numbers, not \('1', '0'\)"),
+    ((True, False), r"two real numbers, not \(True, False\)"),
+    (object(), r"two real numbers, not <object object"),
+    ((1.0, 2.0, 3.0), r"two real numbers, not \(1.0, 2.0, 3.0\)"),
+    ((float("nan"), 0.0), r"must be finite, not \(nan, 0.0\)"),
+])
+def test_a_malformed_action_is_refused_naming_the_agent(action, message):
+    env = EpiplanEnv(TeamConfig())
+    env.reset(seed=0)
+    with pytest.raises(EnvError, match=message):
+        env.step({"robot_1": action})
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda env: env.step([(1.0, 0.0)]), r"actions are a dict from agent to action, not list"),
+    (lambda env: env.step({"robot_9": (1.0, 0.0)}), r"no agent 'robot_9' \(agents: robot_1, "),
+    (lambda env: env.reset(seed=-1), r"seed is a whole number >= 0, not -1"),
+    (lambda env: env.reset(seed="a"), r"seed is a whole number >= 0, not 'a'"),
+    (lambda env: env.reset(seed=1.5), r"seed is a whole number >= 0, not 1.5"),
+    (lambda env: env.reset(seed=True), r"seed is a whole number >= 0, not True"),
+    (lambda env: env.send("robot_" + "9" * 100, None), r"send: 'robot_9{20,}\.\.\. is not"),
+])
+def test_misuse_of_the_env_is_an_env_error_naming_it(call, message):
+    env = EpiplanEnv(TeamConfig())
+    env.reset(seed=0)
+    with pytest.raises(EnvError, match=message):
+        call(env)
+
+
+@pytest.mark.parametrize("call", [lambda env: env.step({}), lambda env: env.send("robot_1", None)])
+def test_the_env_refuses_to_step_or_send_before_its_first_reset(call):
+    with pytest.raises(EnvError, match=r"before reset: call reset\(\) first"):
+        call(EpiplanEnv(TeamConfig()))
