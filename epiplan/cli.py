@@ -146,7 +146,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _simulate(args: argparse.Namespace) -> int:
     from epiplan.config import TeamConfig, config_from_mapping
     from epiplan.missions.recording import MissionRecorder
-    from epiplan.sim.scenarios import MapSettings, load_scenario, load_settings, mission_scenario
+    from epiplan.sim.scenarios import (
+        MapSettings,
+        check_scenario,
+        load_scenario,
+        load_settings,
+        mission_scenario,
+    )
 
     overrides: dict[str, Any] = {}
     if args.robots is not None:
@@ -162,6 +168,7 @@ def _simulate(args: argparse.Namespace) -> int:
         scenario = load_scenario(args.scenario)
         if args.robots is None and len(scenario.starts) != config.robots:
             config = config_from_mapping({**config.to_dict(), "robots": len(scenario.starts)})
+        check_scenario(scenario, config, args.scenario)
     else:
         scenario = mission_scenario(args.seed, config.robots, args.failures,
                                     config.behaviour_speeds, map_settings)

@@ -35,11 +35,12 @@ from typing import Any
 import numpy as np
 import shapely
 
-from epiplan.config import TeamConfig, config_from_mapping, read_config_file
+from epiplan.config import TeamConfig, WorldConfig, config_from_mapping, read_config_file
 from epiplan.errors import EpiplanError
 from epiplan.sim.world import World, WorldError
 
 __all__ = ["MapSettings", "MissionScenario", "Scenario", "ScenarioError", "ScheduledFailure",
+           "check_scenario",
            "load_scenario", "load_settings", "map_settings_from", "mission_scenario",
            "random_scenario", "save_scenario", "scenario_to_dict"]
 
@@ -362,6 +363,13 @@ def scenario_from_dict(data: Any, where: str = "scenario") -> MissionScenario:
     if not inside.all() or world.in_obstacle(starts[:, :2]).any():
         bad = int(np.flatnonzero(~inside | world.in_obstacle(starts[:, :2]))[0])
         raise ScenarioError(f"{where}: starts[{bad}]: outside the map or inside an obstacle")
+    if len(tasks):
+        inside = (tasks > 0).all(axis=1) & (tasks[:, 0] < width) & (tasks[:, 1] < height)
+        blocked = ~inside | world.in_obstacle(tasks)
+        if blocked.any():
+            bad = int(np.flatnonzero(blocked)[0])
+            raise ScenarioError(f"{where}: tasks[{bad}]: {tasks[bad].tolist()} is outside the map "
+                                "or inside an obstacle")
     failures = data.get("failures", [])
     if not isinstance(failures, list):
         raise ScenarioError(f"{where}: failures: a list of objects")
@@ -382,6 +390,29 @@ def scenario_from_dict(data: Any, where: str = "scenario") -> MissionScenario:
         schedule.append(ScheduledFailure(float(item["time"]), robot, float(item["speed_cap"])))
     return MissionScenario(Scenario(world, starts, tasks, seed),
                            tuple(sorted(schedule, key=lambda f: (f.time, f.robot))))
+
+
+def check_scenario(scenario: MissionScenario, config: WorldConfig,
+                   where: str = "scenario") -> None:
+    """Refuse a scenario that cannot run with ``config``, naming the item: a number of starts
+    other than ``config.robots``, a team not connected at the communication range at the start
+    (the planners' first contact), or a failure's speed cap below the slowest behaviour (no
+    particle would be left for the robot to track)."""
+    from epiplan.geometry.communication import communication_graph, is_connected
+
+    if len(scenario.starts) != config.robots:
+        raise ScenarioError(f"{where}: starts: {len(scenario.starts)} robots, the "
+                            f"configuration {config.robots}")
+    graph = communication_graph(scenario.starts[:, :2], config.communication_range)
+    if not is_connected(graph):
+        raise ScenarioError(f"{where}: starts: the team must start connected at the "
+                            f"communication range ({config.communication_range:g} m)")
+    slowest = min(config.behaviour_speeds)
+    for index, failure in enumerate(scenario.failures):
+        if failure.speed_cap < slowest:
+            raise ScenarioError(
+                f"{where}: failures[{index}]: speed_cap: at least the slowest behaviour "
+                f"({slowest:g} m/s), not {failure.speed_cap:g}")
 
 
 def load_scenario(path: str | Path) -> MissionScenario:

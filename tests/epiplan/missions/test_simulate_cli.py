@@ -74,6 +74,9 @@ def test_the_failure_schedule_depends_on_seed_robots_and_failures_only():
     ({"failures": [{"time": 1, "robot": 3, "speed_cap": 1}]}, "failures[0]: robot: 1 to 2"),
     ({"colour": 1}, "unknown key 'colour'"),
     ({"circles": [[1, 1, -1]]}, "radius must be positive"),
+    ({"tasks": [[-1.0, 5.0]]}, "tasks[0]: [-1.0, 5.0] is outside the map or inside an obstacle"),
+    ({"tasks": [[5.0, 50.0]]}, "tasks[0]: [5.0, 50.0] is outside the map"),
+    ({"circles": [[5, 5, 2]], "tasks": [[1, 1], [5.5, 5]]}, "tasks[1]: [5.5, 5.0] is outside"),
 ])
 def test_a_bad_scenario_is_named_with_its_file_and_key(small_scenario, change, message):
     data = json.loads(small_scenario.read_text())
@@ -120,3 +123,24 @@ def test_bad_input_is_one_line_and_exit_status_2(arguments, message, capsys):
     error = capsys.readouterr().err
     assert status == 2
     assert message in error and "Traceback" not in error and error.count("\n") == 1
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"starts": [[2, 2, 0], [18, 18, 0]]}, "starts: the team must start connected at the "
+                                           "communication range (10 m)"),
+    ({"failures": [{"time": 1, "robot": 1, "speed_cap": 0.2}]},
+     "failures[0]: speed_cap: at least the slowest behaviour (0.5 m/s), not 0.2"),
+    ({"failures": [{"time": 0, "robot": 2, "speed_cap": 0}]},
+     "failures[0]: speed_cap: at least the slowest behaviour (0.5 m/s), not 0"),
+])
+def test_simulate_refuses_a_scenario_the_team_cannot_run_before_any_step(small_scenario, change,
+                                                                       message, capsys):
+    """Checked against the configuration when the scenario is read: exit 2, one line naming
+    the file and the item, no traceback and no mission started."""
+    data = json.loads(small_scenario.read_text())
+    data.update(change)
+    small_scenario.write_text(json.dumps(data))
+    assert main(["simulate", "--scenario", str(small_scenario), "--json", "--no-plots"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert f"{small_scenario}: {message}" in captured.err and "Traceback" not in captured.err
