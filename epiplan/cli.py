@@ -141,6 +141,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write(f"epiplan {args.command}: interrupted\n")
         return 130
+    except BrokenPipeError:  # the reader went away (``epiplan sweep | head -1``): stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so the interpreter's last flush cannot fail
+        return 141
 
 
 def _simulate(args: argparse.Namespace) -> int:
