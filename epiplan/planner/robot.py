@@ -95,6 +95,7 @@ class RobotPlanner:
         self.queue: tuple[Task, ...] = ()
         self.log: list[str] = []  # what changed the robot's model this step, in words
         self._failed_to: int | None = None
+        self._cap_dropped = False  # a lower cap seen while connected, not yet in the model
         self._sent: Message | None = None
         self._acted = False  # act has run since the last observe
         self._met: tuple[bytes, int] | None = None
@@ -162,13 +163,17 @@ class RobotPlanner:
         self.log = []
         cap = float(observation.speed_cap)
         if cap < self.speed_cap:
-            before = self.decisions().track
             self.speed_cap = cap
-            self.epistemic = self.epistemic.failed(cap)
-            after = self.decisions().track
-            self.log.append(f"failure: at most {cap:g} m/s, tracks particle {after}")
-            if after != before and not self.epistemic.connected:
-                self._failed_to = after
+            if self.epistemic.connected:  # the team learns it at this step's contact, or
+                self._cap_dropped = True  # the robot fails apart if the team parts now (act)
+                self.log.append(f"failure: at most {cap:g} m/s")
+            else:
+                before = self.decisions().track
+                self.epistemic = self.epistemic.failed(cap)
+                after = self.decisions().track
+                self.log.append(f"failure: at most {cap:g} m/s, tracks particle {after}")
+                if after != before:
+                    self._failed_to = after
         decisions = self.decisions()
         present = bool(
             self.particles is not None and decisions.track == decisions.anchor
@@ -235,6 +240,7 @@ class RobotPlanner:
                                             + 2 * self.config.presence_distance):
                 self._meeting = self._judged(anchor, self.time,
                                              frozenset(range(1, self.config.robots + 1)))
+        self._cap_dropped = False  # the contact shares the caps
         contact = Contact.from_messages(self.config, self.time, messages)
         caps = contact.speed_caps
         if not self.epistemic.connected or self.contact is None or (
@@ -260,6 +266,10 @@ class RobotPlanner:
         if state.connected:
             state = state.separated()
             self.log.append("separation")
+            if self._cap_dropped:  # failed at the step the team parted: a failure apart
+                state = state.failed(self.speed_cap)
+                self.log.append(f"failure apart: tracks particle {state.decisions().track}")
+        self._cap_dropped = False
         group = frozenset(m.sender for m in messages) if self.config.uses_group_events else (
             frozenset())
         if group != state.group:

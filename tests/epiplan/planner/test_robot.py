@@ -634,3 +634,21 @@ def test_a_reunion_out_of_any_grace_is_no_meeting_before_tau():
     first.act([theirs])
     second.act([mine])
     assert first.connected and first.report().meeting is None
+
+
+def test_a_failure_at_the_step_the_team_parts_is_a_failure_apart_and_keeps_the_consensus():
+    """Robot 2's cap drops to 1 m/s at the very step nobody hears anybody: its observe still
+    sees a connected team, but the failure enters its model only in act, as a failure apart,
+    so it tracks its second particle while every copy of the particles (its own and robot
+    1's, which knows nothing of the failure) stays the same to the last bit."""
+    first, second = connected_team(APART_START)
+    time = STEP
+    apart_step(first, time)
+    apart_step(second, time, speed_cap=1.0)
+    assert second.decisions().track == 2 and first.decisions().track == 1
+    assert "failure apart: tracks particle 2" in second.log
+    for _ in range(8):
+        time += STEP
+        apart_step(first, time)
+        apart_step(second, time)
+        assert np.array_equal(first.particles.positions, second.particles.positions)
