@@ -50,6 +50,7 @@ _EXPORTS = {
     "load_model_file": "del_core.io",
     "model_from_dict": "del_core.io",
     "model_to_dict": "del_core.io",
+    "read_text": "del_core.io.sources",
     "save_event_model": "del_core.io",
     "save_model": "del_core.io",
     "from_indistinguishability": "del_core.models.builders",

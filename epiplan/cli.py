@@ -150,13 +150,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _simulate(args: argparse.Namespace) -> int:
     from epiplan.config import TeamConfig, config_from_mapping
     from epiplan.missions.recording import MissionRecorder
-    from epiplan.sim.scenarios import (
-        MapSettings,
-        check_scenario,
-        load_scenario,
-        load_settings,
-        mission_scenario,
-    )
+    from epiplan.sim.feasibility import check_scenario
+    from epiplan.sim.scenarios import MapSettings, load_scenario, load_settings, mission_scenario
 
     overrides: dict[str, Any] = {}
     if args.robots is not None:

@@ -17,20 +17,13 @@ the field names below) and names the file and key of any mistake.
 
 from __future__ import annotations
 
-import json
 import math
-import sys
 from dataclasses import MISSING, asdict, dataclass, fields
 from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
 from epiplan.errors import EpiplanError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # tomllib is in the standard library from 3.11; tomli is the same parser before it
-    import tomli as tomllib
 
 __all__ = ["METHODS", "ConfigError", "PlannerConfig", "TeamConfig", "WorldConfig",
            "config_from_mapping", "load_config", "read_config_file"]
@@ -224,21 +217,15 @@ def load_config(path: str | Path, **overrides: Any) -> TeamConfig:
     return config_from_mapping(read_config_file(path), str(path), **overrides)
 
 
-def read_config_file(path: str | Path) -> dict[str, Any]:
-    """The table of a TOML (``.toml``) or JSON configuration file, unchecked; an unreadable or
-    malformed file raises :class:`ConfigError` naming it."""
-    source = Path(path)
-    try:
-        text = source.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise ConfigError(f"{source}: cannot read the configuration ({error})") from None
-    try:
-        values = tomllib.loads(text) if source.suffix == ".toml" else json.loads(text)
-    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as error:
-        kind = "TOML" if source.suffix == ".toml" else "JSON"
-        raise ConfigError(f"{source}: not valid {kind} ({error})") from None
+def read_config_file(path: str | Path, limit: int | None = None) -> dict[str, Any]:
+    """The table of a TOML (``.toml``) or JSON configuration file, unchecked; an unreadable,
+    oversized (``limit`` bytes, default ``epiplan.inputs.MAX_INPUT_BYTES``) or malformed file
+    raises :class:`ConfigError` naming it."""
+    from epiplan.inputs import MAX_INPUT_BYTES, read_table
+
+    values = read_table(path, ConfigError, MAX_INPUT_BYTES if limit is None else limit)
     if not isinstance(values, dict):
-        raise ConfigError(f"{source}: the configuration must be a table of keys")
+        raise ConfigError(f"{path}: the configuration must be a table of keys")
     return values
 
 

@@ -22,7 +22,7 @@ from del_core.errors import InputTooLargeError, ModelError
 from del_core.io.validation import _object_from_pairs
 from del_core.messages import size_text
 
-__all__ = ["MAX_INPUT_SIZE", "Source"]
+__all__ = ["MAX_INPUT_SIZE", "Source", "read_text"]
 
 #: Where a model is read from: a path, an open file (text or binary), or ``"-"`` for stdin.
 Source = str | os.PathLike | IO[str] | IO[bytes]
@@ -158,6 +158,15 @@ def _read_text(source: Source, display: str, limit: int = MAX_INPUT_SIZE) -> str
         column = error.start - (raw.rfind(b"\n", 0, error.start) + 1) + 1
         raise ModelError(f"{display}: line {line}, column {column}: not UTF-8 text (byte "
                          f"0x{raw[error.start]:02x} cannot be decoded)") from None
+
+
+def read_text(source: Source, name: str | None = None, limit: int = MAX_INPUT_SIZE) -> str:
+    """The UTF-8 text of ``source`` (a path, an open file or ``-``), read no further than
+    ``limit`` bytes, with devices and sockets refused and a named pipe nobody writes to an
+    error at once; any failure is a :class:`~del_core.errors.ModelError` naming ``name`` (the
+    source's own name by default). For other programs' inputs too: the same guards as
+    del-check's."""
+    return _read_text(source, _source_name(source, name), limit)
 
 
 @contextmanager

@@ -28,7 +28,10 @@ from collections.abc import Callable
 import networkx as nx
 import numpy as np
 
-__all__ = ["TeamTree"]
+__all__ = ["CONNECTIVITY_MARGIN", "TeamTree", "regrouped_goal"]
+
+CONNECTIVITY_MARGIN = 0.5
+"""m the connected baseline keeps inside the communication range."""
 
 
 class TeamTree:
@@ -81,3 +84,25 @@ class TeamTree:
             return worst
 
         return violation
+
+
+def regrouped_goal(tree: TeamTree, robot: int, goal: np.ndarray, regrouping: frozenset[int],
+                   reach: float, released: float) -> tuple[np.ndarray, frozenset[int]]:
+    """The connected baseline's goal for ``robot`` (0-based) and the tree neighbours it now
+    regroups with: its own ``goal``, or a neighbour's position while the two regroup. An edge
+    regroups from ``reach`` (within a band of its disc's edge) until its robots are
+    ``released`` apart (half the range), so neither stands on the disc's rim, where an
+    obstacle inside the disc leaves no move. Both ends of an edge see the same positions, so
+    they regroup together; a robot regrouping with its parent goes to it, else to its
+    farthest regrouping child."""
+    positions = tree.positions
+    parent = tree.parent(robot)
+    neighbours = tree.neighbours(robot)
+    distance = {j: float(np.linalg.norm(positions[j] - positions[robot])) for j in neighbours}
+    now = frozenset(j for j in neighbours if distance[j] >= reach or (
+        j in regrouping and distance[j] > released))
+    if parent in now:
+        return positions[parent], now
+    if now:
+        return positions[max(now, key=lambda j: (distance[j], -j))], now
+    return goal, now

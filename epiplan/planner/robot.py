@@ -44,9 +44,9 @@ from epiplan.geometry.astar import (
 from epiplan.geometry.occupancy import OccupancyGrid, OccupancySettings
 from epiplan.geometry.raycast import scan_cells
 from epiplan.geometry.tracking import TrackingSettings, track_particle
-from epiplan.planner.connectivity import TeamTree
+from epiplan.planner.connectivity import CONNECTIVITY_MARGIN, TeamTree, regrouped_goal
 from epiplan.planner.contact import Contact
-from epiplan.planner.meetings import PendingMeeting, catch_up_time
+from epiplan.planner.meetings import PendingMeeting, catch_up_time, meeting_opens
 from epiplan.planner.particles import ParticleCache, Particles, advance, reset
 from epiplan.tasks import Task, completed_tasks, queue_by_cost
 
@@ -56,7 +56,6 @@ _CELL_DISC = 0.5 * np.sqrt(2.0)  # a cell's centre blocks the disc of half its d
 _BODY_MARGIN = 0.1  # m kept between the robot's body and that disc
 _PATH_STEPS = 40  # an A* detour is followed at most this many steps before replanning
 _PATH_MARGIN = 0.05  # m: A* cells keep this beyond the controller's obstacle radius
-_CONNECTIVITY_MARGIN = 0.5  # m the connected baseline keeps inside the communication range
 _TETHER_BAND = 1.0  # m: within this of a tree edge's disc edge, connected robots regroup
 
 
@@ -236,8 +235,9 @@ class RobotPlanner:
                 self._meeting = self._judged(self._pending.anchor, self._pending.start,
                                              frozenset(range(1, self.config.robots + 1)))
             elif anchor is not None and self._met != (self.particles.contact.digest, anchor) \
-                    and self._meeting_opens(anchor, self.config.communication_range
-                                            + 2 * self.config.presence_distance):
+                    and meeting_opens(self.particles, anchor, self.time, self._earliest_meeting,
+                                      self.config, self.config.communication_range
+                                      + 2 * self.config.presence_distance):
                 self._meeting = self._judged(anchor, self.time,
                                              frozenset(range(1, self.config.robots + 1)))
         self._cap_dropped = False  # the contact shares the caps
@@ -313,7 +313,8 @@ class RobotPlanner:
         assert self._sent is not None
         pending = self._pending
         if pending is None or pending.key != key:
-            if not self._meeting_opens(anchor):
+            if not meeting_opens(self.particles, anchor, self.time, self._earliest_meeting,
+                                 self.config):
                 return
             pending = PendingMeeting(key, anchor, self.time)
         present = self._sent.present or (pending.present and decisions.track == anchor)
@@ -334,20 +335,6 @@ class RobotPlanner:
                                                                anchor, after)
         self.log.append(f"meeting of particles {anchor}: " + ("present" if present else "absent")
                         + ", anchor now " + str(after))
-
-    def _meeting_opens(self, anchor: int, distance: float | None = None) -> bool:
-        """Whether a meeting of the anchor particles starts now: they are pairwise within
-        ``distance`` (the meeting distance by default), the particles seek each other (t_r >=
-        tau), and the robots could have reached them since the last advance. A reunion is the
-        meeting itself (case iv) when the particles are within the range and twice the
-        presence distance: robots present at them could be in contact."""
-        assert self.particles is not None
-        beliefs = self.particles.common_beliefs(anchor)
-        gaps = np.linalg.norm(beliefs[:, None, :] - beliefs[None, :, :], axis=2)
-        too_soon = self.time < max(self._earliest_meeting, self.particles.contact.time
-                                   + self.config.rendezvous_threshold)
-        limit = self.config.meeting_distance if distance is None else distance
-        return bool(gaps.max() <= limit and not too_soon)
 
     def _holding(self, anchor: int | None) -> bool:
         """Whether the anchor particles wait for their robots: a meeting of theirs is in its
@@ -387,7 +374,10 @@ class RobotPlanner:
             positions = np.array([m.pose[:2] for m in ordered])
             positions[self.robot - 1] = self.pose[:2]
             tree = TeamTree(positions)
-            goal = self._tethered(goal, tree)
+            goal, self._regrouping = regrouped_goal(
+                tree, self.robot - 1, goal, self._regrouping,
+                self.config.communication_range - CONNECTIVITY_MARGIN - _TETHER_BAND,
+                0.5 * self.config.communication_range)
         target = self._steer(goal)
         self.target = target
         obstacles = np.concatenate([self.grid.cell_centers(self._obstacle_mask()),
@@ -402,31 +392,9 @@ class RobotPlanner:
         constraint = None
         if tree is not None:
             constraint = tree.violation(self.robot - 1, self.config.communication_range,
-                                        _CONNECTIVITY_MARGIN)
+                                        CONNECTIVITY_MARGIN)
         command = track_particle(self.pose, target, obstacles, settings, constraint)
         return Command(command.linear_speed, command.turn_rate)
-
-    def _tethered(self, goal: np.ndarray, tree: TeamTree) -> np.ndarray:
-        """The connected baseline's goal: the robot's own, or a tree neighbour's position while
-        the two regroup (see ``connectivity``). An edge regroups from within ``_TETHER_BAND`` of
-        its disc's edge until its robots are half the range apart, so neither stands on the
-        disc's rim, where an obstacle inside the disc leaves no move. Both ends of an edge see
-        the same positions, so they regroup together; a robot regrouping with its parent goes
-        to it, else to its farthest regrouping child."""
-        me = self.robot - 1
-        positions = tree.positions
-        parent = tree.parent(me)
-        neighbours = tree.neighbours(me)
-        reach = self.config.communication_range - _CONNECTIVITY_MARGIN - _TETHER_BAND
-        distance = {j: float(np.linalg.norm(positions[j] - positions[me])) for j in neighbours}
-        self._regrouping = frozenset(
-            j for j in neighbours if distance[j] >= reach or (
-                j in self._regrouping and distance[j] > 0.5 * self.config.communication_range))
-        if parent in self._regrouping:
-            return positions[parent]
-        if self._regrouping:
-            return positions[max(self._regrouping, key=lambda j: (distance[j], -j))]
-        return goal
 
     def _auctioned_task(self) -> Task | None:
         """The first task the last contact's auction gave this robot that is not done."""

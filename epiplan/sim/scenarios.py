@@ -35,12 +35,11 @@ from typing import Any
 import numpy as np
 import shapely
 
-from epiplan.config import TeamConfig, WorldConfig, config_from_mapping, read_config_file
+from epiplan.config import TeamConfig, config_from_mapping, read_config_file
 from epiplan.errors import EpiplanError
 from epiplan.sim.world import World, WorldError
 
 __all__ = ["MapSettings", "MissionScenario", "Scenario", "ScenarioError", "ScheduledFailure",
-           "check_scenario",
            "load_scenario", "load_settings", "map_settings_from", "mission_scenario",
            "random_scenario", "save_scenario", "scenario_to_dict"]
 
@@ -392,42 +391,15 @@ def scenario_from_dict(data: Any, where: str = "scenario") -> MissionScenario:
                            tuple(sorted(schedule, key=lambda f: (f.time, f.robot))))
 
 
-def check_scenario(scenario: MissionScenario, config: WorldConfig,
-                   where: str = "scenario") -> None:
-    """Refuse a scenario that cannot run with ``config``, naming the item: a number of starts
-    other than ``config.robots``, a team not connected at the communication range at the start
-    (the planners' first contact), or a failure's speed cap below the slowest behaviour (no
-    particle would be left for the robot to track)."""
-    from epiplan.geometry.communication import communication_graph, is_connected
-
-    if len(scenario.starts) != config.robots:
-        raise ScenarioError(f"{where}: starts: {len(scenario.starts)} robots, the "
-                            f"configuration {config.robots}")
-    graph = communication_graph(scenario.starts[:, :2], config.communication_range)
-    if not is_connected(graph):
-        raise ScenarioError(f"{where}: starts: the team must start connected at the "
-                            f"communication range ({config.communication_range:g} m)")
-    slowest = min(config.behaviour_speeds)
-    for index, failure in enumerate(scenario.failures):
-        if failure.speed_cap < slowest:
-            raise ScenarioError(
-                f"{where}: failures[{index}]: speed_cap: at least the slowest behaviour "
-                f"({slowest:g} m/s), not {failure.speed_cap:g}")
-
-
-def load_scenario(path: str | Path) -> MissionScenario:
+def load_scenario(path: str | Path, limit: int | None = None) -> MissionScenario:
     """Read a scenario file (module docstring); a mistake raises :class:`ScenarioError`
-    naming the file and the key."""
-    source = Path(path)
-    try:
-        text = source.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise ScenarioError(f"{source}: cannot read the scenario ({error})") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise ScenarioError(f"{source}: not valid JSON ({error})") from None
-    return scenario_from_dict(data, str(source))
+    naming the file and the key (an unreadable file, or one over ``limit`` bytes, default
+    ``epiplan.inputs.MAX_INPUT_BYTES``, too)."""
+    from epiplan.inputs import MAX_INPUT_BYTES, read_table
+
+    data = read_table(path, ScenarioError, MAX_INPUT_BYTES if limit is None else limit,
+                      toml=False)
+    return scenario_from_dict(data, str(path))
 
 
 def map_settings_from(table: Any, where: str) -> MapSettings:

@@ -110,8 +110,8 @@ def test_simulate_writes_pictures_trace_and_models(small_scenario, tmp_path, cap
 
 
 @pytest.mark.parametrize(("arguments", "message"), [
-    (["simulate", "--scenario", "/nonexistent.json"], "cannot read the scenario"),
-    (["simulate", "--config", "/nonexistent.toml"], "cannot read the configuration"),
+    (["simulate", "--scenario", "/nonexistent.json"], "/nonexistent.json: cannot read the file"),
+    (["simulate", "--config", "/nonexistent.toml"], "/nonexistent.toml: cannot read the file"),
     (["simulate", "--robots", "0"], "must be >= 1"),
     (["simulate", "--method", "magic"], "invalid choice"),
 ])

@@ -1,0 +1,69 @@
+"""Hostile configuration and scenario files: one line naming the file, exit status 2, no
+traceback and no hang, for ``simulate`` (``epiplan.inputs``)."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import pytest
+
+from epiplan.cli import main
+from epiplan.config import ConfigError
+from epiplan.inputs import read_table
+
+
+def _fifo(tmp_path):
+    if not hasattr(os, "mkfifo"):
+        pytest.skip("no named pipes on this system")
+    path = tmp_path / "pipe.toml"
+    os.mkfifo(path)
+    return path
+
+
+CASES = {
+    "a 5,000-digit integer (JSON)": ("team.json", '{"robots": ' + "9" * 5000 + "}",
+                                     "not valid JSON"),
+    "a 5,000-digit integer (TOML)": ("team.toml", "robots = " + "9" * 5000 + "\n",
+                                     "not valid TOML"),
+    "100,000 nested brackets (JSON)": ("team.json", "[" * 100_000, "not valid JSON"),
+    "100,000 nested brackets (TOML)": ("team.toml", "x = " + "[" * 100_000, "not valid TOML"),
+    "invalid UTF-8": ("team.toml", b"robots = \xff\n", "not UTF-8 text"),
+    "a JSON list": ("team.json", "[1]", "must be a table of keys"),
+}
+
+
+@pytest.mark.parametrize(("case", "option"), [
+    (case, option) for case in sorted(CASES) for option in ("--config", "--scenario")
+    if option == "--config" or CASES[case][0].endswith(".json")])  # a scenario file is JSON
+def test_a_malformed_file_is_one_line_naming_it(tmp_path, capsys, case, option):
+    name, text, message = CASES[case]
+    path = tmp_path / name
+    (path.write_bytes if isinstance(text, bytes) else path.write_text)(text)
+    assert main(["simulate", option, str(path), "--json", "--no-plots"]) == 2
+    error = capsys.readouterr().err
+    assert error.startswith(f"epiplan simulate: {path}: ") and error.count("\n") == 1
+    expected = "the scenario must be a JSON object" if (
+        option == "--scenario" and case == "a JSON list") else message
+    assert expected in error and len(error) < 400
+
+
+@pytest.mark.parametrize("device", ["/dev/zero", "/dev/null"])
+def test_a_device_is_refused_at_once(device, capsys):
+    if not os.path.exists(device) or sys.platform == "win32":
+        pytest.skip(f"no {device} here")
+    assert main(["simulate", "--config", device, "--json", "--no-plots"]) == 2
+    assert "it is a character device, not a file or a pipe" in capsys.readouterr().err
+
+
+def test_a_named_pipe_nobody_writes_to_is_refused_without_waiting(tmp_path, capsys):
+    pipe = _fifo(tmp_path)
+    assert main(["simulate", "--config", str(pipe), "--json", "--no-plots"]) == 2
+    assert "it is a pipe and nothing writes to it" in capsys.readouterr().err
+
+
+def test_a_file_over_the_limit_is_refused_naming_the_limit(tmp_path):
+    path = tmp_path / "team.json"
+    path.write_text('{"robots": 2}' + " " * 2000)
+    with pytest.raises(ConfigError, match=r"more than the input size limit of 1(\.0)? KiB"):
+        read_table(path, ConfigError, limit=1024)
