@@ -67,6 +67,9 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--trace", metavar="FILE", help="write one JSON line per step")
     simulate.add_argument("--dump-models", metavar="DIR",
                           help="write each robot's Kripke model at each of its events")
+    simulate.add_argument("--max-input-size", metavar="SIZE", type=_size, default=None,
+                          help="read no configuration or scenario file larger than SIZE bytes "
+                          "(a suffix K, M or G allowed; default 16M)")
     sweep = commands.add_parser(
         "sweep", help="run a grid of missions and compare the methods",
         description="Run maps x methods x failure scenarios x team sizes x communication "
@@ -95,10 +98,22 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--resume", action="store_true",
                        help="finish the sweep in --out, keeping the missions done")
     sweep.add_argument("--no-plots", action="store_true", help="write no figures")
+    sweep.add_argument("--max-input-size", metavar="SIZE", type=_size, default=None,
+                       help="read no configuration file larger than SIZE bytes (a suffix K, M "
+                       "or G allowed; default 16M)")
     commands.add_parser("demo", help="one short mission per method, with pictures",
                         description="One short mission per method on a small map, a table of "
                                     f"their results and pictures in ./{DEMO_OUT}/.")
     return parser
+
+
+def _size(text: str) -> int:
+    """A size in bytes, with an optional binary suffix K, M or G."""
+    scale = {"K": 2**10, "M": 2**20, "G": 2**30}.get(text[-1:].upper(), 1)
+    digits = text[:-1] if scale > 1 else text
+    if not digits.isdigit() or int(digits) == 0:
+        raise argparse.ArgumentTypeError(f"a size in bytes such as 64M, not {text!r}")
+    return int(digits) * scale
 
 
 def _count(text: str) -> int:
@@ -160,11 +175,11 @@ def _simulate(args: argparse.Namespace) -> int:
         overrides["communication_range"] = args.comm_range
     map_settings = MapSettings()
     if args.config:
-        config, map_settings = load_settings(args.config, **overrides)
+        config, map_settings = load_settings(args.config, args.max_input_size, **overrides)
     else:
         config = config_from_mapping({}, "options", **overrides) if overrides else TeamConfig()
     if args.scenario:
-        scenario = load_scenario(args.scenario)
+        scenario = load_scenario(args.scenario, args.max_input_size)
         if args.robots is None and len(scenario.starts) != config.robots:
             config = config_from_mapping({**config.to_dict(), "robots": len(scenario.starts)})
         check_scenario(scenario, config, args.scenario)
@@ -191,7 +206,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
     config, table = TeamConfig(), {}
     if args.config:
-        config, settings = load_settings(args.config)
+        config, settings = load_settings(args.config, args.max_input_size)
         defaults = asdict(MapSettings())
         table = {k: v for k, v in asdict(settings).items() if defaults[k] != v}
     sweep = Sweep(maps=args.maps, seed=args.seed, methods=tuple(args.methods),

@@ -38,11 +38,13 @@ def read_table(path: str | Path, error: type[Exception], limit: int = MAX_INPUT_
     """The decoded contents of a TOML or JSON file (``toml``; by default TOML for a ``.toml``
     file, else JSON); ``error`` is raised with the file named for an unreadable, oversized or
     malformed one."""
-    from del_core import ModelError, read_text
+    from del_core import InputTooLargeError, ModelError, read_text
 
     source = Path(path)
     try:
         text = read_text(source, str(source), limit)
+    except InputTooLargeError as failure:
+        raise error(f"{failure} (--max-input-size raises it)") from None
     except ModelError as failure:
         raise error(str(failure)) from None
     kind = "TOML" if (source.suffix == ".toml" if toml is None else toml) else "JSON"

@@ -433,10 +433,12 @@ def map_settings_from(table: Any, where: str) -> MapSettings:
         raise ScenarioError(f"{where}: map: {error}") from None
 
 
-def load_settings(path: str | Path, **overrides: Any) -> tuple[TeamConfig, MapSettings]:
-    """The team configuration (then ``overrides``) and the map settings of a configuration file:
-    its flat keys are ``TeamConfig`` fields, its optional ``[map]`` table ``MapSettings``
-    fields (the maps ``epiplan simulate`` and ``epiplan sweep`` draw)."""
-    values = read_config_file(path)
+def load_settings(path: str | Path, limit: int | None = None,
+                  **overrides: Any) -> tuple[TeamConfig, MapSettings]:
+    """The team configuration (then ``overrides``) and the map settings of a configuration file
+    (read up to ``limit`` bytes): its flat keys are ``TeamConfig`` fields, its optional
+    ``[map]`` table ``MapSettings`` fields (the maps ``epiplan simulate`` and ``epiplan sweep``
+    draw)."""
+    values = read_config_file(path, limit)
     table = values.pop("map", {})
     return config_from_mapping(values, str(path), **overrides), map_settings_from(table, str(path))

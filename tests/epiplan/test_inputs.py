@@ -67,3 +67,15 @@ def test_a_file_over_the_limit_is_refused_naming_the_limit(tmp_path):
     path.write_text('{"robots": 2}' + " " * 2000)
     with pytest.raises(ConfigError, match=r"more than the input size limit of 1(\.0)? KiB"):
         read_table(path, ConfigError, limit=1024)
+
+
+def test_max_input_size_bounds_what_simulate_reads_and_says_how_to_raise_it(tmp_path, capsys):
+    path = tmp_path / "team.toml"
+    path.write_text("robots = 2\n" + "# padding\n" * 200)
+    assert main(["simulate", "--config", str(path), "--max-input-size", "1K", "--json",
+                 "--no-plots"]) == 2
+    error = capsys.readouterr().err
+    assert "more than the input size limit of 1 KiB (--max-input-size raises it)" in error
+    with pytest.raises(SystemExit):
+        main(["simulate", "--max-input-size", "lots"])
+    assert "a size in bytes such as 64M, not 'lots'" in capsys.readouterr().err
