@@ -11,6 +11,8 @@ as a model file ``del-check`` reads (``A1_0003.json``, listed in ``index.tsv``).
 from __future__ import annotations
 
 import json
+import os
+import tempfile
 from pathlib import Path
 from typing import IO, Any
 
@@ -52,10 +54,13 @@ class MissionRecorder:
                     folder.mkdir(parents=True, exist_ok=True)
                 except OSError as error:
                     raise EpiplanError(f"{folder}: cannot create the folder ({error})") from None
-        trace = self._open(self.trace) if self.trace is not None else None
+        targets = {"trace": self.trace, "index": None if self.dump_models is None
+                   else self.dump_models / "index.tsv"}
+        opened = {key: _open_temporary(path) for key, path in targets.items() if path}
+        trace = opened["trace"][0] if "trace" in opened else None
+        index = opened["index"][0] if "index" in opened else None
         last_models: list[KripkeModel | None] = [None] * len(self.scenario.starts)
         counts = [0] * len(self.scenario.starts)
-        index = self._open(self.dump_models / "index.tsv") if self.dump_models else None
         if index is not None:
             index.write("file\trobot\ttime\tevents\n")
 
@@ -72,10 +77,14 @@ class MissionRecorder:
             result = run_mission(self.config, self.scenario, method, self.scenario.seed,
                                  on_step=on_step if (self.out or trace or index) else None,
                                  progress=progress)
-        finally:
-            for stream in (trace, index):
-                if stream is not None:
-                    stream.close()
+            for stream, temporary, target in opened.values():
+                stream.close()
+                os.replace(temporary, target)  # all or nothing: a good file survives
+        except BaseException:
+            for stream, temporary, _ in opened.values():
+                stream.close()
+                temporary.unlink(missing_ok=True)
+            raise
         if self.trace is not None:
             self.written.append(self.trace)
         if self.dump_models is not None:
@@ -83,13 +92,6 @@ class MissionRecorder:
         if self.out is not None:
             self._pictures(result)
         return result
-
-    @staticmethod
-    def _open(path: Path) -> IO[str]:
-        try:
-            return path.open("w", encoding="utf-8")
-        except OSError as error:
-            raise EpiplanError(f"{path}: cannot write ({error})") from None
 
     def _dump(self, record: StepRecord, last: list[KripkeModel | None], counts: list[int],
               index: IO[str]) -> None:
@@ -124,6 +126,23 @@ class MissionRecorder:
             animation = self.out / "mission.gif"
             save_animation(self.records, self.scenario, self.config, animation, every=2)
             self.written.append(animation)
+
+
+def _open_temporary(path: Path) -> tuple[IO[str], Path, Path]:
+    """A temporary file beside ``path`` (beside the file a link points to), and the file to
+    move it onto when the mission has run; ``path`` must be a regular file or not exist yet."""
+    target = path.resolve()
+    if target.exists() and not target.is_file():
+        raise EpiplanError(f"{path}: cannot write: it is not a regular file (a device, a "
+                           "folder or a pipe)")
+    try:
+        descriptor, name = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
+    except OSError as error:
+        raise EpiplanError(f"{path}: cannot write ({error.strerror or error})") from None
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(name, 0o666 & ~mask)  # the permissions a plain open would give
+    return os.fdopen(descriptor, "w", encoding="utf-8"), Path(name), target
 
 
 def _trace_line(record: StepRecord) -> dict[str, Any]:

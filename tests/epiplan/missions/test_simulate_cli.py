@@ -144,3 +144,45 @@ def test_simulate_refuses_a_scenario_the_team_cannot_run_before_any_step(small_s
     captured = capsys.readouterr()
     assert captured.out == ""
     assert f"{small_scenario}: {message}" in captured.err and "Traceback" not in captured.err
+
+
+def test_a_mission_that_fails_leaves_a_previous_trace_and_index_intact(small_scenario, tmp_path,
+                                                                      monkeypatch, capsys):
+    """The trace and the models' index are written whole or not at all: when the mission
+    stops with an error, the good files of an earlier run are still there, unchanged, and no
+    temporary file is left beside them."""
+    from epiplan.missions import recording
+
+    trace, models = tmp_path / "trace.jsonl", tmp_path / "models"
+    arguments = ["simulate", "--scenario", str(small_scenario), "--json", "--no-plots",
+                 "--trace", str(trace), "--dump-models", str(models)]
+    assert main(arguments) == 0
+    before = trace.read_text(), (models / "index.tsv").read_text()
+
+    def failing(*_args, **_kwargs):
+        raise recording.EpiplanError("the mission stopped")
+
+    monkeypatch.setattr(recording, "run_mission", failing)
+    capsys.readouterr()
+    assert main(arguments) == 2
+    assert "the mission stopped" in capsys.readouterr().err
+    assert (trace.read_text(), (models / "index.tsv").read_text()) == before
+    assert not [p for p in tmp_path.rglob(".*") if p.is_file()]
+
+
+def test_a_trace_onto_a_device_is_refused_and_a_link_is_followed(small_scenario, tmp_path,
+                                                                 capsys):
+    import os
+
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full here")
+    assert main(["simulate", "--scenario", str(small_scenario), "--json", "--no-plots",
+                 "--trace", "/dev/full"]) == 2
+    assert "/dev/full: cannot write: it is not a regular file" in capsys.readouterr().err
+    real = tmp_path / "real.jsonl"
+    real.write_text("old\n")
+    link = tmp_path / "link.jsonl"
+    link.symlink_to(real)
+    assert main(["simulate", "--scenario", str(small_scenario), "--json", "--no-plots",
+                 "--trace", str(link)]) == 0
+    assert link.is_symlink() and real.read_text().startswith('{"time"')
