@@ -72,12 +72,50 @@ class SweepOutcome:
 
 
 def read_results(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
-    """The rows of a ``results.csv``, with numbers and flags as numbers and flags."""
-    rows = []
-    with open(path, newline="", encoding="utf-8") as handle:
-        for row in csv.DictReader(handle):
-            rows.append(_typed(row, path))
+    """The rows of a ``results.csv``, with numbers and flags as numbers and flags; a damaged
+    file (no header, a row with too many or too few fields, a last row cut short, a repeated
+    mission, text that is not UTF-8) raises :class:`SweepError` saying what is wrong."""
+    shown = os.fspath(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as handle:
+            text = handle.read()
+    except (OSError, UnicodeDecodeError) as error:
+        raise SweepError(f"{shown}: cannot read it ({_short(str(error))})") from None
+    if not text:
+        raise SweepError(f"{shown}: empty, without even its header")
+    reader = csv.DictReader(text.splitlines(keepends=True))
+    header = tuple(reader.fieldnames or ())
+    required = [c for c in COLUMNS if c not in MEASURES]
+    if any(c not in header for c in required) or any(c not in COLUMNS for c in header):
+        raise SweepError(f"{shown}: its first line is not the header of a results.csv")
+    if not text.endswith("\n"):
+        raise SweepError(f"{shown}: its last row is cut short (no end of line)")
+    rows: list[dict[str, Any]] = []
+    seen: set[tuple[int, str, int, int, float]] = set()
+    try:
+        for line, row in enumerate(reader, start=2):
+            _row(row, line, shown, rows, seen)
+    except csv.Error as error:
+        raise SweepError(f"{shown}: a row is malformed ({_short(str(error))})") from None
     return rows
+
+
+def _row(row: dict[str, Any], line: int, shown: str, rows: list[dict[str, Any]],
+         seen: set[tuple[int, str, int, int, float]]) -> None:
+    """Check one row of a results.csv and add it, typed, to ``rows``."""
+    if None in row or None in row.values():
+        raise SweepError(f"{shown}: line {line} has {'more' if None in row else 'fewer'} "
+                         f"fields than the header")
+    typed = _typed(row, f"{shown}: line {line}")
+    if row_key(typed) in seen:
+        raise SweepError(f"{shown}: line {line} repeats a mission done already")
+    seen.add(row_key(typed))
+    rows.append(typed)
+
+
+def _short(text: str, limit: int = 120) -> str:
+    """``text`` cut to ``limit`` characters for a message."""
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def _typed(row: dict[str, str], path: Any) -> dict[str, Any]:
@@ -95,7 +133,7 @@ def _typed(row: dict[str, str], path: Any) -> dict[str, Any]:
                 float(text) if name in _FRACTIONS else int(text))
         return values
     except (KeyError, ValueError, TypeError) as error:
-        raise SweepError(f"{os.fspath(path)}: a row is malformed ({error}): {row}") from None
+        raise SweepError(f"{path}: a row is malformed ({_short(str(error))})") from None
 
 
 def _prepare(sweep: Sweep, out: Path, resume: bool) -> list[dict[str, Any]]:
@@ -108,15 +146,25 @@ def _prepare(sweep: Sweep, out: Path, resume: bool) -> list[dict[str, Any]]:
             raise SweepError(f"{out}: no sweep to resume here (no {_SPEC})")
         try:
             stored = json.loads(spec.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as error:
-            raise SweepError(f"{spec}: cannot read it ({error})") from None
+        except (OSError, ValueError, RecursionError) as error:
+            raise SweepError(f"{spec}: cannot read it ({_short(str(error))})") from None
+        if not isinstance(stored, dict):
+            raise SweepError(f"{spec}: not a sweep's description (a JSON object)")
         if stored != described:
             changed = sorted(k for k in set(stored) | set(described)
                              if stored.get(k) != described.get(k))
             raise SweepError(f"{out}: holds a different sweep (it differs in "
                              f"{', '.join(changed)}); resume it with the same options, or "
                              "choose another --out")
-        return read_results(results) if results.exists() else []
+        rows = read_results(results) if results.exists() else []
+        if rows and results.read_text(encoding="utf-8").split("\n", 1)[0] != ",".join(COLUMNS):
+            raise SweepError(f"{results}: written with other columns (an older release); "
+                             "run the sweep again in another --out")
+        keys = {m.key for m in sweep.missions()}
+        for row in rows:
+            if row_key(row) not in keys:
+                raise SweepError(f"{results}: holds a mission outside this sweep ({row_key(row)})")
+        return rows
     if results.exists() or spec.exists():
         raise SweepError(f"{out}: holds a sweep already; --resume finishes it, or choose "
                          "another --out")
@@ -211,6 +259,10 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, workers: int = 1,
         except Exception as error:
             if type(error).__name__ not in ("BrokenProcessPool", "KilledWorker",
                                             "CommClosedError"):
+                if not resume and outcome.ran == 0:  # nothing done: leave no sweep behind
+                    results.close()
+                    for name in (_RESULTS, _CURVES, _SPEC):
+                        (folder / name).unlink(missing_ok=True)
                 raise
             outcome.interrupted = f"a worker was lost ({type(error).__name__})"
         finally:

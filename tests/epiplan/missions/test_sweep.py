@@ -194,3 +194,75 @@ def test_the_summary_names_the_maps_where_epistemic_loses_with_their_command():
     assert ("| 1 | 150 | 130 | 95 | `epiplan simulate --seed 8 --method epistemic --failures 1 "
             "--robots 2 --comm-range 10` |") in summary
     assert "| 0 | 100 |" not in summary
+
+
+def _damaged(cli_sweep, tmp_path, change) -> Path:
+    """A copy of the CLI sweep's folder with its results.csv changed by ``change(text)``."""
+    import shutil
+
+    out = tmp_path / "damaged"
+    shutil.copytree(cli_sweep[2], out)
+    results = out / "results.csv"
+    changed = change(results.read_bytes())
+    results.write_bytes(changed)
+    return out
+
+
+_ROW_CHANGES = {
+    "empty": (lambda raw: b"", "empty, without even its header"),
+    "no header": (lambda raw: raw.split(b"\n", 1)[1], "first line is not the header"),
+    "last row cut short": (lambda raw: raw[:-3], "last row is cut short"),
+    "a repeated row": (lambda raw: raw + raw.split(b"\n")[1] + b"\n",
+                       "repeats a mission done already"),
+    "an extra column": (lambda raw: raw.replace(b"\n", b",9\n", 2).replace(b",9\n", b"\n", 1),
+                        "more fields than the header"),
+    "invalid UTF-8": (lambda raw: raw[:-2] + b"\xff\n", "cannot read it"),
+    "a 2 MB field": (lambda raw: raw.rstrip(b"\n") + b"x" * 2_000_000 + b"\n",
+                     "a row is malformed"),
+}
+
+
+@pytest.mark.parametrize("damage", sorted(_ROW_CHANGES))
+def test_resume_refuses_a_damaged_results_csv_and_leaves_it_untouched(cli_sweep, toy, tmp_path,
+                                                                      capsys, damage):
+    change, message = _ROW_CHANGES[damage]
+    out = _damaged(cli_sweep, tmp_path, change)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert exit_status(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
+                        "--workers", "1", "--out", str(out), "--resume"]) == 2
+    error = capsys.readouterr().err
+    assert message in error and error.count("\n") == 1 and len(error) < 400
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+@pytest.mark.parametrize("text", ["[]", '"maps"', "[[1]]", "[" * 100_000])
+def test_resume_refuses_a_sweep_json_that_describes_no_sweep(cli_sweep, toy, tmp_path, capsys,
+                                                            text):
+    out = _damaged(cli_sweep, tmp_path, lambda raw: raw)
+    (out / "sweep.json").write_text(text)
+    assert exit_status(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
+                        "--out", str(out), "--resume"]) == 2
+    assert "sweep.json: " in capsys.readouterr().err
+
+
+def test_resume_refuses_a_row_of_a_map_outside_the_sweep(cli_sweep, toy, tmp_path, capsys):
+    out = _damaged(cli_sweep, tmp_path, lambda raw: raw + b"7" + raw.split(b"\n")[1][1:] + b"\n")
+    assert exit_status(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
+                        "--out", str(out), "--resume"]) == 2
+    assert "holds a mission outside this sweep" in capsys.readouterr().err
+
+
+def test_a_sweep_whose_first_mission_fails_leaves_no_sweep_behind(toy, tmp_path, monkeypatch):
+    from epiplan.missions import runner
+
+    def failing(*_args, **_kwargs):
+        raise SweepError("the first mission failed")
+        yield  # a generator, as the runners are
+
+    monkeypatch.setattr(runner, "_completed_local", failing)
+    out = tmp_path / "sweep"
+    with pytest.raises(SweepError, match="the first mission failed"):
+        run_sweep(toy_sweep(toy, maps=1), out, workers=1)
+    assert list(out.iterdir()) == []
+    monkeypatch.undo()
+    run_sweep(toy_sweep(toy, maps=1, methods=("ideal",)), out, workers=1)  # the folder is free
