@@ -166,7 +166,8 @@ def _simulate(args: argparse.Namespace) -> int:
     from epiplan.config import TeamConfig, config_from_mapping
     from epiplan.missions.recording import MissionRecorder
     from epiplan.sim.feasibility import check_scenario
-    from epiplan.sim.scenarios import MapSettings, load_scenario, load_settings, mission_scenario
+    from epiplan.sim.scenarios import MapSettings, load_scenario, mission_scenario
+    from epiplan.sim.settings import load_settings
 
     overrides: dict[str, Any] = {}
     if args.robots is not None:
@@ -202,7 +203,8 @@ def _sweep(args: argparse.Namespace) -> int:
     from epiplan.missions.grid import Sweep
     from epiplan.missions.report import claims, write_report
     from epiplan.missions.runner import read_results, run_sweep
-    from epiplan.sim.scenarios import MapSettings, load_settings
+    from epiplan.sim.scenarios import MapSettings
+    from epiplan.sim.settings import load_settings
 
     config, table = TeamConfig(), {}
     if args.config:

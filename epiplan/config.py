@@ -23,10 +23,10 @@ from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
-from epiplan.errors import EpiplanError
+from epiplan.errors import EpiplanError, shown, unknown_key
 
-__all__ = ["METHODS", "ConfigError", "PlannerConfig", "TeamConfig", "WorldConfig",
-           "config_from_mapping", "load_config", "read_config_file"]
+__all__ = ["LIMITS", "MAX_STEPS", "METHODS", "RESOLUTION_RANGE", "ConfigError", "PlannerConfig",
+           "TeamConfig", "WorldConfig", "config_from_mapping", "load_config", "read_config_file"]
 
 METHODS = ("epistemic", "connected", "ideal")
 _CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight"),
@@ -170,25 +170,49 @@ def _check_fields(config: Any, kind: type) -> None:
         elif field.name in _CHOICES:
             if value not in _CHOICES[field.name]:
                 options = " or ".join(repr(c) for c in _CHOICES[field.name])
-                raise ConfigError(f"{field.name}: {options}, not {value!r}")
+                raise ConfigError(f"{field.name}: {options}, not {shown(value)}")
         elif field.name in _RANGES:
             low, high = _RANGES[field.name]
             if isinstance(value, bool) or not isinstance(value, int | float) or not (
                     low <= value <= high):
                 raise ConfigError(f"{field.name}: a number from {low:g} to {high:g} s, not "
-                                  f"{value!r}")
+                                  f"{shown(value)}")
         elif field.name == "line_of_sight":
             if not isinstance(value, bool):
-                raise ConfigError(f"line_of_sight: true or false, not {value!r}")
+                raise ConfigError(f"line_of_sight: true or false, not {shown(value)}")
         elif field.type == "int" or isinstance(field.default, int):
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise ConfigError(f"{field.name}: a whole number >= 1, not {value!r}")
+                raise ConfigError(f"{field.name}: a whole number >= 1, not {shown(value)}")
         elif isinstance(value, bool) or not isinstance(value, int | float) or not (
                 math.isfinite(value) and value > 0):
-            raise ConfigError(f"{field.name}: a finite number > 0, not {value!r}")
+            raise ConfigError(f"{field.name}: a finite number > 0, not {shown(value)}")
+
+
+LIMITS = {"robots": 64, "lidar_beams": 4096, "lidar_range": 1000.0,
+          "communication_range": 10_000.0, "time_limit": 100_000.0}
+"""The largest value of each field a mission accepts (a sanity bound on its work and memory,
+far beyond any experiment here); ``MAX_STEPS`` bounds time_limit / time_step, and
+``map_resolution`` lies within ``RESOLUTION_RANGE``."""
+MAX_STEPS = 1_000_000
+RESOLUTION_RANGE = (0.05, 5.0)
 
 
 def _check_world(config: WorldConfig) -> None:
+    for name, limit in LIMITS.items():
+        if getattr(config, name) > limit:
+            raise ConfigError(f"{name}: at most {limit:g} (epiplan.config.LIMITS), not "
+                              f"{shown(getattr(config, name))}")
+    low, high = RESOLUTION_RANGE
+    if not low <= config.map_resolution <= high:
+        raise ConfigError(f"map_resolution: from {low:g} to {high:g} m, not "
+                          f"{shown(config.map_resolution)}")
+    if config.time_step > config.time_limit:
+        raise ConfigError(f"time_step: at most time_limit ({config.time_limit:g} s), not "
+                          f"{config.time_step:g}")
+    steps = config.time_limit / config.time_step
+    if steps > MAX_STEPS:
+        raise ConfigError(f"time_step: time_limit / time_step is at most {MAX_STEPS:,} steps "
+                          f"(epiplan.config.MAX_STEPS), not {steps:,.0f}")
     if not 0 < config.coverage_goal <= 1:
         raise ConfigError(f"coverage_goal: in (0, 1], not {config.coverage_goal}")
     if config.max_speed < config.behaviour_speeds[0]:
@@ -200,9 +224,9 @@ def _check_speeds(value: Any) -> None:
     if not isinstance(value, tuple) or not value or any(
             isinstance(s, bool) or not isinstance(s, int | float) or not math.isfinite(s)
             or s <= 0 for s in value):
-        raise ConfigError(f"behaviour_speeds: positive speeds, not {value!r}")
+        raise ConfigError(f"behaviour_speeds: positive speeds, not {shown(value)}")
     if any(a < b for a, b in pairwise(value)):
-        raise ConfigError(f"behaviour_speeds: fastest (most likely) first, not {value!r}")
+        raise ConfigError(f"behaviour_speeds: fastest (most likely) first, not {shown(value)}")
 
 
 def _defaults() -> dict[str, Any]:
@@ -236,7 +260,7 @@ def config_from_mapping(values: dict[str, Any], where: str = "configuration",
     merged = {**values, **overrides}
     for key in merged:
         if key not in known:
-            raise ConfigError(f"{where}: unknown key {key!r} (known: {', '.join(sorted(known))})")
+            raise ConfigError(f"{where}: {unknown_key(key, known)}")
     if isinstance(merged.get("behaviour_speeds"), list):
         merged["behaviour_speeds"] = tuple(merged["behaviour_speeds"])
     for key, value in merged.items():

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-__all__ = ["AssignmentError", "EpiplanError", "MissingExtraError"]
+from collections.abc import Iterable
+
+__all__ = ["AssignmentError", "EpiplanError", "MissingExtraError", "shown", "unknown_key"]
 
 
 class EpiplanError(ValueError):
@@ -17,3 +19,21 @@ class MissingExtraError(EpiplanError, ModuleNotFoundError):
 class AssignmentError(EpiplanError):
     """Bad input to the frontier assignment: shapes, bounds, costs, or a solver failure
     (``epiplan.geometry.assignment`` and ``epiplan.geometry.costs``)."""
+
+
+def shown(value: object, limit: int = 40) -> str:
+    """``repr(value)`` cut to ``limit`` characters, for a one-line message about user input."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def unknown_key(key: object, known: Iterable[str]) -> str:
+    """The message for a key that is none of ``known``: the key shortened, and the nearest
+    known keys (a typo), or how many there are."""
+    import difflib
+
+    names = sorted(known)
+    near = difflib.get_close_matches(str(key)[:100], names, n=3) if isinstance(key, str) else []
+    hint = ("did you mean " + " or ".join(repr(n) for n in near) + "?") if near else (
+        f"{len(names)} keys are known: {', '.join(names[:6])}{', ...' if len(names) > 6 else ''}")
+    return f"unknown key {shown(key)} ({hint})"

@@ -38,7 +38,8 @@ def run_mission_row(mission: Mission, sweep: Sweep) -> tuple[dict[str, Any], lis
     function of plain values, so that a worker process or a Dask worker can run it."""
     from epiplan.config import config_from_mapping
     from epiplan.missions.mission import run_mission
-    from epiplan.sim.scenarios import map_settings_from, mission_scenario
+    from epiplan.sim.scenarios import mission_scenario
+    from epiplan.sim.settings import map_settings_from
     from epiplan.sim.truth import reachable_cells
 
     config = config_from_mapping(sweep.config.to_dict(), "sweep", robots=mission.robots,

@@ -28,22 +28,23 @@ import json
 import math
 import os
 import tempfile
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import shapely
 
-from epiplan.config import TeamConfig, config_from_mapping, read_config_file
-from epiplan.errors import EpiplanError
+from epiplan.errors import EpiplanError, shown, unknown_key
 from epiplan.sim.world import World, WorldError
 
 __all__ = ["MapSettings", "MissionScenario", "Scenario", "ScenarioError", "ScheduledFailure",
-           "load_scenario", "load_settings", "map_settings_from", "mission_scenario",
+           "load_scenario", "mission_scenario",
            "random_scenario", "save_scenario", "scenario_to_dict"]
 
 FAILURE_WINDOW = (10.0, 150.0)  # s: failures happen within this window of mission time
+MAX_MAP_SIDE = 1000.0  # m: a map's width and height at most (4 million cells at 0.5 m)
+MAX_ITEMS = 10_000  # starts, tasks, circles or polygon vertices a scenario holds at most
 
 
 class ScenarioError(EpiplanError):
@@ -110,6 +111,18 @@ class MapSettings:
                 )
         if self.min_vertices < 3:
             raise WorldError(f"MapSettings.min_vertices: at least 3, got {self.min_vertices}")
+        for name in ("width", "height"):
+            if not 0 < getattr(self, name) <= MAX_MAP_SIDE:
+                raise WorldError(f"MapSettings.{name}: a positive number of metres, at most "
+                                 f"{MAX_MAP_SIDE:g} (MAX_MAP_SIDE), got {getattr(self, name):g}")
+        for name in ("max_obstacles", "max_tasks", "max_vertices"):
+            if getattr(self, name) > MAX_ITEMS:
+                raise WorldError(f"MapSettings.{name}: at most {MAX_ITEMS:,} (MAX_ITEMS), got "
+                                 f"{getattr(self, name):,}")
+        centre = self.start_center
+        if centre is not None and not (0 < centre[0] < self.width and 0 < centre[1] < self.height):
+            raise WorldError(f"MapSettings.start_center: inside the {self.width:g} x "
+                             f"{self.height:g} m map, got {list(centre)}")
         if not 0 <= self.circle_fraction <= 1:
             raise WorldError(
                 f"MapSettings.circle_fraction: must lie in [0, 1], got {self.circle_fraction}"
@@ -331,7 +344,7 @@ def scenario_from_dict(data: Any, where: str = "scenario") -> MissionScenario:
     known = {"width", "height", "seed", "circles", "polygons", "starts", "tasks", "failures"}
     for key in data:
         if key not in known:
-            raise ScenarioError(f"{where}: unknown key {key!r} (known: {', '.join(sorted(known))})")
+            raise ScenarioError(f"{where}: {unknown_key(key, known)}")
     for key in ("starts",):
         if key not in data:
             raise ScenarioError(f"{where}: missing key {key!r}")
@@ -339,8 +352,9 @@ def scenario_from_dict(data: Any, where: str = "scenario") -> MissionScenario:
     height = data.get("height", 50.0)
     for key, value in (("width", width), ("height", height)):
         if isinstance(value, bool) or not isinstance(value, int | float) or not (
-                math.isfinite(value) and value > 0):
-            raise ScenarioError(f"{where}: {key}: a positive number, not {value!r}")
+                math.isfinite(value) and 0 < value <= MAX_MAP_SIDE):
+            raise ScenarioError(f"{where}: {key}: a positive number of metres, at most "
+                                f"{MAX_MAP_SIDE:g} (MAX_MAP_SIDE), not {shown(value)}")
     seed = data.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise ScenarioError(f"{where}: seed: a whole number, not {seed!r}")
@@ -354,6 +368,12 @@ def scenario_from_dict(data: Any, where: str = "scenario") -> MissionScenario:
     tasks = _numbers(data.get("tasks", []), (None, 2), f"{where}: tasks")
     if len(starts) == 0:
         raise ScenarioError(f"{where}: starts: at least one robot")
+    counts = {"starts": len(starts), "tasks": len(tasks), "circles": len(circles),
+              "polygons' vertices": sum(len(shape) for shape in shapes)}
+    for name, count in counts.items():
+        if count > MAX_ITEMS:
+            raise ScenarioError(f"{where}: {name}: at most {MAX_ITEMS:,} (MAX_ITEMS), not "
+                                f"{count:,}")
     try:
         world = World(float(width), float(height), shapes, circles)
     except WorldError as error:
@@ -400,45 +420,3 @@ def load_scenario(path: str | Path, limit: int | None = None) -> MissionScenario
     data = read_table(path, ScenarioError, MAX_INPUT_BYTES if limit is None else limit,
                       toml=False)
     return scenario_from_dict(data, str(path))
-
-
-def map_settings_from(table: Any, where: str) -> MapSettings:
-    """``MapSettings`` from a mapping of its field names (a configuration file's ``[map]``
-    table); a mistake raises :class:`ScenarioError` naming ``where`` and the key."""
-    if not isinstance(table, dict):
-        raise ScenarioError(f"{where}: map: a table of map settings, not {table!r}")
-    known = {f.name: f for f in fields(MapSettings)}
-    values = {}
-    for key, value in table.items():
-        if key not in known:
-            raise ScenarioError(f"{where}: map: unknown key {key!r} (known: "
-                                f"{', '.join(sorted(known))})")
-        default = known[key].default
-        if key == "start_center":
-            ok = value is None or (isinstance(value, list | tuple) and len(value) == 2 and all(
-                isinstance(v, int | float) and not isinstance(v, bool) for v in value))
-            value = None if value is None else tuple(float(v) for v in value) if ok else value
-        elif isinstance(default, int):
-            ok = isinstance(value, int) and not isinstance(value, bool)
-        else:
-            ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(
-                value)
-            value = float(value) if ok else value
-        if not ok:
-            raise ScenarioError(f"{where}: map: {key}: not a valid value: {value!r}")
-        values[key] = value
-    try:
-        return MapSettings(**values)
-    except WorldError as error:
-        raise ScenarioError(f"{where}: map: {error}") from None
-
-
-def load_settings(path: str | Path, limit: int | None = None,
-                  **overrides: Any) -> tuple[TeamConfig, MapSettings]:
-    """The team configuration (then ``overrides``) and the map settings of a configuration file
-    (read up to ``limit`` bytes): its flat keys are ``TeamConfig`` fields, its optional
-    ``[map]`` table ``MapSettings`` fields (the maps ``epiplan simulate`` and ``epiplan sweep``
-    draw)."""
-    values = read_config_file(path, limit)
-    table = values.pop("map", {})
-    return config_from_mapping(values, str(path), **overrides), map_settings_from(table, str(path))

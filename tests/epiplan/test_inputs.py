@@ -79,3 +79,45 @@ def test_max_input_size_bounds_what_simulate_reads_and_says_how_to_raise_it(tmp_
     with pytest.raises(SystemExit):
         main(["simulate", "--max-input-size", "lots"])
     assert "a size in bytes such as 64M, not 'lots'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ('{"robots": 100000000000000000000}', "robots: at most 64 (epiplan.config.LIMITS)"),
+    ('{"lidar_beams": 1000000000}', "lidar_beams: at most 4096"),
+    ('{"lidar_range": 1e300}', "lidar_range: at most 1000"),
+    ('{"map_resolution": 1e-6}', "map_resolution: from 0.05 to 5 m, not 1e-06"),
+    ('{"map_resolution": 1000}', "map_resolution: from 0.05 to 5 m, not 1000"),
+    ('{"time_step": 2000}', "time_step: at most time_limit (1200 s), not 2000"),
+    ('{"time_step": 1e-9}', "time_limit / time_step is at most 1,000,000 steps"),
+    ('{"robot": 2}', "unknown key 'robot' (did you mean 'robots'?)"),
+    ('{"' + "k" * 1_000_000 + '": 1}', "unknown key 'kkkkkkkkk"),
+    ('{"stagnation_window": "' + "x" * 1_000_000 + '"}', "a whole number >= 1, not 'xxxx"),
+    ('{"map": {"width": 1e7}}', "map: MapSettings.width: a positive number of metres, at most"),
+    ('{"map": {"start_center": [1000, 1000]}}', "MapSettings.start_center: inside the 50 x 50"),
+    ('{"map": {"max_tasks": 100000}}', "MapSettings.max_tasks: at most 10,000"),
+    ('{"map": {"tasks": 3}}',
+     "map: unknown key 'tasks' (did you mean 'min_tasks' or 'max_tasks'?)"),
+])
+def test_values_beyond_a_missions_bounds_are_refused_in_one_short_line(tmp_path, capsys, text,
+                                                                      message):
+    path = tmp_path / "team.json"
+    path.write_text(text)
+    assert main(["simulate", "--config", str(path), "--json", "--no-plots"]) == 2
+    error = capsys.readouterr().err
+    assert message in error and error.count("\n") == 1 and len(error) < 300
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"width": 1e6, "height": 1e6}, "width: a positive number of metres, at most 1000"),
+    ({"tasks": [[1.0, 1.0]] * 10_001}, "tasks: at most 10,000 (MAX_ITEMS), not 10,001"),
+    ({"circles": [[1.0, 1.0, 0.1]] * 10_001}, "circles: at most 10,000"),
+])
+def test_a_scenario_beyond_the_bounds_is_refused(tmp_path, capsys, change, message):
+    import json
+
+    data = {"starts": [[2.0, 2.0, 0.0], [3.0, 2.0, 0.0]], **change}
+    path = tmp_path / "scenario.json"
+    path.write_text(json.dumps(data))
+    assert main(["simulate", "--scenario", str(path), "--json", "--no-plots"]) == 2
+    error = capsys.readouterr().err
+    assert message in error and error.count("\n") == 1

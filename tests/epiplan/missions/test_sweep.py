@@ -17,7 +17,7 @@ from epiplan.cli import main
 from epiplan.missions.grid import Sweep, SweepError, map_seed
 from epiplan.missions.report import summary_markdown
 from epiplan.missions.runner import COLUMNS, read_results, run_sweep
-from epiplan.sim.scenarios import load_settings
+from epiplan.sim.settings import load_settings
 
 TOY = """time_limit = 120.0
 [map]
