@@ -60,7 +60,7 @@ class Budget:
                 object.__setattr__(self, name, defaults[name] * self.max_worlds)
             elif (not isinstance(value, numbers.Integral) or isinstance(value, bool)
                   or value < 1):
-                raise ValueError(f"Budget.{name} must be a positive integer, not {value!r}")
+                raise ModelError(f"Budget.{name} must be a positive integer, not {value!r}")
 
     def check(self, step: str, *, worlds: int, atoms: int = 0, relation_entries: int = 0
               ) -> None:

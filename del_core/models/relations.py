@@ -5,6 +5,8 @@ Both kinds answer the same questions without a Python loop over worlds: the box 
 worlds, and conversion to a scipy CSR matrix.
 
 >>> import numpy as np
+
+from del_core.errors import ModelError
 >>> part = Partition.from_blocks([[0, 1], [2]], 3)
 >>> part.box(np.array([True, False, True])).tolist()
 [False, False, True]
@@ -20,6 +22,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from del_core.errors import ModelError
 
 if TYPE_CHECKING:
     import scipy.sparse as sp
@@ -74,7 +78,7 @@ class Partition:
     def __post_init__(self) -> None:
         labels = np.asarray(self.labels, dtype=np.int64)
         if labels.ndim != 1:
-            raise ValueError("partition labels must be one-dimensional")
+            raise ModelError("Partition: the labels must be one-dimensional")
         object.__setattr__(self, "labels", readonly(_canonical_labels(labels)))
 
     @classmethod
@@ -85,10 +89,12 @@ class Partition:
         for index, block in enumerate(blocks):
             members = np.fromiter(block, dtype=np.int64)
             if np.any(labels[members] != -1):
-                raise ValueError("a world stands in two blocks")
+                raise ModelError(f"Partition.from_blocks: world "
+                                 f"{int(members[labels[members] != -1][0])} stands in two blocks")
             labels[members] = index
         if np.any(labels == -1):
-            raise ValueError("a world stands in no block")
+            raise ModelError(f"Partition.from_blocks: world {int(np.flatnonzero(labels == -1)[0])} "
+                             "stands in no block")
         return cls(labels)
 
     @classmethod
@@ -173,7 +179,8 @@ class SparseRelation:
 
         matrix = sp.csr_matrix(self.matrix, dtype=bool)
         if matrix.shape[0] != matrix.shape[1]:
-            raise ValueError("a relation matrix must be square")
+            raise ModelError(f"SparseRelation: the matrix must be square, not "
+                             f"{matrix.shape[0]} x {matrix.shape[1]}")
         matrix.eliminate_zeros()
         matrix.sum_duplicates()
         matrix.sort_indices()

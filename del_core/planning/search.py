@@ -80,10 +80,10 @@ class SearchBudget:
     def __post_init__(self) -> None:
         if self.max_nodes is not None and (not isinstance(self.max_nodes, int)
                                            or self.max_nodes < 1):
-            raise ValueError(f"SearchBudget.max_nodes must be a positive integer, not "
+            raise PlanningError(f"SearchBudget.max_nodes must be a positive integer, not "
                              f"{self.max_nodes!r}")
         if self.max_seconds is not None and not self.max_seconds > 0:
-            raise ValueError(f"SearchBudget.max_seconds must be positive, not "
+            raise PlanningError(f"SearchBudget.max_seconds must be positive, not "
                              f"{self.max_seconds!r}")
 
 
