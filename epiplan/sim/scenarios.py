@@ -308,8 +308,11 @@ def scenario_to_dict(scenario: MissionScenario) -> dict[str, Any]:
 
 
 def save_scenario(scenario: MissionScenario, path: str | Path) -> None:
-    """Write the scenario file (all or nothing: a temporary file renamed into place)."""
-    target = Path(path)
+    """Write the scenario file (all or nothing: a temporary file renamed into place; a link is
+    followed, and anything but a regular file there is refused)."""
+    target = Path(path).resolve()
+    if target.exists() and not target.is_file():
+        raise ScenarioError(f"{path}: cannot write: it is not a regular file")
     text = json.dumps(scenario_to_dict(scenario), indent=1) + "\n"
     handle, temporary = tempfile.mkstemp(dir=target.parent or ".", prefix=f".{target.name}.")
     try:

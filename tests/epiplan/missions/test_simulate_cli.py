@@ -186,3 +186,24 @@ def test_a_trace_onto_a_device_is_refused_and_a_link_is_followed(small_scenario,
     assert main(["simulate", "--scenario", str(small_scenario), "--json", "--no-plots",
                  "--trace", str(link)]) == 0
     assert link.is_symlink() and real.read_text().startswith('{"time"')
+
+
+def test_the_scenario_file_written_follows_a_link_and_refuses_a_device(small_scenario, tmp_path,
+                                                                       capsys):
+    import os
+
+    out = tmp_path / "out"
+    out.mkdir()
+    real = tmp_path / "kept.json"
+    real.write_text("{}")
+    (out / "scenario.json").symlink_to(real)
+    assert main(["simulate", "--scenario", str(small_scenario), "--json", "--out",
+                 str(out)]) == 0
+    assert (out / "scenario.json").is_symlink() and '"starts"' in real.read_text()
+    if os.path.exists("/dev/full"):
+        (out / "scenario.json").unlink()
+        (out / "scenario.json").symlink_to("/dev/full")
+        capsys.readouterr()
+        assert main(["simulate", "--scenario", str(small_scenario), "--json", "--out",
+                     str(out)]) == 2
+        assert "scenario.json: cannot write: it is not a regular file" in capsys.readouterr().err
