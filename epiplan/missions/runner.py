@@ -77,6 +77,9 @@ def read_results(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
     file (no header, a row with too many or too few fields, a last row cut short, a repeated
     mission, text that is not UTF-8) raises :class:`SweepError` saying what is wrong."""
     shown = os.fspath(path)
+    if Path(path).exists() and not Path(path).is_file():
+        raise SweepError(f"{shown}: cannot read it: not a regular file (a device, a folder or "
+                         "a pipe)")
     try:
         with open(path, newline="", encoding="utf-8") as handle:
             text = handle.read()

@@ -266,3 +266,18 @@ def test_a_sweep_whose_first_mission_fails_leaves_no_sweep_behind(toy, tmp_path,
     assert list(out.iterdir()) == []
     monkeypatch.undo()
     run_sweep(toy_sweep(toy, maps=1, methods=("ideal",)), out, workers=1)  # the folder is free
+
+
+def test_resume_refuses_a_results_csv_that_is_a_device_or_a_folder(cli_sweep, toy, tmp_path,
+                                                                   capsys):
+    import os
+
+    out = _damaged(cli_sweep, tmp_path, lambda raw: raw)
+    (out / "results.csv").unlink()
+    if os.path.exists("/dev/full"):
+        (out / "results.csv").symlink_to("/dev/full")
+    else:
+        (out / "results.csv").mkdir()
+    assert exit_status(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
+                        "--out", str(out), "--resume"]) == 2
+    assert "results.csv: cannot read it: not a regular file" in capsys.readouterr().err
