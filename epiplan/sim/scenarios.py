@@ -325,6 +325,8 @@ def save_scenario(scenario: MissionScenario, path: str | Path) -> None:
 
 
 def _numbers(value: Any, shape: tuple[int | None, ...], where: str) -> np.ndarray:
+    if not _all_numbers(value):
+        raise ScenarioError(f"{where}: expected numbers")
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError):
@@ -338,6 +340,13 @@ def _numbers(value: Any, shape: tuple[int | None, ...], where: str) -> np.ndarra
     if not np.isfinite(array).all():
         raise ScenarioError(f"{where}: numbers must be finite")
     return array
+
+
+def _all_numbers(value: Any, depth: int = 0) -> bool:
+    """Whether ``value`` is a number or nested lists of numbers (no strings, no booleans)."""
+    if isinstance(value, list | tuple):
+        return depth < 4 and all(_all_numbers(item, depth + 1) for item in value)
+    return isinstance(value, int | float) and not isinstance(value, bool)
 
 
 def scenario_from_dict(data: Any, where: str = "scenario") -> MissionScenario:

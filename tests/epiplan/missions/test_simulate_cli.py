@@ -75,6 +75,8 @@ def test_the_failure_schedule_depends_on_seed_robots_and_failures_only():
     ({"colour": 1}, "unknown key 'colour'"),
     ({"circles": [[1, 1, -1]]}, "radius must be positive"),
     ({"tasks": [[-1.0, 5.0]]}, "tasks[0]: [-1.0, 5.0] is outside the map or inside an obstacle"),
+    ({"starts": [["1", "2", "0"], ["3", "2", "0"]]}, "starts: expected numbers"),
+    ({"tasks": [[True, 5.0]]}, "tasks: expected numbers"),
     ({"tasks": [[5.0, 50.0]]}, "tasks[0]: [5.0, 50.0] is outside the map"),
     ({"circles": [[5, 5, 2]], "tasks": [[1, 1], [5.5, 5]]}, "tasks[1]: [5.5, 5.0] is outside"),
 ])
