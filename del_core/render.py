@@ -41,6 +41,8 @@ PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e
            "#17becf", "#7f7f7f", "#bcbd22")
 #: Rendering more worlds than this gives an unreadable picture; refuse with a clear message.
 MAX_RENDERED_WORLDS = 400
+#: A DOT file with more edges than this takes minutes and gigabytes to write; counted first.
+MAX_DOT_EDGES = 1_000_000
 
 
 class RenderError(DelError):
@@ -89,6 +91,20 @@ def _edges(relation: Relation) -> tuple[np.ndarray, bool]:
         return np.column_stack([matrix.row[keep], matrix.col[keep]]), True
     matrix = relation.to_csr().tocoo()
     return np.column_stack([matrix.row, matrix.col]), False
+
+
+def _edge_count(drawing: _Drawing) -> int:
+    """How many edges the drawing has, counted without listing them (a partition's blocks of
+    k worlds give k (k - 1) / 2 each)."""
+    total = 0
+    for agent in drawing.agents:
+        for relation in (drawing.knowledge[agent], drawing.belief.get(agent)):
+            if isinstance(relation, Partition):
+                sizes = np.bincount(relation.labels).astype(np.int64)
+                total += int((sizes * (sizes - 1) // 2).sum())
+            elif relation is not None:
+                total += int(relation.to_csr().nnz)
+    return total
 
 
 def _labelled_edges(drawing: _Drawing) -> list[tuple[int, int, str, str, bool, bool]]:
@@ -366,6 +382,10 @@ def picture(model: KripkeModel | EventModel, path: str | os.PathLike[str]) -> by
     if suffix != ".dot" and drawing.size > MAX_RENDERED_WORLDS:
         raise RenderError(f"{target}: the model has {drawing.size} {drawing.kind}, too many to "
                           f"draw (at most {MAX_RENDERED_WORLDS}); render to .dot instead")
+    edges = _edge_count(drawing)
+    if edges > MAX_DOT_EDGES:
+        raise RenderError(f"{target}: the model has {edges:,} edges to draw, more than "
+                          f"{MAX_DOT_EDGES:,} (del_core.render.MAX_DOT_EDGES)")
     dot_text = to_dot(model)
     if suffix == ".dot":
         return dot_text.encode()

@@ -168,3 +168,17 @@ def test_svg_text_stays_text(monkeypatch):
     svg = picture(small_model(), "model.svg").decode()
     assert ">w0<" in svg.replace("\n", "") or "w0</text>" in svg
     assert svg.count("<text") >= 3
+
+
+def test_a_dot_file_with_millions_of_edges_is_refused_before_it_is_written():
+    """A 3,000-world model in one block has 4.5 million edges: counted from its blocks, and
+    refused at once with the limit named; one just under the limit is drawn."""
+    from del_core.render import MAX_DOT_EDGES
+
+    names = tuple(f"w{i}" for i in range(3000))
+    big = KripkeModel(("a",), names, (), np.zeros((3000, 0)), {"a": Partition.total(3000)}, (0,))
+    with pytest.raises(RenderError, match=r"has 4,498,500 edges to draw, more than 1,000,000"):
+        picture(big, "big.dot")
+    small = KripkeModel(("a",), names[:10], (), np.zeros((10, 0)), {"a": Partition.total(10)},
+                        (0,))
+    assert picture(small, "small.dot").count(b" -> ") == 45 <= MAX_DOT_EDGES
