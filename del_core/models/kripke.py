@@ -65,8 +65,13 @@ class KripkeModel:
         agents = tuple(self.agents)
         names = tuple(self.world_names)
         atoms = tuple(self.atoms)
-        valuation = readonly(
-            np.array(self.valuation, dtype=bool, copy=True).reshape(len(names), len(atoms)))
+        raw = np.asarray(self.valuation)
+        if raw.dtype.kind not in "biuf":
+            raise ModelError(f"valuation: truth values (booleans or 0/1), not {raw.dtype}")
+        if raw.size != len(names) * len(atoms):
+            raise ModelError(f"valuation: {len(names)} worlds x {len(atoms)} atoms, not shape "
+                             f"{raw.shape}")
+        valuation = readonly(np.array(raw, dtype=bool, copy=True).reshape(len(names), len(atoms)))
         knowledge = _frozen_mapping(self.knowledge)
         belief = _frozen_mapping(self.belief)
         designated = tuple(int(w) for w in self.designated)

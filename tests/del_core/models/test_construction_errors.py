@@ -24,3 +24,15 @@ def test_a_misused_constructor_raises_a_del_error_naming_it(build, error, messag
     with pytest.raises(error, match=message) as caught:
         build()
     assert isinstance(caught.value, DelError) and isinstance(caught.value, ValueError)
+
+
+@pytest.mark.parametrize(("valuation", "message"), [
+    (np.zeros((2, 2)), r"valuation: 1 worlds x 1 atoms, not shape \(2, 2\)"),
+    (np.zeros(5), r"valuation: 1 worlds x 1 atoms, not shape \(5,\)"),
+    ("abc", r"valuation: truth values \(booleans or 0/1\), not <U3"),
+])
+def test_a_valuation_of_the_wrong_shape_or_kind_is_a_model_error(valuation, message):
+    from del_core import KripkeModel
+
+    with pytest.raises(ModelError, match=message):
+        KripkeModel(("a",), ("w0",), ("p",), valuation, {"a": Partition.total(1)}, (0,))
