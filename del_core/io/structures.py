@@ -38,6 +38,7 @@ from del_core.io.sources import (
     _source_name,
 )
 from del_core.io.validation import _child, _item, _Reader
+from del_core.messages import quoted
 from del_core.models.events import EventModel
 from del_core.syntax.formula import Formula, is_name
 
@@ -81,9 +82,9 @@ def _atoms(reader: _Reader, value: object, path: str, known: set[str] | None) ->
         reader.string(text, place, "a string (an atom)")
         key = reader.atom_key(text, place)
         if known is not None and key not in known:
-            raise reader.error(place, f"atom {key!r} is not in the vocabulary")
+            raise reader.error(place, f"atom {quoted(key)} is not in the vocabulary")
         if key in seen:
-            raise reader.error(place, f"atom {key!r} listed twice (also at "
+            raise reader.error(place, f"atom {quoted(key)} listed twice (also at "
                                f"{_item(path, seen[key])})")
         seen[key] = position
         keys.append(key)
@@ -117,7 +118,7 @@ def _relation(reader: _Reader, value: object, path: str, vocabulary: set[str]) -
     for key in sorted(atom_keys(formula)):
         plain = key.removesuffix("__primed")
         if plain not in vocabulary:
-            raise reader.error(path, f"atom {plain!r} is not in the vocabulary")
+            raise reader.error(path, f"atom {quoted(plain)} is not in the vocabulary")
     return formula
 
 
@@ -137,7 +138,7 @@ def _read_structure_file(reader: _Reader, data: Mapping[str, Any]) -> StructureF
 
     outside = sorted(atom_keys(law) - known)
     if outside:
-        raise reader.error("law", f"atom {outside[0]!r} is not in the vocabulary")
+        raise reader.error("law", f"atom {quoted(outside[0])} is not in the vocabulary")
     per_agent = "observables" if kind == "knowledge-structure" else "relations"
     entries = reader.object(data[per_agent], per_agent, "an object (agent -> "
                             f"{'atoms' if per_agent == 'observables' else 'formula'})")
@@ -179,6 +180,8 @@ def _read_structure_file(reader: _Reader, data: Mapping[str, Any]) -> StructureF
             structure = BeliefStructure(vocabulary, law, relations, actual, belief=belief)
     except ModelError as error:
         message = str(error)
+        if message.startswith(f"{reader.source}: "):
+            raise  # the reader's own error, which names the file already
         place, _, reason = message.partition(": ")
         if place in ("law", "actual"):
             raise reader.error(place, reason) from None

@@ -191,6 +191,15 @@ def test_bad_structure_files_name_the_place(capsys, tmp_path, change, message):
     status, out, err = run(capsys, path, "m0")
     assert (status, out) == (2, "")
     assert err.startswith(f"del-check: {path}: ") and message in err, err
+    assert err.count(str(path)) == 1, err  # named once
+
+
+def test_a_huge_atom_name_in_a_structure_file_is_shortened_in_the_error(capsys, tmp_path):
+    path = write(tmp_path, muddy_structure(3) | {"observables": {
+        "c0": ["x" * 1_000_000], "c1": ["m0"], "c2": ["m0"]}})
+    status, out, err = run(capsys, path, "m0")
+    assert (status, out) == (2, "")
+    assert "is not in the vocabulary" in err and len(err) < 300
 
 
 def test_explicit_backend_on_a_huge_structure_names_the_budget(capsys, tmp_path):
