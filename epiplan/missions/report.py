@@ -23,7 +23,6 @@ and meeting), so a gap to the ideal method shows whether exploring or gathering 
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import statistics
@@ -277,12 +276,9 @@ def write_report(out: str | os.PathLike[str], rows: Sequence[Mapping[str, Any]],
     written."""
     folder = Path(out)
     written = []
-    curves: dict[tuple, list] = {}
-    curve_file = folder / "coverage.jsonl"
-    if curve_file.exists():
-        for line in curve_file.read_text(encoding="utf-8").splitlines():
-            entry = json.loads(line)
-            curves[tuple(entry["key"])] = entry["curve"]
+    from epiplan.missions.runner import read_curves
+
+    curves = read_curves(folder / "coverage.jsonl")
     summary = folder / "summary.md"
     summary.write_text(summary_markdown(rows, curves=curves, goal=goal) + "\n",
                        encoding="utf-8")

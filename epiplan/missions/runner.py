@@ -21,7 +21,8 @@ from typing import Any
 from epiplan.missions.grid import Mission, Sweep, SweepError, row_key
 from epiplan.missions.measures import MEASURES
 
-__all__ = ["COLUMNS", "SweepOutcome", "read_results", "run_mission_row", "run_sweep"]
+__all__ = ["COLUMNS", "SweepOutcome", "read_curves", "read_results", "run_mission_row",
+           "run_sweep"]
 
 #: The columns of ``results.csv``: the mission's key, its seed, and what it measured;
 #: ``bound`` is the physical bound free area / (2 x lidar range x top speed x robots) of its map.
@@ -117,6 +118,32 @@ def _row(row: dict[str, Any], line: int, shown: str, rows: list[dict[str, Any]],
     rows.append(typed)
 
 
+def read_curves(path: str | os.PathLike[str]) -> dict[tuple, list]:
+    """The coverage curves of a ``coverage.jsonl`` by mission key (none if it does not exist);
+    a line that is not a curve (cut short, edited) raises :class:`SweepError` naming it."""
+    shown = os.fspath(path)
+    if not Path(path).exists():
+        return {}
+    if not Path(path).is_file():
+        raise SweepError(f"{shown}: cannot read it: not a regular file")
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as error:
+        raise SweepError(f"{shown}: cannot read it ({_short(str(error))})") from None
+    curves: dict[tuple, list] = {}
+    for number, line in enumerate(lines, start=1):
+        try:
+            entry = json.loads(line)
+            key, curve = tuple(entry["key"]), entry["curve"]
+            if len(key) != 5 or not isinstance(curve, list):
+                raise ValueError("not a key and a curve")
+        except (ValueError, KeyError, TypeError, RecursionError):
+            raise SweepError(f"{shown}: line {number} is not a mission's curve (cut short?)"
+                             ) from None
+        curves[key] = curve
+    return curves
+
+
 def _short(text: str, limit: int = 120) -> str:
     """``text`` cut to ``limit`` characters for a message."""
     return text if len(text) <= limit else text[:limit - 3] + "..."
@@ -161,6 +188,7 @@ def _prepare(sweep: Sweep, out: Path, resume: bool) -> list[dict[str, Any]]:
                              f"{', '.join(changed)}); resume it with the same options, or "
                              "choose another --out")
         rows = read_results(results) if results.exists() else []
+        read_curves(out / _CURVES)
         if rows and results.read_text(encoding="utf-8").split("\n", 1)[0] != ",".join(COLUMNS):
             raise SweepError(f"{results}: written with other columns (an older release); "
                              "run the sweep again in another --out")

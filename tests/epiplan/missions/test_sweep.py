@@ -281,3 +281,15 @@ def test_resume_refuses_a_results_csv_that_is_a_device_or_a_folder(cli_sweep, to
     assert exit_status(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
                         "--out", str(out), "--resume"]) == 2
     assert "results.csv: cannot read it: not a regular file" in capsys.readouterr().err
+
+
+def test_resume_refuses_a_truncated_coverage_jsonl_and_leaves_it_untouched(cli_sweep, toy,
+                                                                          tmp_path, capsys):
+    out = _damaged(cli_sweep, tmp_path, lambda raw: raw)
+    curves = out / "coverage.jsonl"
+    curves.write_bytes(curves.read_bytes()[:-20])
+    before = curves.read_bytes()
+    assert exit_status(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
+                        "--out", str(out), "--resume"]) == 2
+    assert "coverage.jsonl: line " in capsys.readouterr().err
+    assert curves.read_bytes() == before
