@@ -10,13 +10,13 @@ how fast an input over a limit is refused.
      updates (16,384 worlds, 134 million relation entries) is built once, then the 13th update
      is timed (537 million entries: refused before anything is built);
    - the issue's reproducer end to end, ``del-check`` in this process with ``'[E]' * 14 + 'p'``:
-     with the default budget (12 products built, the 13th refused) and with ``--max-worlds
-     100000`` (the 9th refused);
+     with the default budget (the 13th update refused) and with ``--max-worlds 100000`` (the
+     9th), both before any product is built (the chain's forced growth);
    - a 100,000-world file whose dense valuation would need 10 GB (2.9 MB of JSON);
    - a link to ``/dev/zero`` as the model.
 
 Run: ``python benchmarks/bench_hostile_input.py [--repeats N]``. Figures are medians over the
-repeats (the end-to-end default chain runs once: it builds models of a gigabyte).
+repeats (the end-to-end default chain runs once).
 """
 
 from __future__ import annotations
@@ -132,8 +132,8 @@ def main() -> None:
         print(f"del-check doubling.json '[E]'*14+'p' --max-worlds 100000 (9th refused): "
               f"{small:.3f} s")
         whole = timed(lambda: refused(lambda: del_check([doubling_path, chain])))
-        print(f"del-check doubling.json '[E]'*14+'p', default budget (12 built, 13th "
-              f"refused), once: {whole:.2f} s")
+        print(f"del-check doubling.json '[E]'*14+'p', default budget (13th refused), once: "
+              f"{whole:.2f} s")
         dense = str(dense_file(folder))
         seconds = median_seconds(lambda: refused(lambda: del_check([dense, "p0"])), repeats)
         print(f"del-check on a 100,000-world file needing a 10 GB valuation: {seconds:.3f} s")

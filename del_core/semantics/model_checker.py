@@ -291,6 +291,11 @@ class Checker:
             return self.after_announcement(node.announced).checker
         if isinstance(node, (EventUpdate, EventUpdateDual)):
             self._event_index(self.event_model(node.model), node)
+            if node.model not in self._products:
+                from del_core.semantics.forced_growth import check_forced_chain
+
+                check_forced_chain(self._model, node, self._event_models.get, self._budget,
+                                   self._depth)
             return self.after_update(node.model).checker
         return None
 
