@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from epiplan import __version__
-from epiplan.errors import EpiplanError
+from epiplan.errors import EpiplanError, counted
 
 __all__ = ["build_parser", "main"]
 
@@ -251,8 +251,9 @@ def _sweep(args: argparse.Namespace) -> int:
         for claim in claims(group):
             if claim.holds is not None:
                 verdict = "holds" if claim.holds else "does not hold"
-                print(f"{robots} robots, {comm_range:g} m, {failures} failure(s): {claim.text}: "
-                      f"{verdict} ({claim.evidence})")
+                group = f"{counted(robots, 'robot')}, {comm_range:g} m, " + counted(failures,
+                                                                                     "failure")
+                print(f"{group}: {claim.text}: {verdict} ({claim.evidence})")
     for path in write_report(out, rows, goal=config.coverage_goal, figures=not args.no_plots):
         print(f"wrote {path}")
     return 0
@@ -260,8 +261,9 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _summary(result: Any, written: Sequence[Path]) -> str:
     status = "complete" if result.complete else "incomplete (time limit)"
-    lines = [f"mission: {result.method}, {result.robots} robots, {result.failures} failures, "
-             f"seed {result.seed}: {status} at {result.mission_time:g} s",
+    team = f"{counted(result.robots, 'robot')}, {counted(result.failures, 'failure')}"
+    lines = [f"mission: {result.method}, {team}, seed {result.seed}: {status} at "
+             f"{result.mission_time:g} s",
              f"coverage {result.coverage:.1%}, tasks {result.tasks_done}/{result.tasks_total}, "
              f"rendezvous {result.rendezvous}, collisions {result.collisions}, "
              f"consensus violations {result.consensus_violations}",

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-__all__ = ["AssignmentError", "EpiplanError", "MissingExtraError", "shown", "unknown_key"]
+__all__ = ["AssignmentError", "EpiplanError", "MissingExtraError", "counted", "shown",
+           "unknown_key"]
 
 
 class EpiplanError(ValueError):
@@ -37,3 +38,12 @@ def unknown_key(key: object, known: Iterable[str]) -> str:
     hint = ("did you mean " + " or ".join(repr(n) for n in near) + "?") if near else (
         f"{len(names)} keys are known: {', '.join(names[:6])}{', ...' if len(names) > 6 else ''}")
     return f"unknown key {shown(key)} ({hint})"
+
+
+def counted(count: int, noun: str) -> str:
+    """``count`` and ``noun``, plural unless the count is one.
+
+    >>> counted(1, "failure"), counted(0, "failure"), counted(2, "robot")
+    ('1 failure', '0 failures', '2 robots')
+    """
+    return f"{count} {noun}" + ("" if count == 1 else "s")

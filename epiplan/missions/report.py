@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from epiplan.errors import counted
 from epiplan.missions.grid import Mission, row_key
 
 __all__ = ["Claim", "claims", "coverage_split", "save_comparison", "save_coverage_curves",
@@ -154,7 +155,9 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]], title: str = "Sweep summ
     (keyed as in ``coverage.jsonl``) and ``goal`` where the time goes (module docstring)."""
     lines = [f"# {title}", ""]
     for (robots, comm_range, failures), group in _groups(rows).items():
-        lines += [f"## {robots} robots, {comm_range:g} m range, {failures} failure(s)", "",
+        heading = f"{counted(robots, 'robot')}, {comm_range:g} m range, " + counted(failures,
+                                                                                    "failure")
+        lines += [f"## {heading}", "",
                   "| method | missions | complete | median s | quartiles s | x ideal | x bound |",
                   "| --- | --- | --- | --- | --- | --- | --- |"]
         ideal = _times(group, "ideal")
@@ -233,8 +236,8 @@ def save_comparison(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike[s
                     for m in methods]
             if data:
                 ax.boxplot(data, tick_labels=methods, widths=0.6)
-            ax.set_title(f"{failures} failure(s)" + (f", {robots} robots, {comm_range:g} m"
-                                                     if len(settings) > 1 else ""), fontsize=9)
+            team = f", {counted(robots, 'robot')}, {comm_range:g} m" if len(settings) > 1 else ""
+            ax.set_title(counted(failures, "failure") + team, fontsize=9)
             ax.set_ylabel("mission time (s)" if j == 0 else "")
             ax.grid(True, axis="y", linewidth=0.5, alpha=0.6)
             ax.tick_params(labelsize=8)
@@ -260,7 +263,7 @@ def save_coverage_curves(curves: Mapping[tuple, Sequence[Sequence[float]]],
             ax.plot(grid, 100.0 * np.median(held, axis=0), label=method, linewidth=1.3)
         if goal is not None:
             ax.axhline(100.0 * goal, color="black", linestyle="--", linewidth=0.8)
-        ax.set_title(f"{failures} failure(s)", fontsize=9)
+        ax.set_title(counted(failures, "failure"), fontsize=9)
         ax.set_xlabel("time (s)")
         ax.set_ylabel("median coverage (%)")
         ax.set_ylim(0.0, 102.0)
