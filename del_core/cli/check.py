@@ -31,6 +31,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     def run() -> int:
         plan = load_plan(args)
+        if not (plan.formulas or plan.queries or args.save_model or args.render or args.json):
+            print(f"{PROGRAM}: the model is valid; no formula to check (give FORMULA arguments, "
+                  "or --save-model or --render to write the model)", file=sys.stderr)
         if sys.stdout is None and (plan.formulas or args.json or args.save_model == "-"):
             raise UsageError("standard output is closed: there is nowhere to print the answers")
         for warning in unknown_atom_warnings(plan):

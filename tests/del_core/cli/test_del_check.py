@@ -63,7 +63,13 @@ def test_all_hold_exits_zero(capsys):
 
 
 def test_zero_formulas_allowed(capsys):
-    assert run(capsys, MUDDY) == (0, "", "")
+    """The model is loaded and validated (exit 0, nothing on standard output), and standard
+    error says that no formula was given and what the command expects."""
+    status, out, err = run(capsys, MUDDY)
+    assert (status, out) == (0, "")
+    assert err == ("del-check: the model is valid; no formula to check (give FORMULA "
+                   "arguments, or --save-model or --render to write the model)\n")
+    assert run(capsys, MUDDY, "--json") == (0, "[]\n", "")
 
 
 def test_world_option(capsys):
