@@ -20,6 +20,7 @@ communication graph at the nominal range is connected, for every method), or at 
 from __future__ import annotations
 
 import math
+import sys
 import time as clock
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -138,7 +139,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
     was_connected = True
     curve: list[tuple[float, float]] = []
     steps = round(config.time_limit / config.time_step)
-    bar = _progress_bar(steps) if progress else None
+    bar = _progress_bar() if progress else None
     mission_time, complete, step = config.time_limit, False, 0
     for step in range(steps + 1):
         now, truth = env.time, env.truth
@@ -167,9 +168,10 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
         if on_step is not None:
             on_step(_record(now + config.time_step, truth.poses, planners, team_connected,
                             truth.seen, truth.done, events))
-        if bar is not None:
-            bar.set_postfix_str(f"t={now:.0f}s coverage={truth.coverage:.0%}", refresh=False)
-            bar.update()
+        if bar is not None:  # coverage toward the goal, which ends the mission with the tasks
+            bar.set_description_str(f"mission time {now:.0f} s, coverage "
+                                    f"{truth.coverage:.0%}", refresh=False)
+            bar.update(min(100.0, 100.0 * truth.coverage / config.coverage_goal) - bar.n)
     if bar is not None:
         bar.close()
     truth = env.truth
@@ -220,7 +222,11 @@ def _record(now: float, poses: np.ndarray, planners: list[RobotPlanner], connect
         models=tuple(p.epistemic.model for p in planners))
 
 
-def _progress_bar(total: int) -> Any:
+def _progress_bar() -> Any:
+    """A bar of the coverage toward the goal (the mission's time is not known in advance),
+    on standard error when it is a terminal (a log gets no bar)."""
     from tqdm import tqdm
 
-    return tqdm(total=total, unit="step", leave=False, dynamic_ncols=True)
+    terminal = bool(getattr(sys.stderr, "isatty", None) and sys.stderr.isatty())
+    return tqdm(total=100.0, leave=False, dynamic_ncols=True, disable=not terminal,
+                bar_format="{percentage:3.0f}% of the coverage goal |{bar}| {desc}")
