@@ -24,6 +24,8 @@ from del_core._version import __version__ as __version__
 _EXPORTS = {
     "Budget": "del_core.budget",
     "from_networkx": "del_core.convert",
+    "write_atomically": "del_core.files",
+    "write_files_atomically": "del_core.files",
     "to_networkx": "del_core.convert",
     "BudgetError": "del_core.errors",
     "DelError": "del_core.errors",

@@ -10,13 +10,12 @@ as a model file ``del-check`` reads (``A1_0003.json``, listed in ``index.tsv``).
 
 from __future__ import annotations
 
+import io
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import IO, Any
 
-from del_core import KripkeModel, save_model
+from del_core import KripkeModel, OutputError, save_model, write_files_atomically
 from epiplan.config import TeamConfig
 from epiplan.errors import EpiplanError
 from epiplan.missions.mission import MissionResult, StepRecord, run_mission
@@ -54,11 +53,8 @@ class MissionRecorder:
                     folder.mkdir(parents=True, exist_ok=True)
                 except OSError as error:
                     raise EpiplanError(f"{folder}: cannot create the folder ({error})") from None
-        targets = {"trace": self.trace, "index": None if self.dump_models is None
-                   else self.dump_models / "index.tsv"}
-        opened = {key: _open_temporary(path) for key, path in targets.items() if path}
-        trace = opened["trace"][0] if "trace" in opened else None
-        index = opened["index"][0] if "index" in opened else None
+        trace = io.StringIO() if self.trace is not None else None
+        index = io.StringIO() if self.dump_models is not None else None
         last_models: list[KripkeModel | None] = [None] * len(self.scenario.starts)
         counts = [0] * len(self.scenario.starts)
         if index is not None:
@@ -73,18 +69,16 @@ class MissionRecorder:
             if index is not None:
                 self._dump(record, last_models, counts, index)
 
-        try:
-            result = run_mission(self.config, self.scenario, method, self.scenario.seed,
-                                 on_step=on_step if (self.out or trace or index) else None,
-                                 progress=progress)
-            for stream, temporary, target in opened.values():
-                stream.close()
-                os.replace(temporary, target)  # all or nothing: a good file survives
-        except BaseException:
-            for stream, temporary, _ in opened.values():
-                stream.close()
-                temporary.unlink(missing_ok=True)
-            raise
+        result = run_mission(self.config, self.scenario, method, self.scenario.seed,
+                             on_step=on_step if (self.out or trace or index) else None,
+                             progress=progress)
+        files = [(path, stream.getvalue().encode("utf-8")) for path, stream in (
+            (self.trace, trace), (self.dump_models and self.dump_models / "index.tsv", index))
+            if stream is not None]
+        try:  # all or nothing, after the mission: a failed one leaves earlier files intact
+            write_files_atomically(files)
+        except OutputError as error:
+            raise EpiplanError(str(error)) from None
         if self.trace is not None:
             self.written.append(self.trace)
         if self.dump_models is not None:
@@ -126,23 +120,6 @@ class MissionRecorder:
             animation = self.out / "mission.gif"
             save_animation(self.records, self.scenario, self.config, animation, every=2)
             self.written.append(animation)
-
-
-def _open_temporary(path: Path) -> tuple[IO[str], Path, Path]:
-    """A temporary file beside ``path`` (beside the file a link points to), and the file to
-    move it onto when the mission has run; ``path`` must be a regular file or not exist yet."""
-    target = path.resolve()
-    if target.exists() and not target.is_file():
-        raise EpiplanError(f"{path}: cannot write: it is not a regular file (a device, a "
-                           "folder or a pipe)")
-    try:
-        descriptor, name = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
-    except OSError as error:
-        raise EpiplanError(f"{path}: cannot write ({error.strerror or error})") from None
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(name, 0o666 & ~mask)  # the permissions a plain open would give
-    return os.fdopen(descriptor, "w", encoding="utf-8"), Path(name), target
 
 
 def _trace_line(record: StepRecord) -> dict[str, Any]:

@@ -26,8 +26,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -308,20 +306,15 @@ def scenario_to_dict(scenario: MissionScenario) -> dict[str, Any]:
 
 
 def save_scenario(scenario: MissionScenario, path: str | Path) -> None:
-    """Write the scenario file (all or nothing: a temporary file renamed into place; a link is
-    followed, and anything but a regular file there is refused)."""
-    target = Path(path).resolve()
-    if target.exists() and not target.is_file():
-        raise ScenarioError(f"{path}: cannot write: it is not a regular file")
+    """Write the scenario file whole or not at all (``del_core.write_atomically``: a link is
+    followed, anything but a regular file there is refused)."""
+    from del_core import OutputError, write_atomically
+
     text = json.dumps(scenario_to_dict(scenario), indent=1) + "\n"
-    handle, temporary = tempfile.mkstemp(dir=target.parent or ".", prefix=f".{target.name}.")
     try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(text)
-        os.replace(temporary, target)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+        write_atomically(path, text.encode("utf-8"))
+    except OutputError as error:
+        raise ScenarioError(str(error)) from None
 
 
 def _numbers(value: Any, shape: tuple[int | None, ...], where: str) -> np.ndarray:

@@ -180,7 +180,8 @@ def test_a_trace_onto_a_device_is_refused_and_a_link_is_followed(small_scenario,
         pytest.skip("no /dev/full here")
     assert main(["simulate", "--scenario", str(small_scenario), "--json", "--no-plots",
                  "--trace", "/dev/full"]) == 2
-    assert "/dev/full: cannot write: it is not a regular file" in capsys.readouterr().err
+    assert "/dev/full: cannot write the file: it is a character device, not a regular file" in (
+        capsys.readouterr().err)
     real = tmp_path / "real.jsonl"
     real.write_text("old\n")
     link = tmp_path / "link.jsonl"
@@ -208,4 +209,5 @@ def test_the_scenario_file_written_follows_a_link_and_refuses_a_device(small_sce
         capsys.readouterr()
         assert main(["simulate", "--scenario", str(small_scenario), "--json", "--out",
                      str(out)]) == 2
-        assert "scenario.json: cannot write: it is not a regular file" in capsys.readouterr().err
+        assert "scenario.json: cannot write the file: it is a character device" in (
+            capsys.readouterr().err)
