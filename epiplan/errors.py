@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-__all__ = ["AssignmentError", "EpiplanError", "MissingExtraError", "counted", "shown",
-           "unknown_key"]
+__all__ = ["AssignmentError", "EpiplanError", "MissingExtraError", "counted", "shortened",
+           "shown", "unknown_key"]
 
 
 class EpiplanError(ValueError):
@@ -22,10 +22,14 @@ class AssignmentError(EpiplanError):
     (``epiplan.geometry.assignment`` and ``epiplan.geometry.costs``)."""
 
 
-def shown(value: object, limit: int = 40) -> str:
-    """``repr(value)`` cut to ``limit`` characters, for a one-line message about user input."""
-    text = repr(value)
+def shortened(text: str, limit: int = 120) -> str:
+    """``text`` cut to ``limit`` characters, for a one-line message about user input."""
     return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def shown(value: object, limit: int = 40) -> str:
+    """``repr(value)`` shortened (:func:`shortened`)."""
+    return shortened(repr(value), limit)
 
 
 def unknown_key(key: object, known: Iterable[str]) -> str:

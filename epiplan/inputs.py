@@ -21,6 +21,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from epiplan.errors import shortened
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # tomllib is in the standard library from 3.11; tomli is the same parser before it
@@ -51,13 +53,8 @@ def read_table(path: str | Path, error: type[Exception], limit: int = MAX_INPUT_
     try:
         return tomllib.loads(text) if kind == "TOML" else json.loads(text)
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as failure:
-        raise error(f"{source}: not valid {kind} ({_shortened(str(failure))})") from None
+        raise error(f"{source}: not valid {kind} ({shortened(str(failure), 160)})") from None
     except RecursionError:
         raise error(f"{source}: not valid {kind} (nested too deeply)") from None
     except ValueError as failure:  # an integer past Python's 4,300-digit conversion limit
-        raise error(f"{source}: not valid {kind} ({_shortened(str(failure))})") from None
-
-
-def _shortened(text: str, limit: int = 160) -> str:
-    """``text`` cut to ``limit`` characters for a one-line message."""
-    return text if len(text) <= limit else text[:limit - 3] + "..."
+        raise error(f"{source}: not valid {kind} ({shortened(str(failure), 160)})") from None

@@ -18,6 +18,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from epiplan.errors import shortened
 from epiplan.missions.grid import Mission, Sweep, SweepError, row_key
 from epiplan.missions.measures import MEASURES
 
@@ -85,7 +86,7 @@ def read_results(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
         with open(path, newline="", encoding="utf-8") as handle:
             text = handle.read()
     except (OSError, UnicodeDecodeError) as error:
-        raise SweepError(f"{shown}: cannot read it ({_short(str(error))})") from None
+        raise SweepError(f"{shown}: cannot read it ({shortened(str(error))})") from None
     if not text:
         raise SweepError(f"{shown}: empty, without even its header")
     reader = csv.DictReader(text.splitlines(keepends=True))
@@ -101,7 +102,7 @@ def read_results(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
         for line, row in enumerate(reader, start=2):
             _row(row, line, shown, rows, seen)
     except csv.Error as error:
-        raise SweepError(f"{shown}: a row is malformed ({_short(str(error))})") from None
+        raise SweepError(f"{shown}: a row is malformed ({shortened(str(error))})") from None
     return rows
 
 
@@ -129,7 +130,7 @@ def read_curves(path: str | os.PathLike[str]) -> dict[tuple, list]:
     try:
         lines = Path(path).read_text(encoding="utf-8").splitlines()
     except (OSError, UnicodeDecodeError) as error:
-        raise SweepError(f"{shown}: cannot read it ({_short(str(error))})") from None
+        raise SweepError(f"{shown}: cannot read it ({shortened(str(error))})") from None
     curves: dict[tuple, list] = {}
     for number, line in enumerate(lines, start=1):
         try:
@@ -142,11 +143,6 @@ def read_curves(path: str | os.PathLike[str]) -> dict[tuple, list]:
                              ) from None
         curves[key] = curve
     return curves
-
-
-def _short(text: str, limit: int = 120) -> str:
-    """``text`` cut to ``limit`` characters for a message."""
-    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def _typed(row: dict[str, str], path: Any) -> dict[str, Any]:
@@ -164,7 +160,7 @@ def _typed(row: dict[str, str], path: Any) -> dict[str, Any]:
                 float(text) if name in _FRACTIONS else int(text))
         return values
     except (KeyError, ValueError, TypeError) as error:
-        raise SweepError(f"{path}: a row is malformed ({_short(str(error))})") from None
+        raise SweepError(f"{path}: a row is malformed ({shortened(str(error))})") from None
 
 
 def _prepare(sweep: Sweep, out: Path, resume: bool) -> list[dict[str, Any]]:
@@ -178,7 +174,7 @@ def _prepare(sweep: Sweep, out: Path, resume: bool) -> list[dict[str, Any]]:
         try:
             stored = json.loads(spec.read_text(encoding="utf-8"))
         except (OSError, ValueError, RecursionError) as error:
-            raise SweepError(f"{spec}: cannot read it ({_short(str(error))})") from None
+            raise SweepError(f"{spec}: cannot read it ({shortened(str(error))})") from None
         if not isinstance(stored, dict):
             raise SweepError(f"{spec}: not a sweep's description (a JSON object)")
         if stored != described:

@@ -25,7 +25,7 @@ import numpy as np
 
 from epiplan.config import METHODS, ConfigError, TeamConfig, WorldConfig
 from epiplan.contract import Command, Message
-from epiplan.errors import EpiplanError
+from epiplan.errors import EpiplanError, shown
 from epiplan.extras import require
 from epiplan.geometry.communication import connected_components, is_connected
 from epiplan.geometry.kinematics import wrap_angle
@@ -144,7 +144,7 @@ class EpiplanEnv(ParallelEnv):
         """Start a mission; the observations and infos at time 0."""
         if seed is not None:
             if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise EnvError(f"reset: seed is a whole number >= 0, not {_shown(seed)}")
+                raise EnvError(f"reset: seed is a whole number >= 0, not {shown(seed)}")
             self._seed = int(seed)
         config = self.config
         scenario = self.fixed_scenario or mission_scenario(
@@ -164,7 +164,7 @@ class EpiplanEnv(ParallelEnv):
         if self.scenario is None:
             raise EnvError("send before reset: call reset() first")
         if agent not in self._outbox:
-            raise EnvError(f"send: {_shown(agent)} is not an agent of this step")
+            raise EnvError(f"send: {shown(agent)} is not an agent of this step")
 
         self._outbox[agent] = message
         for other in self._components[agent]:
@@ -213,7 +213,7 @@ class EpiplanEnv(ParallelEnv):
                            f"{type(actions).__name__}")
         unknown = [agent for agent in actions if agent not in self.possible_agents]
         if unknown:
-            raise EnvError(f"step: no agent {_shown(unknown[0])} (agents: "
+            raise EnvError(f"step: no agent {shown(unknown[0])} (agents: "
                            f"{', '.join(self.possible_agents)})")
         if not self.agents:
             return {}, {}, {}, {}, {}
@@ -282,12 +282,6 @@ def _float32(*values: float) -> np.ndarray:
     return np.array(values, dtype=np.float32)
 
 
-def _shown(value: Any, limit: int = 40) -> str:
-    """``repr(value)``, shortened to ``limit`` characters for a message."""
-    text = repr(value)
-    return text if len(text) <= limit else text[:limit - 3] + "..."
-
-
 def _command(action: Any, agent: str) -> tuple[float, float]:
     """(v, omega) of ``agent``'s action: a ``Command``, a pair of real numbers, or nothing
     (stand still); anything else is refused with the agent named."""
@@ -297,13 +291,13 @@ def _command(action: Any, agent: str) -> tuple[float, float]:
         values = [action.linear_speed, action.turn_rate]
     elif isinstance(action, (str, bytes, Mapping)):
         raise EnvError(f"step: {agent}'s action is (v, omega), not {type(action).__name__} "
-                       f"{_shown(action)}")
+                       f"{shown(action)}")
     else:
         values = list(np.asarray(action, dtype=object).reshape(-1))
     if len(values) != 2 or not all(isinstance(v, (Real, np.floating, np.integer))
                                    and not isinstance(v, (bool, np.bool_)) for v in values):
         raise EnvError(f"step: {agent}'s action is (v, omega), two real numbers, not "
-                       f"{_shown(action)}")
+                       f"{shown(action)}")
     v, omega = float(values[0]), float(values[1])
     if not (np.isfinite(v) and np.isfinite(omega)):
         raise EnvError(f"step: {agent}'s action must be finite, not ({v}, {omega})")
