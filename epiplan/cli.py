@@ -183,7 +183,7 @@ def _simulate(args: argparse.Namespace) -> int:
         scenario = load_scenario(args.scenario, args.max_input_size)
         if args.robots is None and len(scenario.starts) != config.robots:
             config = config_from_mapping({**config.to_dict(), "robots": len(scenario.starts)})
-        check_scenario(scenario, config, args.scenario)
+        check_scenario(scenario, config, args.scenario)  # named, before any output folder
     else:
         scenario = mission_scenario(args.seed, config.robots, args.failures,
                                     config.behaviour_speeds, map_settings)

@@ -35,6 +35,7 @@ from epiplan.missions.measures import RendezvousMeasures
 from epiplan.planner.particles import ParticleCache
 from epiplan.planner.robot import RobotPlanner
 from epiplan.sim.env import EpiplanEnv
+from epiplan.sim.feasibility import check_scenario
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
 
 __all__ = ["MissionResult", "StepRecord", "run_mission"]
@@ -123,9 +124,8 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
         raise ConfigError(f"method: one of {', '.join(METHODS)}, not {method!r}")
     if scenario is None:
         scenario = mission_scenario(seed, config.robots, failures, config.behaviour_speeds)
+    check_scenario(scenario, config)  # before any step: the planners' own preconditions
     robots = len(scenario.starts)
-    if robots != config.robots:
-        raise ConfigError(f"the scenario has {robots} robots, the configuration {config.robots}")
     started = clock.perf_counter()
     world = scenario.world
     cache = ParticleCache() if use_cache else None
