@@ -1,11 +1,13 @@
-"""Bisimulation: the largest bisimulation of a Kripke model, its contraction, and bisimilarity
-of worlds across two models.
+"""Bisimulation: the largest bisimulation of a Kripke model (or its k-bisimilarity, for a
+depth k) and its contraction. Bisimilarity of worlds across two models is
+:mod:`del_core.semantics.bisimilarity`.
 
 Two worlds are bisimilar when they agree on every atom and, for every relation of every agent
 (knowledge and belief alike), each successor of one is matched by a bisimilar successor of the
 other. The largest bisimulation is found by partition refinement: start from the classes of equal
 valuations and split every class by the *signature* of its worlds (the set of current classes
-among each relation's successors) until no class splits. Each round is a handful of sorts over the
+among each relation's successors) until no class splits; after k rounds the classes are those
+of k-bisimilarity. Each round is a handful of sorts over the
 worlds and edges, with no Python loop over worlds; signatures are compared through a 64-bit hash
 that is then checked exactly, so a hash collision can never merge two worlds that differ.
 
@@ -25,8 +27,6 @@ that is then checked exactly, so a hash collision can never merge two worlds tha
 >>> small = contract(model)
 >>> small.world_names, [small.world_names[w] for w in small.designated]
 (('w0', 'w2'), ['w0'])
->>> bisimilar(model, "w1", small, "w0")
-True
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ from del_core.errors import ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 
-__all__ = ["bisimulation_classes", "contract", "bisimilar", "bisimilar_models"]
+__all__ = ["bisimulation_classes", "checked_depth", "contract", "refined_classes"]
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX_1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -201,15 +201,18 @@ def _informative(relations: Sequence[Relation], n_worlds: int) -> list[Relation]
     return [relation for bucket in distinct.values() for relation in bucket]
 
 
-def _refine(valuation: np.ndarray, relations: Sequence[Relation]) -> np.ndarray:
+def refined_classes(valuation: np.ndarray, relations: Sequence[Relation],
+                    depth: int | None = None) -> np.ndarray:
     """Class labels of the largest bisimulation over worlds with this valuation and these
-    relations, numbered in order of their smallest world."""
+    relations (with ``depth``: of ``depth``-bisimilarity, after that many rounds of refinement
+    from the valuation's classes), numbered in order of their smallest world."""
     n_worlds = valuation.shape[0]
     classes = _valuation_classes(valuation)
     n_classes = int(classes.max()) + 1 if n_worlds else 0
     active = _informative(relations, n_worlds)
     weights = _pseudo_random_weights(n_worlds) if active else None
-    while active and n_classes < n_worlds:
+    rounds = 0
+    while active and n_classes < n_worlds and (depth is None or rounds < depth):
         columns = [classes] + [
             _successor_class_ids(relation, classes, n_classes, weights) for relation in active
         ]
@@ -218,6 +221,7 @@ def _refine(valuation: np.ndarray, relations: Sequence[Relation]) -> np.ndarray:
         if n_refined == n_classes:
             break
         classes, n_classes = refined, n_refined
+        rounds += 1
     return _first_appearance_order(classes, n_classes)
 
 
@@ -227,9 +231,11 @@ def _relations_of(model: KripkeModel) -> list[Relation]:
             for relation in (model.knowledge[agent], model.belief_relation(agent))]
 
 
-def bisimulation_classes(model: KripkeModel) -> np.ndarray:
+def bisimulation_classes(model: KripkeModel, depth: int | None = None) -> np.ndarray:
     """The class of every world in the model's largest bisimulation (the coarsest partition that
-    refines the valuation and is stable for every agent's knowledge and belief relation).
+    refines the valuation and is stable for every agent's knowledge and belief relation); with
+    ``depth`` = k, its classes of k-bisimilarity instead (worlds that no formula of modal depth
+    at most k tells apart: see :func:`contract`).
 
     Classes are numbered 0..k-1 in order of their smallest world, so ``classes[w]`` is the index
     of w's world in ``contract(model)``.
@@ -241,28 +247,67 @@ def bisimulation_classes(model: KripkeModel) -> np.ndarray:
     ...     {"a": SparseRelation.from_edges([(0, 1), (1, 3), (2, 3)], 4)}, (0,))
     >>> bisimulation_classes(chain).tolist()
     [0, 1, 1, 2]
+    >>> bisimulation_classes(chain, depth=0).tolist()
+    [0, 0, 0, 1]
     """
-    return _refine(model.valuation, _relations_of(model))
+    return refined_classes(model.valuation, _relations_of(model), checked_depth(depth))
+
+
+def checked_depth(depth: int | None) -> int | None:
+    """``depth`` itself if it is None or a whole number >= 0, else a ``ModelError``."""
+    if depth is not None and (isinstance(depth, bool) or not isinstance(depth, int)
+                              or depth < 0):
+        raise ModelError(f"bisimulation depth: a depth is a whole number >= 0, not {depth!r}")
+    return depth
 
 
 # -- quotient ---------------------------------------------------------------------------------
 
 def _quotient_relation(relation: Relation, classes: np.ndarray, representative: np.ndarray,
-                       n_classes: int) -> Relation:
+                       n_classes: int, stable: bool) -> Relation:
     """The relation between classes: X R Y iff some x in X has some y in Y as a successor.
 
-    For a partition, every block meets exactly the classes of one quotient block (bisimulation
-    forces it), so a class's quotient block is named after the smallest class meeting the
-    block of its representative."""
+    For a partition and ``stable`` classes (a bisimulation), every block meets exactly the
+    classes of one quotient block, so a class's quotient block is named after the smallest class
+    meeting the block of its representative. Classes of bounded depth may meet blocks that meet
+    different classes: the quotient is then the union of the blocks' squares, a partition only
+    where those sets of classes are equal or disjoint."""
     import scipy.sparse as sp
 
     if isinstance(relation, Partition):
-        smallest_class_in_block = np.full(relation.n_blocks, n_classes, dtype=np.int64)
-        np.minimum.at(smallest_class_in_block, relation.labels, classes)
-        return Partition(smallest_class_in_block[relation.labels[representative]])
+        if stable:
+            smallest_class_in_block = np.full(relation.n_blocks, n_classes, dtype=np.int64)
+            np.minimum.at(smallest_class_in_block, relation.labels, classes)
+            return Partition(smallest_class_in_block[relation.labels[representative]])
+        return _block_quotient(relation, classes, n_classes)
     coo = relation.matrix.tocoo()
     data = np.ones(coo.nnz, dtype=bool)
     quotient = sp.csr_matrix((data, (classes[coo.row], classes[coo.col])),
+                             shape=(n_classes, n_classes))
+    return SparseRelation(quotient)
+
+
+def _block_quotient(relation: Partition, classes: np.ndarray, n_classes: int) -> Relation:
+    """The quotient of a partition by classes that need not be stable for it."""
+    import scipy.sparse as sp
+
+    pairs = _distinct(relation.labels * n_classes + classes)
+    block, member = np.divmod(pairs, n_classes)
+    weights = _pseudo_random_weights(n_classes)
+    set_of_block = _rank_sets(block, member, relation.n_blocks, weights)
+    sets_of_class = _distinct(member * relation.n_blocks + set_of_block[block])
+    if sets_of_class.size == n_classes:  # every class meets blocks of one set of classes
+        owner_set = np.empty(n_classes, dtype=np.int64)
+        owner_set[sets_of_class // relation.n_blocks] = sets_of_class % relation.n_blocks
+        return Partition(owner_set)
+    starts = np.searchsorted(block, np.arange(relation.n_blocks + 1))
+    rows, cols = [], []
+    for b in range(relation.n_blocks):
+        square = member[starts[b]:starts[b + 1]]
+        rows.append(np.repeat(square, square.size))
+        cols.append(np.tile(square, square.size))
+    row, col = np.concatenate(rows), np.concatenate(cols)
+    quotient = sp.csr_matrix((np.ones(row.size, dtype=bool), (row, col)),
                              shape=(n_classes, n_classes))
     return SparseRelation(quotient)
 
@@ -277,7 +322,7 @@ def _smallest_names(names: tuple[str, ...], classes: np.ndarray, n_classes: int)
     return smallest  # type: ignore[return-value]
 
 
-def contract(model: KripkeModel) -> KripkeModel:
+def contract(model: KripkeModel, depth: int | None = None) -> KripkeModel:
     """The bisimulation contraction: the quotient of the model by its largest bisimulation.
 
     One world per class, in order of the class's smallest world index and named after its
@@ -289,22 +334,35 @@ def contract(model: KripkeModel) -> KripkeModel:
     intersection of relations, which bisimulation does not preserve). Idempotent:
     ``contract(contract(m)) == contract(m)``; a model that is already minimal comes back as is.
 
+    With ``depth`` = k, the quotient by k-bisimilarity, smaller and exact for less: every world
+    is k-bisimilar to its class, so formulas of modal depth at most k built from K, B, Kw and E
+    (no C, CB, D or dynamic modality, which look deeper) keep their truth values; an update by
+    an event model whose pre- and postconditions are propositional keeps k-bisimilarity, and
+    so does belief revision by ranks that depend on the valuation alone. A knowledge partition
+    may come out as a relation that is no longer an equivalence (two blocks that meet different
+    classes of one world), and the quotient of a quotient is itself.
+
     >>> import numpy as np
     >>> from del_core.models.relations import Partition
     >>> model = KripkeModel(("a",), ("w2", "w10", "w3"), ("p",),
     ...     np.array([[True], [True], [False]]), {"a": Partition.total(3)}, (0,))
     >>> contract(model).world_names
     ('w10', 'w3')
+    >>> contract(model, depth=0).n_worlds
+    2
     """
-    classes = bisimulation_classes(model)
+    depth = checked_depth(depth)
+    classes = bisimulation_classes(model, depth)
     n_classes = int(classes.max()) + 1 if classes.size else 0
     if n_classes == model.n_worlds:
         return model
+    stable = depth is None
     representative = np.full(n_classes, model.n_worlds, dtype=np.int64)
     np.minimum.at(representative, classes, np.arange(model.n_worlds))
     quotient = {}
     for relation in {id(r): r for r in _relations_of(model)}.values():
-        quotient[id(relation)] = _quotient_relation(relation, classes, representative, n_classes)
+        quotient[id(relation)] = _quotient_relation(relation, classes, representative,
+                                                    n_classes, stable)
     return KripkeModel(
         agents=model.agents,
         world_names=tuple(_smallest_names(model.world_names, classes, n_classes)),
@@ -314,93 +372,3 @@ def contract(model: KripkeModel) -> KripkeModel:
         belief={a: quotient[id(r)] for a, r in model.belief.items()},
         designated=tuple(int(c) for c in np.unique(classes[list(model.designated)])),
     )
-
-
-# -- bisimilarity across models ---------------------------------------------------------------
-
-def _world_of(model: KripkeModel, world: int | str, position: str) -> int:
-    """The index of a world given by index or name, errors naming which model it was for."""
-    try:
-        return model.world(world)
-    except ModelError as error:
-        raise ModelError(f"bisimilar: the {position} model: {error}") from None
-
-
-def _aligned_valuation(model: KripkeModel, atoms: Sequence[str]) -> np.ndarray:
-    """The model's valuation with one column per atom of ``atoms`` (false where absent)."""
-    columns = [model.atom_extension(atom) for atom in atoms]
-    if not columns:
-        return np.zeros((model.n_worlds, 0), dtype=bool)
-    return np.column_stack(columns)
-
-
-def _disjoint_union(first: Relation, second: Relation) -> Relation:
-    """The relation on the worlds of both models side by side (the second's shifted)."""
-    import scipy.sparse as sp
-
-    if isinstance(first, Partition) and isinstance(second, Partition):
-        return Partition(np.concatenate([first.labels, second.labels + first.n_blocks]))
-    return SparseRelation(sp.block_diag((first.to_csr(), second.to_csr()), format="csr"))
-
-
-def _check_same_agents(model1: KripkeModel, model2: KripkeModel, operation: str) -> None:
-    if set(model1.agents) != set(model2.agents):
-        only_first = sorted(set(model1.agents) - set(model2.agents))
-        only_second = sorted(set(model2.agents) - set(model1.agents))
-        raise ModelError(f"{operation}: the models have different agents (only in the first: "
-                         f"{only_first}; only in the second: {only_second})")
-
-
-def _union_classes(model1: KripkeModel, model2: KripkeModel) -> np.ndarray:
-    """The bisimulation classes of the two models' disjoint union (the second's worlds after
-    the first's), atoms matched by valuation key."""
-    atoms = sorted(set(model1.atoms) | set(model2.atoms))
-    valuation = np.vstack([_aligned_valuation(model1, atoms), _aligned_valuation(model2, atoms)])
-    relations = [
-        _disjoint_union(relation_of(model1, agent), relation_of(model2, agent))
-        for agent in model1.agents
-        for relation_of in (KripkeModel.knowledge_relation, KripkeModel.belief_relation)
-    ]
-    return _refine(valuation, relations)
-
-
-def bisimilar(model1: KripkeModel, world1: int | str, model2: KripkeModel, world2: int | str
-              ) -> bool:
-    """Whether ``world1`` of ``model1`` and ``world2`` of ``model2`` (indices or names) are
-    bisimilar: related by the largest bisimulation of the two models' disjoint union, for
-    every agent's knowledge and belief relation. Atoms are matched by valuation key, so the
-    models' atom orders do not matter. The models must have the same agents.
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition
-    >>> one = KripkeModel(("a",), ("u",), ("p",), np.array([[True]]),
-    ...     {"a": Partition.total(1)}, (0,))
-    >>> two = KripkeModel(("a",), ("v0", "v1"), ("p",), np.array([[True], [True]]),
-    ...     {"a": Partition.identity(2)}, (0,))
-    >>> bisimilar(one, "u", two, "v1")
-    True
-    """
-    _check_same_agents(model1, model2, "bisimilar")
-    index1 = _world_of(model1, world1, "first")
-    index2 = _world_of(model2, world2, "second")
-    classes = _union_classes(model1, model2)
-    return bool(classes[index1] == classes[model1.n_worlds + index2])
-
-
-def bisimilar_models(model1: KripkeModel, model2: KripkeModel) -> bool:
-    """Whether two multi-pointed models are bisimilar as pointed models: every designated world
-    of each is bisimilar to some designated world of the other (so both satisfy the same
-    formulas without distributed knowledge). One refinement of the disjoint union answers it.
-
-    >>> import numpy as np
-    >>> from del_core.models.relations import Partition
-    >>> two = KripkeModel(("a",), ("v0", "v1"), ("p",), np.array([[True], [False]]),
-    ...     {"a": Partition.total(2)}, (0, 1))
-    >>> bisimilar_models(two, two.with_designated([0])), bisimilar_models(two, two)
-    (False, True)
-    """
-    _check_same_agents(model1, model2, "bisimilar_models")
-    classes = _union_classes(model1, model2)
-    first = set(classes[list(model1.designated)].tolist())
-    second = set(classes[[model1.n_worlds + w for w in model2.designated]].tolist())
-    return first == second

@@ -19,7 +19,12 @@ from collections.abc import Callable
 
 from del_core.syntax.formula import (
     AgentModality,
+    Announcement,
+    AnnouncementDual,
     AtomicFormula,
+    CommonBelief,
+    CommonKnowledge,
+    DistributedKnowledge,
     EventUpdate,
     EventUpdateDual,
     Formula,
@@ -30,6 +35,7 @@ __all__ = [
     "agents",
     "atom_keys",
     "atoms",
+    "bisimulation_depth",
     "depth",
     "event_model_names",
     "modal_depth",
@@ -127,6 +133,27 @@ def modal_depth(formula: Formula) -> int:
     return _longest_path(
         formula, lambda node: 1 if isinstance(node, AgentModality | GroupModality) else 0
     )
+
+
+#: The constructs whose truth k-bisimilarity does not settle for any k: common knowledge and
+#: belief look arbitrarily deep, distributed knowledge intersects relations, and the dynamic
+#: modalities' updates may have modal preconditions.
+_UNBOUNDED = (CommonKnowledge, CommonBelief, DistributedKnowledge, Announcement,
+              AnnouncementDual, EventUpdate, EventUpdateDual)
+
+
+def bisimulation_depth(formula: Formula) -> int | None:
+    """The smallest k such that k-bisimilar worlds agree on the formula: its modal depth when
+    it is built from atoms, connectives, K, B, Kw and E only; None when it uses C, CB, D or a
+    dynamic modality (no finite depth of bisimilarity settles those). 0 means propositional.
+
+    >>> from del_core.syntax.parser import parse
+    >>> bisimulation_depth(parse("B_a B_b p | q")), bisimulation_depth(parse("C_{a,b} p"))
+    (2, None)
+    """
+    if any(isinstance(node, _UNBOUNDED) for node in formula.walk()):
+        return None
+    return modal_depth(formula)
 
 
 def _longest_path(formula: Formula, weight: Callable[[Formula], int]) -> int:

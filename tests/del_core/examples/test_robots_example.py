@@ -13,7 +13,8 @@ from reference_semantics import evaluate
 from del_core.errors import ModelError, UpdateError
 from del_core.examples import robots
 from del_core.models.frames import is_kd45, is_s5, is_serial
-from del_core.semantics.bisimulation import bisimilar_models, contract
+from del_core.semantics.bisimilarity import bisimilar_models
+from del_core.semantics.bisimulation import contract
 from del_core.semantics.update import product_update
 from del_core.syntax.parser import parse
 

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from del_core.models.renaming import rename_worlds
 from del_core.planning import canonical_state
-from del_core.semantics.bisimulation import bisimilar_models
+from del_core.semantics.bisimilarity import bisimilar_models
 from del_core.testing import kripke_models
 
 MODELS = kripke_models(agents=("a", "b"), atoms=("p", "q"), max_worlds=5,

@@ -14,7 +14,8 @@ import del_core.semantics.bisimulation as bisimulation_module
 from del_core.errors import DelError, ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, SparseRelation
-from del_core.semantics.bisimulation import bisimilar, bisimulation_classes, contract
+from del_core.semantics.bisimilarity import bisimilar
+from del_core.semantics.bisimulation import bisimulation_classes, contract
 from del_core.semantics.checker import extension
 from del_core.syntax.analysis import subformulas
 from del_core.syntax.formula import DistributedKnowledge

@@ -16,7 +16,8 @@ from reduction import NotReducible, reduce
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, SparseRelation
-from del_core.semantics.bisimulation import bisimilar, contract
+from del_core.semantics.bisimilarity import bisimilar
+from del_core.semantics.bisimulation import contract
 from del_core.semantics.checker import Checker
 from del_core.semantics.update import product_with_origins
 from del_core.syntax.formula import (

@@ -16,7 +16,8 @@ from del_core.models.event_builders import announcement_event
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, SparseRelation
-from del_core.semantics.bisimulation import bisimilar, bisimulation_classes, contract
+from del_core.semantics.bisimilarity import bisimilar
+from del_core.semantics.bisimulation import bisimulation_classes, contract
 from del_core.semantics.checker import extension
 from del_core.semantics.update import announce, product_update, product_with_origins
 from del_core.syntax.formula import Announcement, Top
