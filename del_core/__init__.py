@@ -83,6 +83,7 @@ _EXPORTS = {
     "bisimilar": "del_core.semantics.bisimilarity",
     "bisimilar_models": "del_core.semantics.bisimilarity",
     "bisimulation_classes": "del_core.semantics.bisimulation",
+    "bounded_contraction": "del_core.semantics.bounded",
     "contract": "del_core.semantics.bisimulation",
     "Checker": "del_core.semantics.checker",
     "check": "del_core.semantics.checker",

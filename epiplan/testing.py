@@ -20,7 +20,16 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-from del_core import CommonKnowledge, Knows, bisimilar_models, is_kd45, is_s5
+from del_core import (
+    CommonKnowledge,
+    EverybodyKnows,
+    Formula,
+    Knows,
+    bisimilar_models,
+    is_kd45,
+    is_s5,
+)
+from epiplan.epistemic.depth import model_depth
 from epiplan.epistemic.names import PAPER_SPEEDS
 from epiplan.epistemic.strategy import PAPER_STRATEGY, Strategy
 from epiplan.epistemic.team import (
@@ -128,7 +137,11 @@ def consensus_violations(team: Team) -> list[str]:
 
 
 def frame_violations(team: Team) -> list[str]:
-    """Knowledge S5 and belief KD45 in every robot's model and the observer's."""
+    """Knowledge S5 and belief KD45 in every robot's model and the observer's, where the
+    strategy keeps whole models (bounded models keep no frame property: see
+    :mod:`epiplan.epistemic.depth`; nothing is checked then)."""
+    if model_depth(team.shape, team.strategy) is not None:
+        return []
     found = []
     for name, model in [(s.name, s.model) for s in team.states] + [("observer", team.observer)]:
         if not is_s5(model):
@@ -141,11 +154,13 @@ def frame_violations(team: Team) -> list[str]:
 def privacy_violations(team: Team, robots: Iterable[int] | None = None) -> list[str]:
     """Each robot's model (of ``robots``, every robot by default) is bisimilar to the observer
     model re-pointed at the robot's knowledge cell of the true world: it holds exactly what
-    that robot can know, nothing of the truth beyond."""
+    that robot can know, nothing of the truth beyond (k-bisimilar, where the strategy keeps its
+    models only k deep: exactly what the robot's decisions read)."""
     chosen = team.shape.robots if robots is None else robots
+    depth = model_depth(team.shape, team.strategy)
     return [f"{team.state(j).name}'s model is not the observer's seen from it"
             for j in chosen
-            if not bisimilar_models(team.state(j).model, team.observer_view(j))]
+            if not bisimilar_models(team.state(j).model, team.observer_view(j), depth=depth)]
 
 
 def exact_robots(run: Run, upto: int) -> frozenset[int]:
@@ -163,9 +178,19 @@ def exact_robots(run: Run, upto: int) -> frozenset[int]:
 
 def group_knowledge_violations(team: Team, group: Sequence[int]) -> list[str]:
     """After a communication in ``group``: each member knows every member's tracked particle,
-    and that is common knowledge in the group."""
+    and that is common knowledge in the group (where the strategy keeps its models k deep:
+    every member knows that every member knows ..., k levels, as deep as decisions read)."""
     tracks = team.true_tracks()
     names = tuple(team.shape.robot(j) for j in group)
+    depth = model_depth(team.shape, team.strategy)
+
+    def shared(fact: Formula) -> Formula:
+        if depth is None:
+            return CommonKnowledge(names, fact)
+        for _ in range(depth):
+            fact = EverybodyKnows(names, fact)
+        return fact
+
     found = []
     for m in group:
         state = team.state(m)
@@ -173,7 +198,7 @@ def group_knowledge_violations(team: Team, group: Sequence[int]) -> list[str]:
         for fact in facts:
             if not state.holds(Knows(state.name, fact)):
                 found.append(f"{state.name} does not know {fact}")
-        if not all(state.holds(CommonKnowledge(names, fact)) for fact in facts):
+        if not all(state.holds(shared(fact)) for fact in facts):
             found.append(f"the members' particles are not common knowledge in {set(names)} "
                          f"in {state.name}'s model")
     return found

@@ -39,7 +39,9 @@ from del_core.errors import ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 
-__all__ = ["bisimulation_classes", "checked_depth", "contract", "refined_classes"]
+__all__ = ["block_quotient", "bisimulation_classes", "checked_depth", "contract",
+           "quotient_by", "refined_classes", "refinement_rounds", "relations_of",
+           "smallest_names", "split_for_partitions"]
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX_1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -206,13 +208,33 @@ def refined_classes(valuation: np.ndarray, relations: Sequence[Relation],
     """Class labels of the largest bisimulation over worlds with this valuation and these
     relations (with ``depth``: of ``depth``-bisimilarity, after that many rounds of refinement
     from the valuation's classes), numbered in order of their smallest world."""
+    return _rounds(valuation, relations, depth)[-1]
+
+
+def refinement_rounds(valuation: np.ndarray, relations: Sequence[Relation], depth: int
+                      ) -> tuple[list[np.ndarray], np.ndarray]:
+    """The classes of j-bisimilarity for j = 0 .. ``depth`` (``depth`` + 1 arrays, the later
+    ones repeating once no class splits) and of the largest bisimulation, from one refinement;
+    each numbered in order of its smallest world."""
+    rounds = _rounds(valuation, relations, None, record=depth)
+    return rounds[:-1], rounds[-1]
+
+
+def _rounds(valuation: np.ndarray, relations: Sequence[Relation], depth: int | None,
+            record: int = -1) -> list[np.ndarray]:
+    """The classes after each round of refinement, from the valuation's, until none splits or
+    ``depth`` rounds are done: the last, and before it those of rounds 0 .. ``record`` (padded
+    with the last) or, with a depth, every round."""
     n_worlds = valuation.shape[0]
     classes = _valuation_classes(valuation)
     n_classes = int(classes.max()) + 1 if n_worlds else 0
+    keep = depth if depth is not None else record
+    found: list[np.ndarray] = []
     active = _informative(relations, n_worlds)
     weights = _pseudo_random_weights(n_worlds) if active else None
-    rounds = 0
-    while active and n_classes < n_worlds and (depth is None or rounds < depth):
+    while active and n_classes < n_worlds and (depth is None or len(found) < depth):
+        if len(found) <= keep:
+            found.append(_first_appearance_order(classes, n_classes))
         columns = [classes] + [
             _successor_class_ids(relation, classes, n_classes, weights) for relation in active
         ]
@@ -221,11 +243,34 @@ def refined_classes(valuation: np.ndarray, relations: Sequence[Relation],
         if n_refined == n_classes:
             break
         classes, n_classes = refined, n_refined
-        rounds += 1
-    return _first_appearance_order(classes, n_classes)
+    last = _first_appearance_order(classes, n_classes)
+    if depth is not None:
+        return [*found[:depth], last]
+    return found + [last] * (keep + 1 - len(found)) + [last]
 
 
-def _relations_of(model: KripkeModel) -> list[Relation]:
+def split_for_partitions(labels: np.ndarray, partitions: Sequence[Partition]) -> np.ndarray:
+    """The coarsest refinement of the classes ``labels`` (one per world) whose quotient of each
+    partition is again a partition: a class whose worlds lie in blocks that meet different sets
+    of classes is split by those sets, until none is. Numbered by smallest world."""
+    n_worlds = labels.size
+    weights = _pseudo_random_weights(n_worlds)
+    n_classes = int(labels.max()) + 1 if n_worlds else 0
+    changed = True
+    while changed:
+        changed = False
+        for partition in partitions:
+            pairs = _distinct(partition.labels * n_classes + labels)
+            block, member = np.divmod(pairs, n_classes)
+            classes_of_block = _rank_sets(block, member, partition.n_blocks, weights)
+            refined = _rank_rows([labels, classes_of_block[partition.labels]], weights)
+            n_refined = int(refined.max()) + 1
+            if n_refined > n_classes:
+                labels, n_classes, changed = refined, n_refined, True
+    return _first_appearance_order(labels, n_classes)
+
+
+def relations_of(model: KripkeModel) -> list[Relation]:
     """Every relation of the model: each agent's knowledge and belief relation."""
     return [relation for agent in model.agents
             for relation in (model.knowledge[agent], model.belief_relation(agent))]
@@ -250,7 +295,7 @@ def bisimulation_classes(model: KripkeModel, depth: int | None = None) -> np.nda
     >>> bisimulation_classes(chain, depth=0).tolist()
     [0, 0, 0, 1]
     """
-    return refined_classes(model.valuation, _relations_of(model), checked_depth(depth))
+    return refined_classes(model.valuation, relations_of(model), checked_depth(depth))
 
 
 def checked_depth(depth: int | None) -> int | None:
@@ -279,7 +324,7 @@ def _quotient_relation(relation: Relation, classes: np.ndarray, representative: 
             smallest_class_in_block = np.full(relation.n_blocks, n_classes, dtype=np.int64)
             np.minimum.at(smallest_class_in_block, relation.labels, classes)
             return Partition(smallest_class_in_block[relation.labels[representative]])
-        return _block_quotient(relation, classes, n_classes)
+        return block_quotient(relation, classes, n_classes)
     coo = relation.matrix.tocoo()
     data = np.ones(coo.nnz, dtype=bool)
     quotient = sp.csr_matrix((data, (classes[coo.row], classes[coo.col])),
@@ -287,7 +332,7 @@ def _quotient_relation(relation: Relation, classes: np.ndarray, representative: 
     return SparseRelation(quotient)
 
 
-def _block_quotient(relation: Partition, classes: np.ndarray, n_classes: int) -> Relation:
+def block_quotient(relation: Partition, classes: np.ndarray, n_classes: int) -> Relation:
     """The quotient of a partition by classes that need not be stable for it."""
     import scipy.sparse as sp
 
@@ -312,7 +357,7 @@ def _block_quotient(relation: Partition, classes: np.ndarray, n_classes: int) ->
     return SparseRelation(quotient)
 
 
-def _smallest_names(names: tuple[str, ...], classes: np.ndarray, n_classes: int) -> list[str]:
+def smallest_names(names: tuple[str, ...], classes: np.ndarray, n_classes: int) -> list[str]:
     """For each class, the smallest name of its members in plain string order."""
     smallest: list[str | None] = [None] * n_classes
     for name, label in zip(names, classes.tolist(), strict=True):
@@ -352,20 +397,24 @@ def contract(model: KripkeModel, depth: int | None = None) -> KripkeModel:
     2
     """
     depth = checked_depth(depth)
-    classes = bisimulation_classes(model, depth)
+    return quotient_by(model, bisimulation_classes(model, depth), stable=depth is None)
+
+
+def quotient_by(model: KripkeModel, classes: np.ndarray, *, stable: bool) -> KripkeModel:
+    """The quotient of the model by ``classes`` (numbered by smallest world): a bisimulation's
+    when ``stable``, else any refinement of the valuation's classes (see :func:`contract`)."""
     n_classes = int(classes.max()) + 1 if classes.size else 0
     if n_classes == model.n_worlds:
         return model
-    stable = depth is None
     representative = np.full(n_classes, model.n_worlds, dtype=np.int64)
     np.minimum.at(representative, classes, np.arange(model.n_worlds))
     quotient = {}
-    for relation in {id(r): r for r in _relations_of(model)}.values():
+    for relation in {id(r): r for r in relations_of(model)}.values():
         quotient[id(relation)] = _quotient_relation(relation, classes, representative,
                                                     n_classes, stable)
     return KripkeModel(
         agents=model.agents,
-        world_names=tuple(_smallest_names(model.world_names, classes, n_classes)),
+        world_names=tuple(smallest_names(model.world_names, classes, n_classes)),
         atoms=model.atoms,
         valuation=model.valuation[representative],
         knowledge={a: quotient[id(r)] for a, r in model.knowledge.items()},

@@ -4,10 +4,10 @@ second particles without a word exchanged with A3.
 
 Source: the paragraph "Example" of the paper's section "Epistemic Planning" and its figure
 "Example scenario where A_3 experiences a failure" (frames f_0, f'_0 and f_1). The frames are
-the observer's models (the true world designated); each robot's own model is the observer's
-re-pointed at what that robot cannot rule out, and every statement of the text is a formula
-checked at the frame where the text makes it (:data:`PAPER_CLAIMS`). The example's robots
-propagate four particles each, as the text says.
+the observer's whole models (the true world designated; :data:`WHOLE_MODELS`); each robot's
+own model is the observer's re-pointed at what that robot cannot rule out, and every statement
+of the text is a formula checked at the frame where the text makes it (:data:`PAPER_CLAIMS`).
+The example's robots propagate four particles each, as the text says.
 
 Where the engine differs from a literal reading of the text: a failing robot does not move its
 anchor and move it back (the text's worlds w1 and w2); failures never touch anchor atoms, so
@@ -35,13 +35,17 @@ from epiplan.epistemic.events import (
 )
 from epiplan.epistemic.names import TeamShape
 from epiplan.epistemic.state import apply_event, initial_model
-from epiplan.epistemic.strategy import PAPER_STRATEGY
+from epiplan.epistemic.strategy import PaperStrategy
 from epiplan.errors import EpiplanError
 
 __all__ = ["FRAMES", "ExampleFrames", "paper_example", "Claim", "PAPER_CLAIMS", "SHAPE"]
 
 #: Three robots with four particles each.
 SHAPE = TeamShape(3, 4)
+
+#: The paper's strategy with whole models: the figure's frames, where every claim (common
+#: knowledge included) is checked and knowledge is S5.
+WHOLE_MODELS = PaperStrategy(bounded_models=False)
 
 #: The frames in story order: f_0, f'_0 after A3's failure, after the meeting a_0 (beliefs
 #: revised), and f_1 after the advance a_1.
@@ -78,7 +82,7 @@ def paper_example() -> ExampleFrames:
     A1 and A2 there and A3 absent, beliefs are revised, and the anchor advances."""
 
     def update(model: KripkeModel, event, designated) -> KripkeModel:
-        return apply_event(model, event, designated, SHAPE, PAPER_STRATEGY, what="example")
+        return apply_event(model, event, designated, SHAPE, WHOLE_MODELS, what="example")
 
     f0 = initial_model(SHAPE)
     model = f0

@@ -49,6 +49,7 @@ from del_core import (
     KripkeModel,
     Partition,
     UpdateError,
+    bounded_contraction,
     contract,
     contradicted_agents,
     generated_submodel,
@@ -57,6 +58,7 @@ from del_core import (
     revise_beliefs,
     without_false_atoms,
 )
+from epiplan.epistemic.depth import model_depth, observer_depth
 from epiplan.epistemic.events import (
     STAY,
     communication_event,
@@ -91,8 +93,8 @@ def settle(model: KripkeModel, shape: TeamShape, strategy: Strategy = PAPER_STRA
            ) -> KripkeModel:
     """The model after an update, made ready for the next: contradicted beliefs revised by the
     strategy's plausibility, worlds no designated world reaches and atoms false everywhere
-    dropped, contracted, renamed."""
-    return _compact(_revised(model, shape, strategy))
+    dropped, contracted to the depth the strategy's decisions need, renamed."""
+    return _compact(_revised(model, shape, strategy), model_depth(shape, strategy))
 
 
 def _revised(model: KripkeModel, shape: TeamShape, strategy: Strategy) -> KripkeModel:
@@ -101,8 +103,16 @@ def _revised(model: KripkeModel, shape: TeamShape, strategy: Strategy) -> Kripke
     return revise_beliefs(model, strategy.plausibility(shape, model))
 
 
-def _compact(model: KripkeModel) -> KripkeModel:
-    return rename_worlds(contract(without_false_atoms(generated_submodel(model))))
+def _compact(model: KripkeModel, depth: int | None) -> KripkeModel:
+    return rename_worlds(_contracted(without_false_atoms(model), depth))
+
+
+def _contracted(model: KripkeModel, depth: int | None) -> KripkeModel:
+    """The model cut to what its designated worlds see to ``depth`` (None: every world they
+    reach, contracted by bisimulation)."""
+    if depth is None:
+        return contract(generated_submodel(model))
+    return bounded_contraction(model, depth)
 
 
 #: One step of an update: an event model, its events the robot cannot rule out, and what it is
@@ -111,12 +121,15 @@ Step = tuple[EventModel, Sequence[int | str], str]
 
 
 def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
-                 strategy: Strategy) -> KripkeModel:
+                 strategy: Strategy, *, observer: bool = False) -> KripkeModel:
     """``model`` updated by each step in turn (contradicted beliefs revised after each; cut to
     what the designated worlds reach and contracted whenever the model has doubled since it was
     last contracted, which bounds the growth without contracting after every step), then
-    compacted and renamed; an ``EpiplanError`` naming the step when an update is impossible."""
+    compacted and renamed; an ``EpiplanError`` naming the step when an update is impossible.
+    Contractions keep the depth the strategy's decisions need (one more for the ``observer``,
+    whose views are re-pointed: :mod:`epiplan.epistemic.depth`)."""
     steps = list(steps)
+    depth = (observer_depth if observer else model_depth)(shape, strategy)
     contracted = model.n_worlds
     for index, (event_model, designated, what) in enumerate(steps):
         chosen = tuple(designated)
@@ -130,14 +143,16 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
         if model.n_worlds > 2 * contracted and index < len(steps) - 1:
             model = contract(generated_submodel(model))
             contracted = model.n_worlds
-    return _compact(model)
+    return _compact(model, depth)
 
 
 def apply_event(model: KripkeModel, event_model: EventModel, designated: Iterable[int | str],
-                shape: TeamShape, strategy: Strategy, *, what: str) -> KripkeModel:
+                shape: TeamShape, strategy: Strategy, *, what: str, observer: bool = False
+                ) -> KripkeModel:
     """``model`` updated with ``event_model`` pointed at ``designated``, then settled (one step
     of :func:`apply_events`)."""
-    return apply_events(model, [(event_model, tuple(designated), what)], shape, strategy)
+    return apply_events(model, [(event_model, tuple(designated), what)], shape, strategy,
+                        observer=observer)
 
 
 def may_fail_unseen(robots: Iterable[int], viewer: int | None, shape: TeamShape, what: str

@@ -141,9 +141,15 @@ class PaperStrategy:
     """The paper's consensus strategy: a_0 as :func:`~epiplan.epistemic.events.meeting_event`,
     a_1 as :func:`~epiplan.epistemic.events.advance_event`, and revision to the most likely
     behaviours still consistent with knowledge (a world's rank is how many behaviours past the
-    first its robots are, summed: fewest failures first)."""
+    first its robots are, summed: fewest failures first).
+
+    ``bounded_models``: each robot's model is kept only as deep as its decisions look
+    (:mod:`epiplan.epistemic.depth`: exact for every decision, small at any team size and
+    history); False keeps whole models (exact for every formula, common knowledge included,
+    with S5 knowledge and KD45 belief, but growing with every group talk)."""
 
     name: str = "paper"
+    bounded_models: bool = True
 
     def meeting_event(self, shape: TeamShape, behaviour: int, model: KripkeModel
                       ) -> EventModel:
@@ -154,6 +160,14 @@ class PaperStrategy:
 
     def plausibility(self, shape: TeamShape, model: KripkeModel) -> np.ndarray:
         return tracked_behaviours(shape, model).sum(axis=1)
+
+    def decision_formulas(self, shape: TeamShape, robot: int) -> tuple[Formula, ...]:
+        """Every formula :meth:`decisions` asks of robot ``robot``'s model (their deepest
+        modal depth is how deep the models stay exact: :mod:`epiplan.epistemic.depth`)."""
+        asked = queries(shape, robot)
+        return (*asked.own.values(), *asked.anchor.values(),
+                *(f for by_b in asked.believed.values() for f in by_b.values()),
+                *(f for by_b in asked.believed_by.values() for f in by_b.values()))
 
     def decisions(self, state: RobotModel) -> Decisions:
         asked = queries(state.shape, state.robot)

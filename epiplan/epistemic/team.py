@@ -208,7 +208,7 @@ class Team:
 
     def _observe(self, event_model, designated, what: str) -> KripkeModel:
         return apply_event(self.observer, event_model, designated, self.shape, self.strategy,
-                           what=f"observer: {what}")
+                           what=f"observer: {what}", observer=True)
 
     def _failure(self, event: Failure) -> Team:
         robot = self.shape.check_robot(event.robot, "failure")
@@ -254,7 +254,7 @@ class Team:
     def _anyone_may_fail(self, what: str, robots: Iterable[int] | None = None) -> KripkeModel:
         chosen = self.shape.robots if robots is None else robots
         steps = may_fail_unseen(chosen, None, self.shape, f"observer: {what}")
-        return apply_events(self.observer, steps, self.shape, self.strategy)
+        return apply_events(self.observer, steps, self.shape, self.strategy, observer=True)
 
     def _meeting(self, event: Meeting) -> Team:
         if self.connected:
@@ -276,7 +276,7 @@ class Team:
             if tracks[j] == anchor:
                 observer = apply_event(observer, failure_event(self.shape, j),
                                        [outcome_name(anchor + 1)], self.shape, self.strategy,
-                                       what=f"observer: A{j} lagging")
+                                       what=f"observer: A{j} lagging", observer=True)
         meeting = self.strategy.meeting_event(self.shape, anchor, observer)
         steps: list[Step] = [(meeting, (meeting_name(present),), "observer: meeting")]
         if everyone:
@@ -286,7 +286,7 @@ class Team:
                           "observer: advance"))
             steps += may_fail_unseen(self.shape.robots, None, self.shape,
                                      "observer: after the advance")
-        observer = apply_events(observer, steps, self.shape, self.strategy)
+        observer = apply_events(observer, steps, self.shape, self.strategy, observer=True)
         if everyone:  # a reunion: the caps are shared, as at any contact
             states = tuple(s.reunited(self.caps) for s in states)
         return replace(self, states=states, observer=observer, connected=everyone,

@@ -1,31 +1,42 @@
-"""k-bisimilarity and the contraction to a depth: hand cases, the classes against a naive
-k-step refinement over pairs of worlds, and the laws that make it exact for what it keeps
-(formulas of modal depth at most k keep their truth values, and so after updates by
-propositional event models and after belief revision by valuation ranks)."""
+"""k-bisimilarity, the contraction to a depth and the bounded contraction: hand cases, the
+classes against a naive k-step refinement over pairs of worlds, and the laws that make them
+exact for what they keep (formulas of modal depth at most k keep their truth values, and so
+after updates by propositional event models and after belief revision by valuation ranks)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import given
 from hypothesis import strategies as st
 
 from del_core import (
+    And,
+    Atom,
+    Believes,
+    Bottom,
     DelError,
+    EverybodyKnows,
+    Knows,
+    KnowsWhether,
     KripkeModel,
     ModelError,
+    Not,
+    Or,
     Partition,
     SparseRelation,
     bisimilar,
     bisimilar_models,
     bisimulation_classes,
     bisimulation_depth,
+    bounded_contraction,
     contract,
     parse,
     product_update,
     revise_beliefs,
 )
 from del_core.semantics.checker import extension
+from del_core.syntax.formula import Top
 from del_core.testing.events import event_models
 from del_core.testing.formulas import formulas
 from del_core.testing.models import kripke_models
@@ -66,15 +77,23 @@ models = kripke_models(agents=AGENTS, atoms=ATOMS, max_worlds=7, frames="mixed",
                        separate_beliefs=True)
 s5_models = kripke_models(agents=AGENTS, atoms=ATOMS, max_worlds=7, frames="s5",
                           separate_beliefs=True)
-ALL_FORMULAS = formulas(agents=AGENTS, atoms=ATOMS, max_depth=4)
-
-
 @st.composite
-def bounded_formulas(draw: st.DrawFn):
-    """Formulas of K, B, Kw and E only (those a finite depth of bisimilarity settles)."""
-    formula = draw(ALL_FORMULAS)
-    assume(bisimulation_depth(formula) is not None)
-    return formula
+def bounded_formulas(draw: st.DrawFn, max_depth: int = 4):
+    """Formulas of atoms, connectives, K, B, Kw and E only (those a finite depth of
+    bisimilarity settles), at most ``max_depth`` deep."""
+    if max_depth == 0 or draw(st.integers(0, 3)) == 0:
+        return draw(st.sampled_from([Atom(a) for a in ATOMS] + [Top(), Bottom()]))
+    inner = bounded_formulas(max_depth - 1)
+    kind = draw(st.sampled_from(["not", "and", "or", "K", "B", "Kw", "E"]))
+    if kind == "not":
+        return Not(draw(inner))
+    if kind in ("and", "or"):
+        parts = tuple(draw(st.lists(inner, min_size=2, max_size=3)))
+        return And(parts) if kind == "and" else Or(parts)
+    if kind == "E":
+        return EverybodyKnows(AGENTS, draw(inner))
+    modality = {"K": Knows, "B": Believes, "Kw": KnowsWhether}[kind]
+    return modality(draw(st.sampled_from(AGENTS)), draw(inner))
 
 
 propositional = formulas(agents=(), atoms=ATOMS, max_depth=2)
@@ -122,12 +141,9 @@ def test_propositional_updates_keep_k_bisimilarity(model: KripkeModel, depth: in
 @given(model=st.one_of(models, s5_models), depth=st.integers(1, 3))
 def test_revision_by_valuation_ranks_keeps_k_bisimilarity(model: KripkeModel,
                                                           depth: int) -> None:
-    def ranks(m: KripkeModel) -> np.ndarray:
-        return m.atom_extension("p").astype(int) + 2 * m.atom_extension("q").astype(int)
-
     small = contract(model, depth=depth)
-    assert bisimilar_models(revise_beliefs(model, ranks(model)),
-                            revise_beliefs(small, ranks(small)), depth=depth)
+    assert bisimilar_models(revise_beliefs(model, _ranks(model)),
+                            revise_beliefs(small, _ranks(small)), depth=depth)
 
 
 def _chain() -> KripkeModel:
@@ -191,3 +207,47 @@ def test_the_depth_of_a_formula_for_bisimilarity() -> None:
     assert bisimulation_depth(parse("E_{a,b} Kw_a p")) == 2
     for unbounded in ("C_{a,b} p", "CB_{a,b} p", "D_{a,b} p", "[!p] K_a q", "<!p> q"):
         assert bisimulation_depth(parse(unbounded)) is None
+
+
+# -- the bounded contraction ------------------------------------------------------------------
+
+
+def _ranks(model: KripkeModel) -> np.ndarray:
+    return model.atom_extension("p").astype(int) + 2 * model.atom_extension("q").astype(int)
+
+
+@given(model=st.one_of(models, s5_models), formula=bounded_formulas(), depth=st.integers(0, 3))
+def test_the_bounded_contraction_answers_formulas_within_its_depth(model: KripkeModel, formula,
+                                                                   depth: int) -> None:
+    depth = max(depth, bisimulation_depth(formula))
+    small = bounded_contraction(model, depth)
+    assert small.check(formula) == model.check(formula)
+    assert bisimilar_models(model, small, depth=depth)
+    assert small.n_worlds <= model.n_worlds
+
+
+@given(model=st.one_of(models, s5_models), depth=st.integers(0, 3), data=st.data())
+def test_the_bounded_contraction_stays_exact_through_updates_and_revision(
+        model: KripkeModel, depth: int, data: st.DataObject) -> None:
+    exact, small = model, bounded_contraction(model, depth)
+    for _ in range(data.draw(st.integers(1, 3), label="updates")):
+        event = data.draw(event_models(agents=AGENTS, atoms=ATOMS, formulas=propositional))
+        try:
+            updated_exact = product_update(exact, event)
+            exact = revise_beliefs(updated_exact, _ranks(updated_exact))
+        except DelError:
+            with pytest.raises(DelError):
+                product_update(small, event)
+            return
+        updated = product_update(small, event)
+        small = bounded_contraction(revise_beliefs(updated, _ranks(updated)), depth)
+        assert bisimilar_models(exact, small, depth=depth)
+
+
+def test_the_bounded_contraction_drops_what_lies_beyond_its_depth() -> None:
+    chain = _chain()
+    assert [bounded_contraction(chain, k).n_worlds for k in range(5)] == [1, 2, 3, 4, 4]
+    assert bounded_contraction(chain, 2).check("K_a K_a !p")
+    assert not bounded_contraction(chain, 3).check("K_a K_a K_a !p")
+    with pytest.raises(ModelError, match="depth"):
+        bounded_contraction(chain, -1)

@@ -10,7 +10,8 @@ import time
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from epiplan.epistemic.team import Communication
+from epiplan.epistemic.strategy import PaperStrategy
+from epiplan.epistemic.team import Communication, Team
 from epiplan.testing import (
     consensus_violations,
     exact_robots,
@@ -37,6 +38,27 @@ def all_violations(run) -> list[str]:
 @given(runs(max_robots=4, max_behaviours=3, max_events=10))
 def test_consensus_rendezvous_group_knowledge_and_privacy_hold(run):
     assert all_violations(run) == []
+
+
+WHOLE = PaperStrategy(bounded_models=False)
+
+
+@settings(max_examples=25, suppress_health_check=[HealthCheck.too_slow])
+@given(runs(max_robots=4, max_behaviours=3, max_events=10, strategy=WHOLE))
+def test_whole_models_keep_every_property_and_their_frames(run):
+    assert all_violations(run) == []
+
+
+@settings(max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+@given(runs(max_robots=4, max_behaviours=3, max_events=12))
+def test_bounded_models_decide_as_whole_models_do(run):
+    """The bounded models (the default) and whole models give every robot the same decisions
+    after every event: the contraction to the decisions' depth loses nothing they read."""
+    whole = Team.start(run.start.shape.n_robots, run.start.states[0].speeds[0], WHOLE)
+    for event, team in zip(run.events, run.teams, strict=True):
+        whole = whole.apply(event)
+        assert [s.decisions() for s in team.states] == [s.decisions() for s in whole.states]
+        assert team.true_tracks() == whole.true_tracks()
 
 
 @settings(max_examples=25, suppress_health_check=[HealthCheck.too_slow])
