@@ -102,6 +102,7 @@ _EXPORTS = {
     "product_update": "del_core.semantics.update",
     "product_with_origins": "del_core.semantics.update",
     "agents": "del_core.syntax.analysis",
+    "agents_by_level": "del_core.syntax.analysis",
     "atom_keys": "del_core.syntax.analysis",
     "atoms": "del_core.syntax.analysis",
     "bisimulation_depth": "del_core.syntax.analysis",

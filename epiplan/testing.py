@@ -22,14 +22,12 @@ from dataclasses import dataclass
 
 from del_core import (
     CommonKnowledge,
-    EverybodyKnows,
-    Formula,
     Knows,
     bisimilar_models,
     is_kd45,
     is_s5,
 )
-from epiplan.epistemic.depth import model_depth
+from epiplan.epistemic.depth import contraction_levels, model_depth
 from epiplan.epistemic.names import PAPER_SPEEDS
 from epiplan.epistemic.strategy import PAPER_STRATEGY, Strategy
 from epiplan.epistemic.team import (
@@ -154,13 +152,17 @@ def frame_violations(team: Team) -> list[str]:
 def privacy_violations(team: Team, robots: Iterable[int] | None = None) -> list[str]:
     """Each robot's model (of ``robots``, every robot by default) is bisimilar to the observer
     model re-pointed at the robot's knowledge cell of the true world: it holds exactly what
-    that robot can know, nothing of the truth beyond (k-bisimilar, where the strategy keeps its
-    models only k deep: exactly what the robot's decisions read)."""
+    that robot can know, nothing of the truth beyond (where the strategy keeps bounded models:
+    alike for every formula along the robot's decision levels, what its decisions read)."""
     chosen = team.shape.robots if robots is None else robots
-    depth = model_depth(team.shape, team.strategy)
-    return [f"{team.state(j).name}'s model is not the observer's seen from it"
-            for j in chosen
-            if not bisimilar_models(team.state(j).model, team.observer_view(j), depth=depth)]
+    found = []
+    for j in chosen:
+        levels = contraction_levels(team.shape, team.strategy, j)
+        depth = None if levels is None else len(levels)
+        if not bisimilar_models(team.state(j).model, team.observer_view(j), depth=depth,
+                                agents=levels):
+            found.append(f"{team.state(j).name}'s model is not the observer's seen from it")
+    return found
 
 
 def exact_robots(run: Run, upto: int) -> frozenset[int]:
@@ -178,19 +180,12 @@ def exact_robots(run: Run, upto: int) -> frozenset[int]:
 
 def group_knowledge_violations(team: Team, group: Sequence[int]) -> list[str]:
     """After a communication in ``group``: each member knows every member's tracked particle,
-    and that is common knowledge in the group (where the strategy keeps its models k deep:
-    every member knows that every member knows ..., k levels, as deep as decisions read)."""
+    and that is common knowledge in the group (where the strategy keeps bounded models, which
+    hold each robot's own knowledge and its teammates' one level down: each member knows that
+    every other member knows it)."""
     tracks = team.true_tracks()
     names = tuple(team.shape.robot(j) for j in group)
-    depth = model_depth(team.shape, team.strategy)
-
-    def shared(fact: Formula) -> Formula:
-        if depth is None:
-            return CommonKnowledge(names, fact)
-        for _ in range(depth):
-            fact = EverybodyKnows(names, fact)
-        return fact
-
+    bounded = model_depth(team.shape, team.strategy) is not None
     found = []
     for m in group:
         state = team.state(m)
@@ -198,7 +193,12 @@ def group_knowledge_violations(team: Team, group: Sequence[int]) -> list[str]:
         for fact in facts:
             if not state.holds(Knows(state.name, fact)):
                 found.append(f"{state.name} does not know {fact}")
-        if not all(state.holds(shared(fact)) for fact in facts):
+        if bounded:
+            shared = [Knows(state.name, Knows(other, fact)) for fact in facts
+                      for other in names if other != state.name]
+        else:
+            shared = [CommonKnowledge(names, fact) for fact in facts]
+        if not all(state.holds(formula) for formula in shared):
             found.append(f"the members' particles are not common knowledge in {set(names)} "
                          f"in {state.name}'s model")
     return found

@@ -102,6 +102,12 @@ class KripkeModel:
     def n_worlds(self) -> int:
         return len(self.world_names)
 
+    @property
+    def size(self) -> int:
+        """The model's size as every representation reports it: here its worlds (a knowledge
+        or belief structure reports the states its law allows)."""
+        return self.n_worlds
+
     def world(self, world: int | str) -> int:
         """The index of a world given by name or by index (a ``ModelError`` if there is none).
 

@@ -13,7 +13,7 @@ True
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 
@@ -21,6 +21,8 @@ from del_core.errors import ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.semantics.bisimulation import checked_depth, refined_classes
+from del_core.semantics.bounded import checked_levels
+from del_core.semantics.refinement import level_classes
 
 __all__ = ["bisimilar", "bisimilar_models"]
 
@@ -58,17 +60,26 @@ def _check_same_agents(model1: KripkeModel, model2: KripkeModel, operation: str)
                          f"{only_first}; only in the second: {only_second})")
 
 
-def _union_classes(model1: KripkeModel, model2: KripkeModel, depth: int | None) -> np.ndarray:
-    """The bisimulation classes (of ``depth``-bisimilarity, if given) of the two models'
-    disjoint union (the second's worlds after the first's), atoms matched by valuation key."""
+def _union_classes(model1: KripkeModel, model2: KripkeModel, depth: int | None,
+                   agents: Sequence[Iterable[str]] | None = None) -> np.ndarray:
+    """The bisimulation classes (of ``depth``-bisimilarity, if given, along ``agents[d]`` at
+    level d, if given) of the two models' disjoint union (the second's worlds after the
+    first's), atoms matched by valuation key."""
     atoms = sorted(set(model1.atoms) | set(model2.atoms))
     valuation = np.vstack([_aligned_valuation(model1, atoms), _aligned_valuation(model2, atoms)])
-    relations = [
-        _disjoint_union(relation_of(model1, agent), relation_of(model2, agent))
+    relations = {
+        agent: [_disjoint_union(relation_of(model1, agent), relation_of(model2, agent))
+                for relation_of in (KripkeModel.knowledge_relation, KripkeModel.belief_relation)]
         for agent in model1.agents
-        for relation_of in (KripkeModel.knowledge_relation, KripkeModel.belief_relation)
-    ]
-    return refined_classes(valuation, relations, checked_depth(depth))
+    }
+    depth = checked_depth(depth)
+    if agents is None:
+        return refined_classes(valuation, [r for rs in relations.values() for r in rs], depth)
+    if depth is None:
+        raise ModelError("bisimilar_models: agents per level need a depth")
+    levels = checked_levels(model1, depth, agents)
+    return level_classes(valuation, [[r for a in level for r in relations[a]]
+                                     for level in levels])[0]
 
 
 def bisimilar(model1: KripkeModel, world1: int | str, model2: KripkeModel, world2: int | str,
@@ -96,13 +107,15 @@ def bisimilar(model1: KripkeModel, world1: int | str, model2: KripkeModel, world
     return bool(classes[index1] == classes[model1.n_worlds + index2])
 
 
-def bisimilar_models(model1: KripkeModel, model2: KripkeModel, *, depth: int | None = None
-                     ) -> bool:
+def bisimilar_models(model1: KripkeModel, model2: KripkeModel, *, depth: int | None = None,
+                     agents: Sequence[Iterable[str]] | None = None) -> bool:
     """Whether two multi-pointed models are bisimilar as pointed models: every designated world
     of each is bisimilar to some designated world of the other (so both satisfy the same
     formulas without distributed knowledge; with ``depth`` = k, k-bisimilar, so both satisfy the
-    same formulas of modal depth at most k of K, B, Kw and E). One refinement of the disjoint
-    union answers it.
+    same formulas of modal depth at most k of K, B, Kw and E; with ``agents`` too, only those
+    whose modalities at nesting level d are of ``agents[d]``, as
+    :func:`~del_core.semantics.bounded.bounded_contraction` keeps). One refinement of the
+    disjoint union answers it.
 
     >>> import numpy as np
     >>> from del_core.models.relations import Partition
@@ -112,7 +125,7 @@ def bisimilar_models(model1: KripkeModel, model2: KripkeModel, *, depth: int | N
     (False, True)
     """
     _check_same_agents(model1, model2, "bisimilar_models")
-    classes = _union_classes(model1, model2, depth)
+    classes = _union_classes(model1, model2, depth, agents)
     first = set(classes[list(model1.designated)].tolist())
     second = set(classes[[model1.n_worlds + w for w in model2.designated]].tolist())
     return first == second

@@ -1,20 +1,25 @@
 """The bounded contraction: a model cut down to what its designated worlds can see within k
-steps, and merged as far as formulas of modal depth k can tell.
+steps, along the agents a set of formulas looks through, and merged as far as those formulas can
+tell.
 
 A formula of modal depth k, evaluated at a designated world, looks at most k steps along the
-relations, and at a world d steps away it looks only k - d further. So worlds more than k steps
-from every designated world can go, and two worlds d steps away can be merged when they are
-(k - d)-bisimilar. What remains is (k-bisimilar at the designated worlds to) the model, and often
-far smaller than the model's k-bisimulation quotient, whose every world keeps k levels. The
-result is then contracted by bisimulation, which merges what is alike at different distances.
+relations, and from a world d steps away only along the agents of its modalities at nesting
+level d, k - d further. So worlds no such path reaches can go; each remaining world keeps the
+relations of the agents some path reads there (the others become a loop on the world itself);
+and two worlds on the same levels of the same paths are merged when no such formula tells them
+apart from there. What remains answers every such formula at the designated worlds as the
+model does, and is often far smaller than the model's bisimulation contraction: what agents
+believe about each other's beliefs beyond depth k, or through agents no formula asks, is gone.
+The result is then contracted by bisimulation, which merges what is alike at different levels.
 
 It stays exact through later updates: an update by an event model whose pre- and postconditions
-are propositional keeps k-bisimilarity, its product never brings a world nearer to the
-designated ones than its origin was, and belief revision by valuation ranks keeps
-k-bisimilarity as well. Knowledge partitions stay partitions: a merged class whose worlds lie
-in blocks that meet different classes is split until none is (merging less is always exact).
-Not every frame property is kept: a merged world believes what its members believed together,
-which may not be KD45, and worlds k steps away keep only their edges to worlds that remain.
+are propositional keeps these distinctions (its product never brings a world nearer to the
+designated ones than its origin was, and relates worlds agent by agent), and so does belief
+revision by valuation ranks (an agent's new beliefs at a world come from its knowledge there).
+Knowledge partitions stay partitions: a merged class whose worlds lie in blocks that meet
+different classes is split until none is (merging less is always exact), unless the merged
+model, its relations stored edge by edge, would still hold fewer entries. Frame properties are
+not kept beyond that: a merged world believes what its members believed together.
 
 >>> import numpy as np
 >>> from del_core.models.kripke import KripkeModel
@@ -22,30 +27,34 @@ which may not be KD45, and worlds k steps away keep only their edges to worlds t
 >>> chain = KripkeModel(("a",), ("w0", "w1", "w2", "w3"), ("p",),
 ...     np.array([[False], [False], [False], [True]]),
 ...     {"a": SparseRelation.from_edges([(0, 1), (1, 2), (2, 3)], 4)}, (0,))
->>> bounded_contraction(chain, 1).world_names
-('w0', 'w1')
->>> bounded_contraction(chain, 1).check("K_a !p"), chain.check("K_a !p")
+>>> [bounded_contraction(chain, k).n_worlds for k in range(5)]
+[1, 1, 1, 4, 4]
+>>> bounded_contraction(chain, 2).check("K_a K_a !p"), chain.check("K_a K_a !p")
 (True, True)
+
+Up to depth 2 no formula sees ``p``, so one world that reaches only itself answers them all.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
+
 import numpy as np
 
+from del_core.errors import ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
 from del_core.semantics.bisimulation import (
     block_quotient,
     checked_depth,
     contract,
-    quotient_by,
-    refinement_rounds,
     relations_of,
     smallest_names,
     split_for_partitions,
 )
+from del_core.semantics.refinement import level_classes, pseudo_random_weights, rank_rows
 
-__all__ = ["bounded_contraction", "distances"]
+__all__ = ["bounded_contraction", "checked_levels", "relations_of_agents"]
 
 
 def _successors(relation: Relation, frontier: np.ndarray) -> np.ndarray:
@@ -57,76 +66,119 @@ def _successors(relation: Relation, frontier: np.ndarray) -> np.ndarray:
     return (relation.to_csr().T @ frontier.astype(np.int32)) > 0
 
 
-def distances(model: KripkeModel, depth: int) -> np.ndarray:
-    """Each world's number of steps from the nearest designated world along any relation of
-    any agent, or -1 for worlds more than ``depth`` steps away."""
-    relations = {id(r): r for r in relations_of(model)}.values()
-    distance = np.full(model.n_worlds, -1, dtype=np.int64)
-    frontier = model.designated_mask
-    distance[frontier] = 0
-    for step in range(1, depth + 1):
-        reached = np.zeros(model.n_worlds, dtype=bool)
-        for relation in relations:
-            reached |= _successors(relation, frontier)
-        frontier = reached & (distance < 0)
-        if not frontier.any():
-            break
-        distance[frontier] = step
-    return distance
+def relations_of_agents(model: KripkeModel, agents: Iterable[str]) -> list[Relation]:
+    """The distinct knowledge and belief relations of ``agents``."""
+    found = {}
+    for agent in agents:
+        for relation in (model.knowledge_relation(agent), model.belief_relation(agent)):
+            found[id(relation)] = relation
+    return list(found.values())
 
 
-def _quotient(relation: Relation, kept: np.ndarray, node: np.ndarray, n_nodes: int
-              ) -> Relation:
-    """The relation between nodes: X R Y iff some kept x of X has some kept y of Y as a
-    successor."""
-    import scipy.sparse as sp
-
-    if isinstance(relation, Partition):
-        return block_quotient(Partition(relation.labels[kept]), node, n_nodes)
-    coo = relation.to_csr()[kept][:, kept].tocoo()
-    matrix = sp.csr_matrix((np.ones(coo.nnz, dtype=bool), (node[coo.row], node[coo.col])),
-                           shape=(n_nodes, n_nodes))
-    return SparseRelation(matrix)
+def _layers(model: KripkeModel, levels: Sequence[tuple[str, ...]]) -> np.ndarray:
+    """``layers[d, w]``: world w lies d steps from a designated world along the agents of
+    levels 0 .. d - 1 (for d = 0 .. k; a world may lie on several levels)."""
+    layers = np.zeros((len(levels) + 1, model.n_worlds), dtype=bool)
+    layers[0] = model.designated_mask
+    for d, agents in enumerate(levels):
+        for relation in relations_of_agents(model, agents):
+            layers[d + 1] |= _successors(relation, layers[d])
+    return layers
 
 
-def bounded_contraction(model: KripkeModel, depth: int) -> KripkeModel:
-    """The model as its designated worlds see it to modal depth ``depth`` = k: the worlds within
-    k steps of a designated one, those d steps away merged when (k - d)-bisimilar (see the
-    module), then contracted by bisimulation. Every formula of modal depth at most k built from
-    K, B, Kw and E has the same truth value at the designated worlds as in the model (``check``
-    answers alike); the truth values at other worlds, and deeper formulas, are not kept.
+def _level_labels(model: KripkeModel, layers: np.ndarray, levels: Sequence[tuple[str, ...]]
+                  ) -> np.ndarray:
+    """A class per world: equal for two worlds on the same levels that no formula following
+    ``levels`` from there tells apart."""
+    classes = level_classes(model.valuation,
+                            [relations_of_agents(model, agents) for agents in levels])
+    columns = [np.where(on_level, level + 1, 0)
+               for on_level, level in zip(layers, classes, strict=True)]
+    return rank_rows(columns, pseudo_random_weights(model.n_worlds + 1))
 
-    Where merging would turn a knowledge partition into a relation that is no equivalence, the
-    merges are split until every partition stays one, unless the merged model, its relations
-    edge by edge, would still hold fewer entries (valuation rows and relations, bounded from
-    above) than the split one: both are exact, and edges can outgrow the worlds they save.
-    Worlds are named after their smallest member name and ordered by their smallest member."""
+
+def _pruned(model: KripkeModel, layers: np.ndarray, levels: Sequence[tuple[str, ...]]
+            ) -> KripkeModel:
+    """The model on the worlds of some level, each agent's relations kept where a level reads
+    them (a knowledge block with such a world kept whole) and a loop elsewhere."""
+    kept = layers.any(axis=0)
+    read = {agent: np.zeros(model.n_worlds, dtype=bool) for agent in model.agents}
+    for d, agents in enumerate(levels):
+        for agent in agents:
+            read[agent] |= layers[d]
+    index = np.flatnonzero(kept)
+
+    def pruned(relation: Relation, where: np.ndarray) -> Relation:
+        if isinstance(relation, Partition):
+            blocks = np.zeros(relation.n_blocks, dtype=bool)
+            blocks[relation.labels[where]] = True
+            alone = ~blocks[relation.labels]
+            labels = np.where(alone, relation.n_blocks + np.arange(model.n_worlds),
+                              relation.labels)
+            return Partition(labels[index])
+        import scipy.sparse as sp
+
+        matrix = relation.to_csr()[index][:, index].tocsr()
+        loops = sp.diags((~where[index]).astype(np.int8), format="csr", dtype=np.int8)
+        keep = sp.diags(where[index].astype(np.int8), format="csr", dtype=np.int8)
+        return SparseRelation(((keep @ matrix) + loops).astype(bool).tocsr())
+
+    knowledge = {a: pruned(model.knowledge_relation(a), read[a]) for a in model.agents}
+    belief = {a: pruned(model.belief_relation(a), read[a]) for a in model.belief}
+    return KripkeModel(model.agents, tuple(model.world_names[w] for w in index), model.atoms,
+                       model.valuation[index], knowledge,
+                       tuple(int(np.searchsorted(index, w)) for w in model.designated), belief)
+
+
+def checked_levels(model: KripkeModel, depth: int, agents: Sequence[Iterable[str]] | None
+                   ) -> tuple[tuple[str, ...], ...]:
+    """One tuple of agents per nesting level (every agent on each when ``agents`` is None), or
+    a ``ModelError`` naming what is wrong."""
+    if agents is None:
+        return (model.agents,) * depth
+    levels = tuple(tuple(level) for level in agents)
+    if len(levels) != depth:
+        raise ModelError(f"bounded_contraction: {len(levels)} levels of agents for depth "
+                         f"{depth}; give one collection of agents per level")
+    for level in levels:
+        for agent in level:
+            if agent not in model.knowledge:
+                raise ModelError(f"bounded_contraction: unknown agent {agent!r} (the model's "
+                                 f"agents: {', '.join(model.agents)})")
+    return levels
+
+
+def bounded_contraction(model: KripkeModel, depth: int,
+                        agents: Sequence[Iterable[str]] | None = None) -> KripkeModel:
+    """The model as its designated worlds see it through formulas of modal depth at most
+    ``depth`` = k whose modalities at nesting level d are of the agents ``agents[d]`` (all
+    agents at every level by default; see the module), contracted. Every such formula built
+    from K, B, Kw and E (groups within their level) has the same truth value at the designated
+    worlds as in the model (``check`` answers alike); other formulas, and other worlds, are not
+    kept. Worlds are named after their smallest member name, in order of their smallest member.
+    """
     depth = checked_depth(depth)
     if depth is None:
-        raise TypeError("bounded_contraction needs a depth")
-    rounds, full = refinement_rounds(model.valuation, relations_of(model), depth)
-    contracted = quotient_by(model, full, stable=True)
-    member = np.full(contracted.n_worlds, model.n_worlds, dtype=np.int64)
-    np.minimum.at(member, full, np.arange(model.n_worlds))  # a world of each class
-    distance = distances(contracted, depth)
-    kept = np.flatnonzero(distance >= 0)
-    at = distance[kept]
-    classes = np.stack(rounds)[depth - at, member[kept]]
-    keys = at * (int(classes.max()) + 1 if classes.size else 1) + classes
-    labels = np.unique(keys, return_inverse=True)[1].reshape(-1)
-    if labels.size and int(labels.max()) + 1 == contracted.n_worlds:  # nothing more to merge
-        return contracted
-    model = contracted
-    partitions = [Partition(r.labels[kept]) for r in {id(r): r for r in relations_of(model)
-                                                     }.values() if isinstance(r, Partition)]
+        raise ModelError("bounded_contraction: a depth is a whole number >= 0, not None")
+    levels = checked_levels(model, depth, agents)
+    model = contract(model)
+    layers = _layers(model, levels)
+    labels = _level_labels(model, layers, levels)
+    n_labels = int(labels.max()) + 1 if labels.size else 0
+    if layers.any(axis=0).all() and n_labels == model.n_worlds:
+        return model  # nothing to drop or merge
+    pruned = _pruned(model, layers, levels)
+    labels = labels[layers.any(axis=0)]
+    labels = np.unique(labels, return_inverse=True)[1].reshape(-1)
+    partitions = [r for r in relations_of(pruned) if isinstance(r, Partition)]
     split = split_for_partitions(labels, partitions)
     n_merged, n_split = int(labels.max()) + 1, int(split.max()) + 1
-    width = model.valuation.shape[1]
+    width = pruned.valuation.shape[1]
     if n_split > n_merged:
         split_cost = n_split * (width + len(partitions))
         if n_merged * width + _entries(partitions, labels, n_merged) < split_cost:
-            return _merged(model, kept, labels)
-    return _merged(model, kept, split)
+            return _merged(pruned, labels)
+    return _merged(pruned, split)
 
 
 def _entries(partitions: list[Partition], labels: np.ndarray, n_labels: int) -> int:
@@ -139,26 +191,37 @@ def _entries(partitions: list[Partition], labels: np.ndarray, n_labels: int) -> 
     return total
 
 
-def _merged(model: KripkeModel, kept: np.ndarray, node: np.ndarray) -> KripkeModel:
-    """The model on the ``kept`` worlds with those of equal ``node`` merged, contracted."""
+def _quotient(relation: Relation, node: np.ndarray, n_nodes: int) -> Relation:
+    """The relation between nodes: X R Y iff some x of X has some y of Y as a successor."""
+    import scipy.sparse as sp
+
+    if isinstance(relation, Partition):
+        return block_quotient(relation, node, n_nodes)
+    coo = relation.to_csr().tocoo()
+    matrix = sp.csr_matrix((np.ones(coo.nnz, dtype=bool), (node[coo.row], node[coo.col])),
+                           shape=(n_nodes, n_nodes))
+    return SparseRelation(matrix)
+
+
+def _merged(model: KripkeModel, node: np.ndarray) -> KripkeModel:
+    """The model with the worlds of equal ``node`` merged, contracted."""
     node = np.unique(node, return_inverse=True)[1].reshape(-1)
     n_nodes = int(node.max()) + 1
-    smallest = np.full(n_nodes, kept.size, dtype=np.int64)
-    np.minimum.at(smallest, node, np.arange(kept.size))
-    representative = kept[smallest]
-    names = tuple(model.world_names[w] for w in kept)
-    quotient = {}
-    for relation in {id(r): r for r in relations_of(model)}.values():
-        quotient[id(relation)] = _quotient(relation, kept, node, n_nodes)
-    designated_nodes = node[np.searchsorted(kept, np.asarray(model.designated, dtype=np.int64))]
+    first = np.full(n_nodes, model.n_worlds, dtype=np.int64)
+    np.minimum.at(first, node, np.arange(model.n_worlds))
+    order = np.argsort(first)
+    rank = np.empty(n_nodes, dtype=np.int64)
+    rank[order] = np.arange(n_nodes)
+    node = rank[node]
+    quotient = {id(r): _quotient(r, node, n_nodes) for r in relations_of(model)}
     return _with_partitions(contract(KripkeModel(
         agents=model.agents,
-        world_names=tuple(smallest_names(names, node, n_nodes)),
+        world_names=tuple(smallest_names(model.world_names, node, n_nodes)),
         atoms=model.atoms,
-        valuation=model.valuation[representative],
+        valuation=model.valuation[first[order]],
         knowledge={a: quotient[id(r)] for a, r in model.knowledge.items()},
         belief={a: quotient[id(r)] for a, r in model.belief.items()},
-        designated=tuple(int(c) for c in np.unique(designated_nodes)),
+        designated=tuple(int(c) for c in np.unique(node[list(model.designated)])),
     )))
 
 
@@ -169,8 +232,9 @@ def _equivalence_classes(relation: SparseRelation) -> Partition | None:
 
     matrix = relation.to_csr()
     _, labels = connected_components(matrix, directed=True, connection="strong")
-    sizes = np.bincount(labels)
-    complete = matrix.nnz == int((sizes ** 2).sum()) and bool(matrix.diagonal().all())
+    coo = matrix.tocoo()
+    inside = bool((labels[coo.row] == labels[coo.col]).all())
+    complete = inside and matrix.nnz == int((np.bincount(labels) ** 2).sum())
     return Partition(labels) if complete else None
 
 

@@ -73,6 +73,12 @@ class Structure:
         """How many states satisfy the law (exact below 2^53)."""
         return int(manager().count(self.law, len(self.variables)))
 
+    @property
+    def size(self) -> int:
+        """The structure's size as every representation reports it: the states its law allows
+        (an explicit model reports its worlds)."""
+        return self.n_worlds
+
     def states(self, function: Function | None = None) -> Iterator[dict[str, bool]]:
         """The states where ``function`` (default: the law) and the law hold, in binary order
         of their bits (vocabulary first); every state is listed, so keep it for small sets."""

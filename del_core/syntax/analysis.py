@@ -33,6 +33,7 @@ from del_core.syntax.formula import (
 
 __all__ = [
     "agents",
+    "agents_by_level",
     "atom_keys",
     "atoms",
     "bisimulation_depth",
@@ -154,6 +155,30 @@ def bisimulation_depth(formula: Formula) -> int | None:
     if any(isinstance(node, _UNBOUNDED) for node in formula.walk()):
         return None
     return modal_depth(formula)
+
+
+def agents_by_level(formula: Formula) -> tuple[frozenset[str], ...]:
+    """The agents whose modalities stand at each nesting level: entry d holds the agents of the
+    K, B, Kw, E, C, D and CB operators under d others (level 0 is outermost; a group operator
+    counts all its agents). What a bounded contraction along these agents keeps.
+
+    >>> from del_core.syntax.parser import parse
+    >>> [sorted(level) for level in agents_by_level(parse("B_a B_b p | K_a q"))]
+    [['a'], ['b']]
+    """
+    levels: list[set[str]] = []
+    stack: list[tuple[Formula, int]] = [(formula, 0)]
+    while stack:
+        node, level = stack.pop()
+        below = level
+        if isinstance(node, AgentModality | GroupModality):
+            while len(levels) <= level:
+                levels.append(set())
+            levels[level].update((node.agent,) if isinstance(node, AgentModality)
+                                 else node.group)
+            below = level + 1
+        stack.extend((child, below) for child in node.children())
+    return tuple(frozenset(level) for level in levels)
 
 
 def _longest_path(formula: Formula, weight: Callable[[Formula], int]) -> int:

@@ -14,6 +14,12 @@ through later updates, provided
   k-bisimilarity. The observer keeps k + 1: its view of a robot is re-pointed at that robot's
   knowledge cell, one step of the relation away from the truth.
 
+A robot's decisions look through its own relations first and its teammates' second
+(``K_Ai``, ``B_Ai``, ``B_Ai B_Aj``), so its model keeps only those paths
+(``del_core.bounded_contraction`` with those agents per level, :func:`contraction_levels`):
+what its teammates believe about each other, or about it beyond one level, is gone, and with
+it the growth that private group talk brings.
+
 :func:`model_depth` checks (a) on the strategy's events for the team shape and returns None
 (full bisimulation, exact for everything) when a condition fails, when the strategy does not
 say which formulas it asks (no ``decision_formulas``) or asks for whole models
@@ -31,12 +37,12 @@ from __future__ import annotations
 from collections.abc import Iterator
 from functools import lru_cache
 
-from del_core import EventModel, bisimulation_depth
+from del_core import EventModel, agents_by_level, bisimulation_depth
 from epiplan.epistemic.events import communication_event, failure_event, reset_event
 from epiplan.epistemic.names import TeamShape
 from epiplan.epistemic.strategy import Strategy
 
-__all__ = ["model_depth", "observer_depth"]
+__all__ = ["contraction_levels", "model_depth"]
 
 
 def _events(shape: TeamShape, strategy: Strategy) -> Iterator[EventModel]:
@@ -82,7 +88,24 @@ def model_depth(shape: TeamShape, strategy: Strategy) -> int | None:
         return _derived(shape, strategy)
 
 
-def observer_depth(shape: TeamShape, strategy: Strategy) -> int | None:
-    """The observer's depth: one more than the robots' (see condition (c))."""
+def contraction_levels(shape: TeamShape, strategy: Strategy, robot: int | None
+                       ) -> tuple[tuple[str, ...], ...] | None:
+    """The agents robot ``robot``'s decision formulas look through at each nesting level (the
+    paper's: its own, then its teammates'), to which its model is contracted; for the observer
+    (``robot`` None) every agent on k + 1 levels (see condition (c)). None: whole models."""
     depth = model_depth(shape, strategy)
-    return None if depth is None else depth + 1
+    if depth is None:
+        return None
+    if robot is None:
+        return (tuple(shape.agents),) * (depth + 1)
+    return _robot_levels(shape, strategy, robot, depth)
+
+
+@lru_cache(maxsize=256)
+def _robot_levels(shape: TeamShape, strategy: Strategy, robot: int, depth: int
+                  ) -> tuple[tuple[str, ...], ...]:
+    levels: list[set[str]] = [set() for _ in range(depth)]
+    for formula in strategy.decision_formulas(shape, robot):
+        for level, agents in enumerate(agents_by_level(formula)):
+            levels[level].update(agents)
+    return tuple(tuple(sorted(level)) for level in levels)

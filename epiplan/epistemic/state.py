@@ -58,7 +58,7 @@ from del_core import (
     revise_beliefs,
     without_false_atoms,
 )
-from epiplan.epistemic.depth import model_depth, observer_depth
+from epiplan.epistemic.depth import contraction_levels
 from epiplan.epistemic.events import (
     STAY,
     communication_event,
@@ -93,8 +93,8 @@ def settle(model: KripkeModel, shape: TeamShape, strategy: Strategy = PAPER_STRA
            ) -> KripkeModel:
     """The model after an update, made ready for the next: contradicted beliefs revised by the
     strategy's plausibility, worlds no designated world reaches and atoms false everywhere
-    dropped, contracted to the depth the strategy's decisions need, renamed."""
-    return _compact(_revised(model, shape, strategy), model_depth(shape, strategy))
+    dropped, contracted to what the strategy's decisions need (as the observer's), renamed."""
+    return _compact(_revised(model, shape, strategy), contraction_levels(shape, strategy, None))
 
 
 def _revised(model: KripkeModel, shape: TeamShape, strategy: Strategy) -> KripkeModel:
@@ -103,16 +103,12 @@ def _revised(model: KripkeModel, shape: TeamShape, strategy: Strategy) -> Kripke
     return revise_beliefs(model, strategy.plausibility(shape, model))
 
 
-def _compact(model: KripkeModel, depth: int | None) -> KripkeModel:
-    return rename_worlds(_contracted(without_false_atoms(model), depth))
-
-
-def _contracted(model: KripkeModel, depth: int | None) -> KripkeModel:
-    """The model cut to what its designated worlds see to ``depth`` (None: every world they
-    reach, contracted by bisimulation)."""
-    if depth is None:
-        return contract(generated_submodel(model))
-    return bounded_contraction(model, depth)
+def _compact(model: KripkeModel, levels: tuple[tuple[str, ...], ...] | None) -> KripkeModel:
+    """The model cut to what its designated worlds see along ``levels`` (the agents of each
+    nesting level; None: every world they reach, contracted by bisimulation), renamed."""
+    if levels is None:
+        return rename_worlds(contract(without_false_atoms(generated_submodel(model))))
+    return rename_worlds(bounded_contraction(without_false_atoms(model), len(levels), levels))
 
 
 #: One step of an update: an event model, its events the robot cannot rule out, and what it is
@@ -121,15 +117,15 @@ Step = tuple[EventModel, Sequence[int | str], str]
 
 
 def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
-                 strategy: Strategy, *, observer: bool = False) -> KripkeModel:
+                 strategy: Strategy, *, robot: int | None = None) -> KripkeModel:
     """``model`` updated by each step in turn (contradicted beliefs revised after each; cut to
     what the designated worlds reach and contracted whenever the model has doubled since it was
     last contracted, which bounds the growth without contracting after every step), then
     compacted and renamed; an ``EpiplanError`` naming the step when an update is impossible.
-    Contractions keep the depth the strategy's decisions need (one more for the ``observer``,
-    whose views are re-pointed: :mod:`epiplan.epistemic.depth`)."""
+    The result keeps what ``robot``'s decisions read (the observer's views of every robot
+    when ``robot`` is None: :mod:`epiplan.epistemic.depth`)."""
     steps = list(steps)
-    depth = (observer_depth if observer else model_depth)(shape, strategy)
+    levels = contraction_levels(shape, strategy, robot)
     contracted = model.n_worlds
     for index, (event_model, designated, what) in enumerate(steps):
         chosen = tuple(designated)
@@ -143,16 +139,16 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
         if model.n_worlds > 2 * contracted and index < len(steps) - 1:
             model = contract(generated_submodel(model))
             contracted = model.n_worlds
-    return _compact(model, depth)
+    return _compact(model, levels)
 
 
 def apply_event(model: KripkeModel, event_model: EventModel, designated: Iterable[int | str],
-                shape: TeamShape, strategy: Strategy, *, what: str, observer: bool = False
+                shape: TeamShape, strategy: Strategy, *, what: str, robot: int | None = None
                 ) -> KripkeModel:
     """``model`` updated with ``event_model`` pointed at ``designated``, then settled (one step
     of :func:`apply_events`)."""
     return apply_events(model, [(event_model, tuple(designated), what)], shape, strategy,
-                        observer=observer)
+                        robot=robot)
 
 
 def may_fail_unseen(robots: Iterable[int], viewer: int | None, shape: TeamShape, what: str
@@ -244,6 +240,7 @@ class EpistemicState:
     def _updated(self, event_model: EventModel, designated: Iterable[int | str], what: str
                  ) -> EpistemicState:
         model = apply_event(self.model, event_model, designated, self.shape, self.strategy,
+                            robot=self.robot,
                             what=f"robot {self.name}: {what}")
         return replace(self, model=model)
 
@@ -258,7 +255,8 @@ class EpistemicState:
     def _may_fail_unseen(self, robots: Iterable[int], what: str) -> EpistemicState:
         """From now on each of ``robots`` may fail unseen (:func:`may_fail_unseen`)."""
         steps = may_fail_unseen(robots, self.robot, self.shape, f"robot {self.name}: {what}")
-        return replace(self, model=apply_events(self.model, steps, self.shape, self.strategy))
+        return replace(self, model=apply_events(self.model, steps, self.shape, self.strategy,
+                                                robot=self.robot))
 
     def failed(self, speed_cap: float) -> EpistemicState:
         """The robot can no longer exceed ``speed_cap``: it tracks the most likely particle it
@@ -363,7 +361,7 @@ class EpistemicState:
                           f"robot {self.name}: anchor advance from particles {anchor}"))
             steps += may_fail_unseen(self.shape.robots, self.robot, self.shape,
                                      f"robot {self.name}: after the advance")
-        model = apply_events(state.model, steps, self.shape, self.strategy)
+        model = apply_events(state.model, steps, self.shape, self.strategy, robot=self.robot)
         return replace(state, model=model, connected=everyone)
 
     def communicated(self, group: Iterable[int], tracks: Mapping[int, int]) -> EpistemicState:

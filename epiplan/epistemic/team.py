@@ -168,6 +168,13 @@ class Team:
         return next(b for b in self.shape.behaviours
                     if self.observer.atom_extension(self.shape.anchor(1, b).key)[world])
 
+    def model_sizes(self) -> dict[str, int]:
+        """The size of every model of the team: each robot's (by agent name) and the
+        observer's (``"observer"``)."""
+        sizes = {state.name: state.model.size for state in self.states}
+        sizes["observer"] = self.observer.size
+        return sizes
+
     def observer_view(self, robot: int) -> KripkeModel:
         """The observer model re-pointed at the worlds robot ``robot`` cannot tell from the
         true one: what its own model must be bisimilar to."""
@@ -208,7 +215,7 @@ class Team:
 
     def _observe(self, event_model, designated, what: str) -> KripkeModel:
         return apply_event(self.observer, event_model, designated, self.shape, self.strategy,
-                           what=f"observer: {what}", observer=True)
+                           what=f"observer: {what}")
 
     def _failure(self, event: Failure) -> Team:
         robot = self.shape.check_robot(event.robot, "failure")
@@ -254,7 +261,7 @@ class Team:
     def _anyone_may_fail(self, what: str, robots: Iterable[int] | None = None) -> KripkeModel:
         chosen = self.shape.robots if robots is None else robots
         steps = may_fail_unseen(chosen, None, self.shape, f"observer: {what}")
-        return apply_events(self.observer, steps, self.shape, self.strategy, observer=True)
+        return apply_events(self.observer, steps, self.shape, self.strategy)
 
     def _meeting(self, event: Meeting) -> Team:
         if self.connected:
@@ -276,7 +283,7 @@ class Team:
             if tracks[j] == anchor:
                 observer = apply_event(observer, failure_event(self.shape, j),
                                        [outcome_name(anchor + 1)], self.shape, self.strategy,
-                                       what=f"observer: A{j} lagging", observer=True)
+                                       what=f"observer: A{j} lagging")
         meeting = self.strategy.meeting_event(self.shape, anchor, observer)
         steps: list[Step] = [(meeting, (meeting_name(present),), "observer: meeting")]
         if everyone:
@@ -286,7 +293,7 @@ class Team:
                           "observer: advance"))
             steps += may_fail_unseen(self.shape.robots, None, self.shape,
                                      "observer: after the advance")
-        observer = apply_events(observer, steps, self.shape, self.strategy, observer=True)
+        observer = apply_events(observer, steps, self.shape, self.strategy)
         if everyone:  # a reunion: the caps are shared, as at any contact
             states = tuple(s.reunited(self.caps) for s in states)
         return replace(self, states=states, observer=observer, connected=everyone,

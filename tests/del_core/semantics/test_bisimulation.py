@@ -10,7 +10,7 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-import del_core.semantics.bisimulation as bisimulation_module
+import del_core.semantics.refinement as refinement_module
 from del_core.errors import DelError, ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, SparseRelation
@@ -262,7 +262,7 @@ def test_hash_collisions_never_merge_worlds(monkeypatch):
     model = _model([[False]] * 7, {"a": _chain(7), "b": Partition.from_blocks(
         [[0, 6], [1, 2], [3], [4, 5]], 7)}, belief={"a": _chain(7, cycle=True)})
     expected = bisimulation_classes(model).tolist()
-    monkeypatch.setattr(bisimulation_module, "_pseudo_random_weights",
+    monkeypatch.setattr(refinement_module, "pseudo_random_weights",
                         lambda count: np.zeros(count, dtype=np.uint64))
     assert bisimulation_classes(model).tolist() == expected == list(range(7))
     cycle = _model([[False]] * 4, {"a": _chain(4, cycle=True)})

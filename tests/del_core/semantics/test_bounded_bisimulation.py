@@ -246,8 +246,53 @@ def test_the_bounded_contraction_stays_exact_through_updates_and_revision(
 
 def test_the_bounded_contraction_drops_what_lies_beyond_its_depth() -> None:
     chain = _chain()
-    assert [bounded_contraction(chain, k).n_worlds for k in range(5)] == [1, 2, 3, 4, 4]
+    # Up to depth 2 nothing sees p: one world reaching itself answers every such formula.
+    assert [bounded_contraction(chain, k).n_worlds for k in range(5)] == [1, 1, 1, 4, 4]
     assert bounded_contraction(chain, 2).check("K_a K_a !p")
     assert not bounded_contraction(chain, 3).check("K_a K_a K_a !p")
     with pytest.raises(ModelError, match="depth"):
         bounded_contraction(chain, -1)
+    with pytest.raises(ModelError, match="2 levels of agents for depth 1"):
+        bounded_contraction(chain, 1, [("a",), ("a",)])
+    with pytest.raises(ModelError, match="unknown agent 'z'"):
+        bounded_contraction(chain, 1, [("z",)])
+
+
+@st.composite
+def levelled(draw: st.DrawFn):
+    """A depth, agents per level, and a formula whose modalities at level d are of those."""
+    depth = draw(st.integers(1, 3))
+    levels = [tuple(sorted(draw(st.sets(st.sampled_from(AGENTS), min_size=1))))
+              for _ in range(depth)]
+
+    def formula(level: int):
+        if level == depth or draw(st.integers(0, 3)) == 0:
+            return draw(st.sampled_from([Atom(a) for a in ATOMS] + [Top(), Bottom()]))
+        kind = draw(st.sampled_from(["not", "and", "K", "B"]))
+        if kind == "not":
+            return Not(formula(level))
+        if kind == "and":
+            return And((formula(level), formula(level)))
+        modality = Knows if kind == "K" else Believes
+        return modality(draw(st.sampled_from(levels[level])), formula(level + 1))
+
+    return depth, levels, formula(0)
+
+
+@given(model=st.one_of(models, s5_models), case=levelled(), data=st.data())
+def test_the_bounded_contraction_along_agents_answers_their_formulas(
+        model: KripkeModel, case, data: st.DataObject) -> None:
+    depth, levels, formula = case
+    small = bounded_contraction(model, depth, levels)
+    assert small.check(formula) == model.check(formula)
+    assert bisimilar_models(model, small, depth=depth, agents=levels)
+    event = data.draw(event_models(agents=AGENTS, atoms=ATOMS, formulas=propositional))
+    try:
+        exact = product_update(model, event)
+    except DelError:
+        return
+    exact = revise_beliefs(exact, _ranks(exact))
+    updated = product_update(small, event)
+    again = bounded_contraction(revise_beliefs(updated, _ranks(updated)), depth, levels)
+    assert again.check(formula) == exact.check(formula)
+    assert bisimilar_models(exact, again, depth=depth, agents=levels)
