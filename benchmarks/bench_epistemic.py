@@ -13,7 +13,14 @@ teammate and what it believes each believes about it), and of one ``K_Ai`` query
 meeting a_0 alone (its event model built from the robot's model, the update and settling), the
 part the paper's meeting is.
 
-Run: ``python benchmarks/bench_epistemic.py [--repeats N] [--robots 2 3 5 8]``.
+Then group events, bounded models (the default) against whole ones: the worlds of the largest
+robot model after a group talk and a meeting its outsider misses (the yardstick of 4 Nb^N), and
+the median time of one member's update for the talk and for the parting; and three robots
+through ten cycles (a cycle: talk, then part, for each of the pairs {1,2}, {2,3}, {1,3}), the
+models' sizes after each cycle.
+
+Run: ``python benchmarks/bench_epistemic.py [--repeats N] [--robots 2 3 5 8] [--groups 3 4 5]
+[--cycles 10]``.
 """
 
 from __future__ import annotations
@@ -28,7 +35,17 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_milliseconds
 
-from epiplan.epistemic import Failure, Meeting, Separation, Team, meeting_event
+from del_core import DelError
+from epiplan.epistemic import (
+    Communication,
+    Failure,
+    Meeting,
+    PaperStrategy,
+    Parting,
+    Separation,
+    Team,
+    meeting_event,
+)
 from epiplan.epistemic.events import meeting_name
 from epiplan.epistemic.state import apply_event
 from epiplan.epistemic.strategy import PAPER_STRATEGY, queries
@@ -63,10 +80,53 @@ def robot_update(team: Team, event):
     return act, after, after.state(robot).model.n_worlds
 
 
+WHOLE = PaperStrategy(bounded_models=False)
+
+
+def group_talk(n_robots: int, repeats: int) -> None:
+    """A talk of {1, 2}, then a meeting robot 3 misses: sizes and member update times, for
+    bounded and whole models."""
+    talk = Communication({1, 2})
+    for strategy in (PAPER_STRATEGY, WHOLE):
+        team = Team.start(n_robots, strategy=strategy).apply(Separation())
+        member = team.state(1)
+        tracks = {j: team.state(j).tracked for j in (1, 2)}
+        talk_ms = median_milliseconds(lambda m=member, t=tracks: m.communicated({1, 2}, t),
+                                      repeats)
+        talked = team.apply(talk)
+        in_group = talked.state(1)
+        part_ms = median_milliseconds(lambda m=in_group: m.parted(), repeats)
+        met = talked.apply(Meeting({3}))
+        largest = max(size for who, size in met.model_sizes().items() if who != "observer")
+        kind = "bounded" if strategy is PAPER_STRATEGY else "whole"
+        print(f"{n_robots:>6} {'talk {1,2}, meeting without A3 (' + kind + ')':<44} "
+              f"{largest:>7} {largest / 3 ** n_robots:>6.2f} x Nb^N  talk {talk_ms:7.2f} ms, "
+              f"parting {part_ms:7.2f} ms")
+
+
+def cycles(count: int) -> None:
+    """Three robots through ``count`` talk-and-part cycles: model sizes after each."""
+    for strategy in (PAPER_STRATEGY, WHOLE):
+        team = Team.start(3, strategy=strategy).apply(Separation())
+        sizes: list[int | str] = []
+        for _ in range(count):
+            try:
+                for pair in ({1, 2}, {2, 3}, {1, 3}):
+                    team = team.apply(Communication(pair)).apply(Parting(pair))
+            except DelError:  # whole models outgrow del_core's size budget
+                sizes.append("over the size budget")
+                break
+            sizes.append(max(team.state(j).model.size for j in (1, 2, 3)))
+        kind = "bounded" if strategy is PAPER_STRATEGY else "whole"
+        print(f"{3:>6} {kind + ' models, largest after each cycle':<44} {sizes}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--robots", type=int, nargs="+", default=[2, 3, 5, 8])
+    parser.add_argument("--groups", type=int, nargs="*", default=[3, 4, 5])
+    parser.add_argument("--cycles", type=int, default=10)
     args = parser.parse_args(argv)
     print(f"{'robots':>6} {'event':<34} {'worlds':>7} {'ms/robot':>9}")
     for n in args.robots:
@@ -108,6 +168,11 @@ def main(argv: list[str] | None = None) -> int:
               f"{median_milliseconds(meeting_alone, args.repeats):>9.2f}")
         print(f"{n:>6} {'median over the events':<34} {'':>7} "
               f"{statistics.median(per_event):>9.2f}")
+    print(f"\n{'robots':>6} {'group events':<44} {'worlds':>7}")
+    for n in args.groups:
+        group_talk(n, args.repeats)
+    if args.cycles:
+        cycles(args.cycles)
     return 0
 
 

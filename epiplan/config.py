@@ -32,7 +32,7 @@ METHODS = ("epistemic", "connected", "ideal")
 _CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight"),
             "group_events": ("auto", "on", "off"), "rendezvous_pull": ("geodesic", "straight")}
 _RANGES = {"meeting_grace": (0.0, 10.0)}  # fields with a closed range of their own
-GROUP_EVENTS_UP_TO = 3  # robots: "auto" applies group events in teams this small
+GROUP_EVENTS_UP_TO = 5  # robots: "auto" applies group events in teams this small
 
 
 class ConfigError(EpiplanError):
@@ -106,8 +106,10 @@ class PlannerConfig:
     assignment_period: int = 4  # ours: the GAP is solved every 4 steps (1 s), held between
     frontier_sample: int = 200  # ours: at most this many frontier cells enter a GAP
     group_events: str = "auto"  # ours: part of the team in range is an epistemic event ("on"),
-    # or shares maps only ("off"); "auto": on up to 3 robots. Each private sharing deepens what
-    # robots know about each other's knowledge, so from 4 robots on the models grow unboundedly
+    # or shares maps only ("off"); "auto": on up to 5 robots. Bounded models keep every size
+    # small, but a talk in a group of g robots has up to 3^g events over models of 3^N worlds:
+    # a 5-robot mission took 12.5 s with them, 10.8 s without; an 8-robot one was stopped after
+    # 250 s (19 s without)
     # -- the robot ------------------------------------------------------------------------------
     tracking_horizon: int = 6  # ours: steps the controller looks ahead (1.5 s) ...
     tracking_follow_turns: int = 3  # ... and turn rates it tries after the first command

@@ -137,7 +137,7 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
             raise EpiplanError(f"{what}: the model rules this out ({error})") from None
         model = _revised(updated, shape, strategy)
         if model.n_worlds > 2 * contracted and index < len(steps) - 1:
-            model = contract(generated_submodel(model))
+            model = _compact(model, levels)
             contracted = model.n_worlds
     return _compact(model, levels)
 

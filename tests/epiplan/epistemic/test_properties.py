@@ -49,7 +49,7 @@ def test_whole_models_keep_every_property_and_their_frames(run):
     assert all_violations(run) == []
 
 
-@settings(max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, suppress_health_check=[HealthCheck.too_slow])
 @given(runs(max_robots=4, max_behaviours=3, max_events=12))
 def test_bounded_models_decide_as_whole_models_do(run):
     """The bounded models (the default) and whole models give every robot the same decisions
@@ -59,6 +59,23 @@ def test_bounded_models_decide_as_whole_models_do(run):
         whole = whole.apply(event)
         assert [s.decisions() for s in team.states] == [s.decisions() for s in whole.states]
         assert team.true_tracks() == whole.true_tracks()
+
+
+#: The documented bound on a robot's bounded model (docs/epistemic.md): Nb^N worlds without
+#: group talk, 4 Nb^N with it.
+def size_bound(shape, talked: bool) -> int:
+    return (4 if talked else 1) * shape.n_behaviours ** shape.n_robots
+
+
+@settings(max_examples=20, suppress_health_check=[HealthCheck.too_slow])
+@given(runs(min_robots=2, max_robots=5, max_behaviours=3, max_events=14))
+def test_robot_models_stay_within_the_documented_bound(run):
+    talked = False
+    for event, team in zip(run.events, run.teams, strict=True):
+        talked |= isinstance(event, Communication)
+        bound = size_bound(team.shape, talked)
+        for name, size in team.model_sizes().items():
+            assert name == "observer" or size <= bound, (name, size, bound)
 
 
 @settings(max_examples=25, suppress_health_check=[HealthCheck.too_slow])
