@@ -4,8 +4,9 @@ what the robot itself observes, and the decisions it reads off it.
 The model's designated worlds are those the robot cannot rule out, never the ground truth.
 Knowledge relations are partitions (what each robot has observed), belief relations KD45
 (teammates follow the common belief unless observed otherwise). After every update the model is
-revised where an observation contradicted a belief, cut to the worlds the designated ones can
-reach, contracted by bisimulation and given short names (``w0``, ``w1``, ...).
+revised where an observation contradicted a belief, cut down to what the robot's decisions read
+(:mod:`epiplan.epistemic.depth`: its own relations, then its teammates', two levels deep; whole
+models with ``PaperStrategy(bounded_models=False)``) and given short names (``w0``, ...).
 
 When each robot applies what:
 

@@ -8,9 +8,10 @@ alone; a meeting tells each robot whether it was there and whom it saw; a commun
 the group's members. This is what a planner does each step, and what the tests drive directly.
 
 The observer model applies every event with the actual event designated. After every event,
-each robot's model is bisimilar to the observer model re-pointed at that robot's knowledge cell
-of the true world (:meth:`Team.observer_view`) for timelines of failures, separations,
-meetings and reunions: the robots' models are exact views of one truth. A communication within
+each robot's model agrees with the observer model re-pointed at that robot's knowledge cell
+of the true world (:meth:`Team.observer_view`) on every formula its decisions could read
+(bisimilar, with whole models) for timelines of failures, separations, meetings and reunions:
+the robots' models are exact views of one truth. A communication within
 a group is invisible to the others: their models do not represent that the members now know
 each other's particles (representing every communication one might have missed would take an
 event per group of teammates), so outsiders' views of the members' knowledge can lag behind it.
@@ -177,7 +178,7 @@ class Team:
 
     def observer_view(self, robot: int) -> KripkeModel:
         """The observer model re-pointed at the worlds robot ``robot`` cannot tell from the
-        true one: what its own model must be bisimilar to."""
+        true one: what its own model must agree with (:func:`epiplan.testing.privacy_violations`)."""
         relation = self.observer.knowledge[self.shape.robot(self.shape.check_robot(robot))]
         cell = relation.successors(self.observer.designated[0])
         return self.observer.with_designated(cell.tolist())
