@@ -178,7 +178,8 @@ class Team:
 
     def observer_view(self, robot: int) -> KripkeModel:
         """The observer model re-pointed at the worlds robot ``robot`` cannot tell from the
-        true one: what its own model must agree with (:func:`epiplan.testing.privacy_violations`)."""
+        true one: what its own model must agree with
+        (:func:`epiplan.testing.privacy_violations`)."""
         relation = self.observer.knowledge[self.shape.robot(self.shape.check_robot(robot))]
         cell = relation.successors(self.observer.designated[0])
         return self.observer.with_designated(cell.tolist())
