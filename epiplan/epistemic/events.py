@@ -290,6 +290,13 @@ def _track_patterns(shape: TeamShape, group: list[int], model: KripkeModel | Non
     return [dict(zip(group, (int(b) for b in row), strict=True)) for row in combos]
 
 
+@lru_cache(maxsize=65536)
+def _sharing_precondition(shape: TeamShape, tracks: tuple[tuple[int, int], ...]) -> Formula:
+    """``track(Aj, pjj_b)`` for each (j, b) of ``tracks``, together (built once per pattern:
+    a big group's talk has thousands)."""
+    return _all([shape.track(j, b) for j, b in tracks])
+
+
 def communication_event(shape: TeamShape, group: Iterable[int],
                         model: KripkeModel | None = None) -> EventModel:
     """The connected ``group`` shares what each member tracks (the paper's "when connected,
@@ -310,7 +317,7 @@ def communication_event(shape: TeamShape, group: Iterable[int],
     patterns = _track_patterns(shape, members, model)
     names = [SILENT] + [sharing_name(p) for p in patterns]
     preconditions: list[Formula] = [TOP] + [
-        _all([shape.track(j, b) for j, b in p.items()]) for p in patterns]
+        _sharing_precondition(shape, tuple(sorted(p.items()))) for p in patterns]
     postconditions: list[Mapping[str, Formula]] = [{} for _ in names]
     knowledge, belief = _seen_by_some(len(names), {shape.robot(j) for j in members},
                                       shape.agents, believed=0)
