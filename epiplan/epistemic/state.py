@@ -44,6 +44,7 @@ from itertools import pairwise
 import numpy as np
 
 from del_core import (
+    BudgetError,
     Checker,
     EventModel,
     Formula,
@@ -121,8 +122,10 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
                  strategy: Strategy, *, robot: int | None = None) -> KripkeModel:
     """``model`` updated by each step in turn (contradicted beliefs revised after each; cut to
     what the designated worlds reach and contracted whenever the model has doubled since it was
-    last contracted, which bounds the growth without contracting after every step), then
-    compacted and renamed; an ``EpiplanError`` naming the step when an update is impossible.
+    last contracted, which bounds the growth without contracting after every step, and after a
+    public event, which leaves fewer valuations to tell apart before the next steps), then
+    compacted and renamed; an ``EpiplanError`` naming the step when an update is impossible or
+    would outgrow del_core's size budget.
     The result keeps what ``robot``'s decisions read (the observer's views of every robot
     when ``robot`` is None: :mod:`epiplan.epistemic.depth`)."""
     steps = list(steps)
@@ -136,8 +139,13 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
             updated = product_update(model, event_model.with_designated(chosen))
         except UpdateError as error:
             raise EpiplanError(f"{what}: the model rules this out ({error})") from None
+        except BudgetError as error:  # a team too big for explicit models at this event
+            raise EpiplanError(f"{what}: {error}; a smaller team, or group_events = \"off\", "
+                               "keeps the models smaller") from None
         model = _revised(updated, shape, strategy)
-        if model.n_worlds > 2 * contracted and index < len(steps) - 1:
+        grown = model.n_worlds > 2 * contracted
+        public = event_model.n_events == 1  # an advance or a reset: fewer valuations after it
+        if (grown or public) and index < len(steps) - 1:
             model = _compact(model, levels)
             contracted = model.n_worlds
     return _compact(model, levels)

@@ -184,3 +184,19 @@ def test_speeds_are_checked():
         Team.start(2, (1.0, 2.0))
     with pytest.raises(EpiplanError, match="at least 2 behaviours"):
         Team.start(2, (1.0,))
+
+
+def test_a_model_over_the_size_budget_is_a_named_error(monkeypatch):
+    """A team too big for explicit models stops with the event and the budget named, not a
+    traceback from inside del_core."""
+    import epiplan.epistemic.state as state_module
+    from del_core import BudgetError
+
+    def over_budget(model, event_model):
+        raise BudgetError("the product update", "worlds", 40_000_000, 10_000_000)
+
+    team = Team.start(3)
+    monkeypatch.setattr(state_module, "product_update", over_budget)
+    with pytest.raises(EpiplanError, match=r"robot A1: separation: A1 may fail unseen: the "
+                       r"product update would have 40,000,000 worlds.*group_events"):
+        team.state(1).separated()
