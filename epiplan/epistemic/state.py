@@ -140,8 +140,8 @@ def apply_events(model: KripkeModel, steps: Iterable[Step], shape: TeamShape,
         except UpdateError as error:
             raise EpiplanError(f"{what}: the model rules this out ({error})") from None
         except BudgetError as error:  # a team too big for explicit models at this event
-            raise EpiplanError(f"{what}: {error}; a smaller team, or group_events = \"off\", "
-                               "keeps the models smaller") from None
+            raise EpiplanError(f"{what}: {error} (explicit models of this team outgrow it; a "
+                               "smaller team keeps them within it)") from None
         model = _revised(updated, shape, strategy)
         grown = model.n_worlds > 2 * contracted
         public = event_model.n_events == 1  # an advance or a reset: fewer valuations after it

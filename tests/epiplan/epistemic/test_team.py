@@ -198,5 +198,5 @@ def test_a_model_over_the_size_budget_is_a_named_error(monkeypatch):
     team = Team.start(3)
     monkeypatch.setattr(state_module, "product_update", over_budget)
     with pytest.raises(EpiplanError, match=r"robot A1: separation: A1 may fail unseen: the "
-                       r"product update would have 40,000,000 worlds.*group_events"):
+                       r"product update would have 40,000,000 worlds.*smaller team"):
         team.state(1).separated()
