@@ -35,7 +35,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import median_milliseconds
 
-from del_core import DelError
 from epiplan.epistemic import (
     Communication,
     Failure,
@@ -49,6 +48,7 @@ from epiplan.epistemic import (
 from epiplan.epistemic.events import meeting_name
 from epiplan.epistemic.state import apply_event
 from epiplan.epistemic.strategy import PAPER_STRATEGY, queries
+from epiplan.errors import EpiplanError
 
 
 def timeline(n_robots: int) -> list:
@@ -113,7 +113,7 @@ def cycles(count: int) -> None:
             try:
                 for pair in ({1, 2}, {2, 3}, {1, 3}):
                     team = team.apply(Communication(pair)).apply(Parting(pair))
-            except DelError:  # whole models outgrow del_core's size budget
+            except EpiplanError:  # whole models outgrow del_core's size budget
                 sizes.append("over the size budget")
                 break
             sizes.append(max(team.state(j).model.size for j in (1, 2, 3)))

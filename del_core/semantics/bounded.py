@@ -156,6 +156,8 @@ def bounded_contraction(model: KripkeModel, depth: int,
     from K, B, Kw and E (groups within their level) has the same truth value at the designated
     worlds as in the model (``check`` answers alike); other formulas, and other worlds, are not
     kept. Worlds are named after their smallest member name, in order of their smallest member.
+    When the cut and merged model has no fewer worlds than the model's bisimulation
+    contraction, the contraction is returned (exact for every formula).
     """
     depth = checked_depth(depth)
     if depth is None:
@@ -174,11 +176,13 @@ def bounded_contraction(model: KripkeModel, depth: int,
     split = split_for_partitions(labels, partitions)
     n_merged, n_split = int(labels.max()) + 1, int(split.max()) + 1
     width = pruned.valuation.shape[1]
+    chosen = split
     if n_split > n_merged:
         split_cost = n_split * (width + len(partitions))
         if n_merged * width + _entries(partitions, labels, n_merged) < split_cost:
-            return _merged(pruned, labels)
-    return _merged(pruned, split)
+            chosen = labels
+    bounded = _merged(pruned, chosen)
+    return bounded if bounded.n_worlds < model.n_worlds else model  # the contraction may win
 
 
 def _entries(partitions: list[Partition], labels: np.ndarray, n_labels: int) -> int:
