@@ -9,7 +9,7 @@ no designated world can reach; dropping them keeps a model small.
 
 >>> import numpy as np
 >>> from del_core.models.kripke import KripkeModel
->>> from del_core.models.relations import Partition
+>>> from del_core.models.relations import Partition, Relation
 >>> model = KripkeModel(("a",), ("w0", "w1", "w2"), ("p",),
 ...     np.array([[True], [False], [True]]), {"a": Partition.from_blocks([[0, 1], [2]], 3)},
 ...     (1,))
@@ -24,26 +24,30 @@ from __future__ import annotations
 import numpy as np
 
 from del_core.models.kripke import KripkeModel
-from del_core.models.relations import Partition
+from del_core.models.relations import Partition, Relation
 
-__all__ = ["generated_submodel", "reachable_worlds", "without_false_atoms"]
+__all__ = ["generated_submodel", "reachable_worlds", "successors_of", "without_false_atoms"]
+
+
+def successors_of(relation: Relation, worlds: np.ndarray) -> np.ndarray:
+    """A mask of the worlds some world of the mask ``worlds`` relates to, one step along
+    ``relation``."""
+    if isinstance(relation, Partition):
+        blocks = np.zeros(relation.n_blocks, dtype=bool)
+        blocks[relation.labels[worlds]] = True
+        return blocks[relation.labels]
+    return (relation.to_csr().T @ worlds.astype(np.int32)) > 0
 
 
 def reachable_worlds(model: KripkeModel) -> np.ndarray:
     """A boolean mask over worlds: the designated worlds and every world reachable from them
     along any relation of any agent (knowledge or belief)."""
     relations = {id(r): r for r in (*model.knowledge.values(), *model.belief.values())}
-    partitions = [r for r in relations.values() if isinstance(r, Partition)]
-    matrices = [r.to_csr().T for r in relations.values() if not isinstance(r, Partition)]
     reached = model.designated_mask
     while True:
         grown = reached.copy()
-        for partition in partitions:
-            blocks = np.zeros(partition.n_blocks, dtype=bool)
-            blocks[partition.labels[grown]] = True
-            grown |= blocks[partition.labels]
-        for transposed in matrices:
-            grown |= (transposed @ grown.astype(np.int32)) > 0
+        for relation in relations.values():
+            grown |= successors_of(relation, grown)
         if np.array_equal(grown, reached):
             return reached
         reached = grown

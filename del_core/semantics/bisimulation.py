@@ -50,41 +50,20 @@ from del_core.semantics.refinement import (
 )
 
 __all__ = ["block_quotient", "bisimulation_classes", "checked_depth", "contract",
-           "quotient_by", "refined_classes", "refinement_rounds", "relations_of",
-           "smallest_names", "split_for_partitions"]
+           "refined_classes", "relations_of", "smallest_names", "split_for_partitions"]
 
 def refined_classes(valuation: np.ndarray, relations: Sequence[Relation],
                     depth: int | None = None) -> np.ndarray:
     """Class labels of the largest bisimulation over worlds with this valuation and these
     relations (with ``depth``: of ``depth``-bisimilarity, after that many rounds of refinement
     from the valuation's classes), numbered in order of their smallest world."""
-    return _rounds(valuation, relations, depth)[-1]
-
-
-def refinement_rounds(valuation: np.ndarray, relations: Sequence[Relation], depth: int
-                      ) -> tuple[list[np.ndarray], np.ndarray]:
-    """The classes of j-bisimilarity for j = 0 .. ``depth`` (``depth`` + 1 arrays, the later
-    ones repeating once no class splits) and of the largest bisimulation, from one refinement;
-    each numbered in order of its smallest world."""
-    rounds = _rounds(valuation, relations, None, record=depth)
-    return rounds[:-1], rounds[-1]
-
-
-def _rounds(valuation: np.ndarray, relations: Sequence[Relation], depth: int | None,
-            record: int = -1) -> list[np.ndarray]:
-    """The classes after each round of refinement, from the valuation's, until none splits or
-    ``depth`` rounds are done: the last, and before it those of rounds 0 .. ``record`` (padded
-    with the last) or, with a depth, every round."""
     n_worlds = valuation.shape[0]
     classes = valuation_classes(valuation)
     n_classes = int(classes.max()) + 1 if n_worlds else 0
-    keep = depth if depth is not None else record
-    found: list[np.ndarray] = []
     active = informative(relations, n_worlds)
     weights = pseudo_random_weights(n_worlds) if active else None
-    while active and n_classes < n_worlds and (depth is None or len(found) < depth):
-        if len(found) <= keep:
-            found.append(first_appearance_order(classes, n_classes))
+    rounds = 0
+    while active and n_classes < n_worlds and (depth is None or rounds < depth):
         columns = [classes] + [
             successor_class_ids(relation, classes, n_classes, weights) for relation in active
         ]
@@ -92,11 +71,8 @@ def _rounds(valuation: np.ndarray, relations: Sequence[Relation], depth: int | N
         n_refined = int(refined.max()) + 1
         if n_refined == n_classes:
             break
-        classes, n_classes = refined, n_refined
-    last = first_appearance_order(classes, n_classes)
-    if depth is not None:
-        return [*found[:depth], last]
-    return found + [last] * (keep + 1 - len(found)) + [last]
+        classes, n_classes, rounds = refined, n_refined, rounds + 1
+    return first_appearance_order(classes, n_classes)
 
 
 def split_for_partitions(labels: np.ndarray, partitions: Sequence[Partition]) -> np.ndarray:
@@ -247,10 +223,10 @@ def contract(model: KripkeModel, depth: int | None = None) -> KripkeModel:
     2
     """
     depth = checked_depth(depth)
-    return quotient_by(model, bisimulation_classes(model, depth), stable=depth is None)
+    return _quotient_by(model, bisimulation_classes(model, depth), stable=depth is None)
 
 
-def quotient_by(model: KripkeModel, classes: np.ndarray, *, stable: bool) -> KripkeModel:
+def _quotient_by(model: KripkeModel, classes: np.ndarray, *, stable: bool) -> KripkeModel:
     """The quotient of the model by ``classes`` (numbered by smallest world): a bisimulation's
     when ``stable``, else any refinement of the valuation's classes (see :func:`contract`)."""
     n_classes = int(classes.max()) + 1 if classes.size else 0

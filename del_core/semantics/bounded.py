@@ -44,6 +44,7 @@ import numpy as np
 from del_core.errors import ModelError
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation, SparseRelation
+from del_core.models.submodels import successors_of
 from del_core.semantics.bisimulation import (
     block_quotient,
     checked_depth,
@@ -55,15 +56,6 @@ from del_core.semantics.bisimulation import (
 from del_core.semantics.refinement import level_classes, pseudo_random_weights, rank_rows
 
 __all__ = ["bounded_contraction", "checked_levels", "relations_of_agents"]
-
-
-def _successors(relation: Relation, frontier: np.ndarray) -> np.ndarray:
-    """A mask of the worlds some world of the mask ``frontier`` relates to."""
-    if isinstance(relation, Partition):
-        blocks = np.zeros(relation.n_blocks, dtype=bool)
-        blocks[relation.labels[frontier]] = True
-        return blocks[relation.labels]
-    return (relation.to_csr().T @ frontier.astype(np.int32)) > 0
 
 
 def relations_of_agents(model: KripkeModel, agents: Iterable[str]) -> list[Relation]:
@@ -82,7 +74,7 @@ def _layers(model: KripkeModel, levels: Sequence[tuple[str, ...]]) -> np.ndarray
     layers[0] = model.designated_mask
     for d, agents in enumerate(levels):
         for relation in relations_of_agents(model, agents):
-            layers[d + 1] |= _successors(relation, layers[d])
+            layers[d + 1] |= successors_of(relation, layers[d])
     return layers
 
 
