@@ -19,19 +19,18 @@ communication graph at the nominal range is connected, for every method), or at 
 
 from __future__ import annotations
 
-import math
-import sys
 import time as clock
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
-from typing import Any
 
-import numpy as np
-
-from del_core import KripkeModel
 from epiplan.config import METHODS, ConfigError, TeamConfig
-from epiplan.geometry.grid import CellState
 from epiplan.missions.measures import RendezvousMeasures
+from epiplan.missions.records import (
+    MissionResult,
+    StepRecord,
+    planners_disagree,
+    progress_bar,
+    step_record,
+)
 from epiplan.planner.particles import ParticleCache
 from epiplan.planner.robot import RobotPlanner
 from epiplan.sim.env import EpiplanEnv
@@ -39,76 +38,6 @@ from epiplan.sim.feasibility import check_scenario
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
 
 __all__ = ["MissionResult", "StepRecord", "run_mission"]
-
-_CONSENSUS_TOLERANCE = 1e-9
-
-
-@dataclass(frozen=True)
-class MissionResult:
-    """What a mission measured (the fields of ``epiplan simulate --json``)."""
-
-    method: str
-    robots: int
-    failures: int
-    comm_range: float
-    seed: int
-    mission_time: float
-    complete: bool
-    coverage: float
-    tasks_total: int
-    tasks_done: int
-    collisions: int
-    consensus_violations: int
-    rendezvous: int
-    steps: int
-    wall_seconds: float
-    meetings: int = 0
-    meetings_attended: int = 0
-    advances: int = 0
-    advances_unfailed: int = 0
-    separations: int = 0
-    reunions_late: int = 0
-    lag_p90: float = math.nan
-    time_apart: float = 0.0
-    coverage_curve: tuple[tuple[float, float], ...] = field(default=(), repr=False)
-
-    def to_dict(self, curve: bool = False) -> dict[str, Any]:
-        """The result as plain values (the coverage curve only when asked)."""
-        values = asdict(self)
-        values.pop("coverage_curve")
-        if math.isnan(values["lag_p90"]):
-            values["lag_p90"] = None  # the team never parted: JSON has no NaN
-        if curve:
-            values["coverage_curve"] = [list(point) for point in self.coverage_curve]
-        return values
-
-
-@dataclass(frozen=True, eq=False)
-class StepRecord:
-    """The state after a step, for traces and pictures (values, not references to planners).
-
-    ``poses`` ``(N, 3)`` true poses; ``particles[i]`` robot i + 1's copy of the team's particles
-    ``(N, B, 2)``; ``anchors``, ``tracks``: each robot's anchor and tracked behaviour (its own
-    decisions); ``targets`` ``(N, 2)``: where each robot steers; ``detouring``: off its particle
-    for a task; ``connected``: the whole team is connected; ``team_map``: the ``CellState`` of
-    every cell on the team's maps merged; ``seen``: cells any lidar has seen; ``tasks_known``
-    and ``tasks_done`` by identifier; ``events``: what happened in the step; ``models``: each
-    robot's Kripke model (immutable, so held by reference)."""
-
-    time: float
-    poses: np.ndarray
-    particles: tuple[np.ndarray, ...]
-    anchors: tuple[int | None, ...]
-    tracks: tuple[int, ...]
-    targets: np.ndarray
-    detouring: tuple[bool, ...]
-    connected: bool
-    team_map: np.ndarray
-    seen: np.ndarray
-    tasks_known: frozenset[int]
-    tasks_done: frozenset[int]
-    events: tuple[str, ...]
-    models: tuple[KripkeModel, ...]
 
 
 def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
@@ -139,7 +68,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
     was_connected = True
     curve: list[tuple[float, float]] = []
     steps = round(config.time_limit / config.time_step)
-    bar = _progress_bar() if progress else None
+    bar = progress_bar() if progress else None
     mission_time, complete, step = config.time_limit, False, 0
     for step in range(steps + 1):
         now, truth = env.time, env.truth
@@ -162,11 +91,11 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
                    for agent, planner in zip(agents, planners, strict=True)}
         _, _, _, _, infos = env.step(actions)
         counts["collisions"] += int(infos[agents[0]]["collision"])
-        counts["consensus"] += int(_disagree(planners))
+        counts["consensus"] += int(planners_disagree(planners))
         measures.step(now + config.time_step, truth.poses, truth.caps, team_connected,
                       [planner.report() for planner in planners])
         if on_step is not None:
-            on_step(_record(now + config.time_step, truth.poses, planners, team_connected,
+            on_step(step_record(now + config.time_step, truth.poses, planners, team_connected,
                             truth.seen, truth.done, events))
         if bar is not None:  # coverage toward the goal, which ends the mission with the tasks
             bar.set_description_str(f"mission time {now:.0f} s, coverage "
@@ -184,49 +113,3 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
         consensus_violations=counts["consensus"], rendezvous=counts["rendezvous"], steps=step,
         wall_seconds=round(clock.perf_counter() - started, 3), **measures.values(),
         coverage_curve=tuple(curve))
-
-
-def _disagree(planners: list[RobotPlanner]) -> bool:
-    """Two robots' copies of the team's particles differ (by more than 1e-9 m), or their
-    anchors differ."""
-    first = planners[0]
-    if first.particles is None:
-        return False
-    for other in planners[1:]:
-        if other.particles is None or other.decisions().anchor != first.decisions().anchor:
-            return True
-        if np.abs(other.particles.positions - first.particles.positions).max() > (
-                _CONSENSUS_TOLERANCE):
-            return True
-    return False
-
-
-def _record(now: float, poses: np.ndarray, planners: list[RobotPlanner], connected: bool,
-            seen: np.ndarray, done: set[int], events: list[str]) -> StepRecord:
-    team = planners[0].grid
-    for planner in planners[1:]:
-        team = team.merged_with(planner.grid)
-    states = team.states().astype(np.int8)
-    states[np.logical_or.reduce([p.hits for p in planners])] = CellState.OCCUPIED
-    return StepRecord(
-        time=now, poses=poses.copy(),
-        particles=tuple(p.particles.positions for p in planners if p.particles is not None),
-        anchors=tuple(p.decisions().anchor for p in planners),
-        tracks=tuple(p.decisions().track for p in planners),
-        targets=np.array([p.target for p in planners]),
-        detouring=tuple(p.detouring for p in planners), connected=connected,
-        team_map=states, seen=seen.copy(),
-        tasks_known=frozenset().union(*(p.tasks for p in planners)),
-        tasks_done=frozenset(done),
-        events=tuple(events) + tuple(f"A{p.robot}: {entry}" for p in planners for entry in p.log),
-        models=tuple(p.epistemic.model for p in planners))
-
-
-def _progress_bar() -> Any:
-    """A bar of the coverage toward the goal (the mission's time is not known in advance),
-    on standard error when it is a terminal (a log gets no bar)."""
-    from tqdm import tqdm
-
-    terminal = bool(getattr(sys.stderr, "isatty", None) and sys.stderr.isatty())
-    return tqdm(total=100.0, leave=False, dynamic_ncols=True, disable=not terminal,
-                bar_format="{percentage:3.0f}% of the coverage goal |{bar}| {desc}")
