@@ -61,10 +61,16 @@ def build_parser() -> argparse.ArgumentParser:
                           help="seed of the random map and failures (default: 0)")
     simulate.add_argument("--out", metavar="DIR", default="epiplan-out",
                           help="folder for pictures and the scenario file (default: epiplan-out)")
+    simulate.add_argument("--simulator", choices=("builtin", "irsim"), default="builtin",
+                          help="the simulator the planners run in: ours (default), or IR-SIM "
+                               "(the irsim extra)")
     simulate.add_argument("--json", action="store_true", help="print one JSON object")
     simulate.add_argument("--no-plots", action="store_true", help="write no pictures")
     simulate.add_argument("--animate", action="store_true", help="also write mission.gif")
     simulate.add_argument("--trace", metavar="FILE", help="write one JSON line per step")
+    simulate.add_argument("--record", metavar="FILE",
+                          help="write the mission as an MCAP file for Foxglove (the record "
+                               "extra)")
     simulate.add_argument("--dump-models", metavar="DIR",
                           help="write each robot's Kripke model at each of its events")
     simulate.add_argument("--max-input-size", metavar="SIZE", type=_size, default=None,
@@ -189,12 +195,13 @@ def _simulate(args: argparse.Namespace) -> int:
                                     config.behaviour_speeds, map_settings)
     recorder = MissionRecorder(scenario, config, out=None if args.no_plots else args.out,
                                animate=args.animate and not args.no_plots, trace=args.trace,
-                               dump_models=args.dump_models)
+                               dump_models=args.dump_models, record=args.record,
+                               simulator=args.simulator)
     result = recorder.run(args.method, progress=not args.json)
     if args.json:
         print(json.dumps(result.to_dict()))
     else:
-        print(_summary(result, recorder.written))
+        print(_summary(result, recorder.written, args.simulator))
     return 0
 
 
@@ -259,10 +266,11 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
-def _summary(result: Any, written: Sequence[Path]) -> str:
+def _summary(result: Any, written: Sequence[Path], simulator: str = "builtin") -> str:
     status = "complete" if result.complete else "incomplete (time limit)"
     team = f"{counted(result.robots, 'robot')}, {counted(result.failures, 'failure')}"
-    lines = [f"mission: {result.method}, {team}, seed {result.seed}: {status} at "
+    where = " in IR-SIM" if simulator == "irsim" else ""
+    lines = [f"mission: {result.method}{where}, {team}, seed {result.seed}: {status} at "
              f"{result.mission_time:g} s",
              f"coverage {result.coverage:.1%}, tasks {result.tasks_done}/{result.tasks_total}, "
              f"rendezvous {result.rendezvous}, collisions {result.collisions}, "

@@ -2,8 +2,9 @@
 knows nothing of models, models nothing of semantics, semantics nothing of io, render, cli or
 examples; the product kernel stands below the checker and the update, and the checker does not
 reach up to the update; geometry knows nothing of the simulator; the simulator and the planner
-never import each other (both import the contract and the configuration; only the missions and
-the command line see both).
+never import each other (both import the contract and the configuration; only the missions,
+the IR-SIM bridge and the command line see both), and the IR-SIM bridge uses nothing of the
+builtin simulator but its scenarios.
 
 Imports inside functions count too, except in a short list of facades: methods that hand a
 call over to a higher layer on purpose (``model.check(...)`` runs the checker).
@@ -45,8 +46,16 @@ RULES = [
                           "epiplan.missions", "epiplan.contract", "epiplan.config")),
     ("epiplan/epistemic", ("epiplan.geometry", "epiplan.planner", "epiplan.sim",
                            "epiplan.missions")),
-    ("epiplan/sim", ("epiplan.planner", "epiplan.epistemic", "epiplan.missions")),
-    ("epiplan/planner", ("epiplan.sim", "epiplan.missions")),
+    ("epiplan/sim", ("epiplan.planner", "epiplan.epistemic", "epiplan.missions",
+                     "epiplan.irsim_bridge")),
+    ("epiplan/planner", ("epiplan.sim", "epiplan.missions", "epiplan.irsim_bridge")),
+    # IR-SIM stands where the builtin simulator stands: the bridge reads scenarios, never the
+    # builtin world's queries, lidar, motion, truth or env, nor the builtin driver
+    ("epiplan/irsim_bridge", ("epiplan.sim.world", "epiplan.sim.lidar", "epiplan.sim.truth",
+                              "epiplan.sim.env", "epiplan.missions.mission",
+                              "epiplan.missions.recording", "epiplan.geometry.kinematics")),
+    ("epiplan/missions/records.py", ("epiplan.sim",)),
+    ("epiplan/missions/measures.py", ("epiplan.sim",)),
     ("epiplan/contract.py", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic",
                              "epiplan.missions", "epiplan.geometry", "epiplan.config")),
     ("epiplan/config.py", ("epiplan.sim", "epiplan.planner", "epiplan.epistemic",

@@ -6,7 +6,7 @@ Needs the ``irsim`` extra (``pip install 'epiplan[irsim]'``); ``import epiplan``
 import this package.
 """
 
-from epiplan.irsim_bridge.mission import IrsimTeam, run_irsim_mission
+from epiplan.irsim_bridge.mission import IrsimTeam, load_irsim, run_irsim_mission
 from epiplan.irsim_bridge.world import irsim_world, reachable_target
 
-__all__ = ["IrsimTeam", "irsim_world", "reachable_target", "run_irsim_mission"]
+__all__ = ["IrsimTeam", "irsim_world", "load_irsim", "reachable_target", "run_irsim_mission"]

@@ -52,10 +52,10 @@ from epiplan.sim.feasibility import check_scenario
 from epiplan.sim.scenarios import MissionScenario, mission_scenario
 from epiplan.tasks import completed_tasks
 
-__all__ = ["IrsimTeam", "run_irsim_mission"]
+__all__ = ["IrsimTeam", "load_irsim", "run_irsim_mission"]
 
 
-def _irsim() -> Any:
+def load_irsim() -> Any:
     """IR-SIM, imported quietly: on import it tries interactive matplotlib backends and prints
     each failure to standard output (which ``--json`` owns); the backend in use is restored."""
     matplotlib = require("matplotlib", "render", "epiplan.irsim_bridge")
@@ -74,9 +74,8 @@ class IrsimTeam:
     by the mission loop for its measures."""
 
     def __init__(self, config: TeamConfig, scenario: MissionScenario, method: str) -> None:
-        import yaml
-
-        irsim = _irsim()
+        yaml = require("yaml", "irsim", "epiplan.irsim_bridge")
+        irsim = load_irsim()
         self.config, self.scenario = config, scenario
         with tempfile.TemporaryDirectory(prefix="epiplan-irsim-") as folder:
             path = Path(folder) / "world.yaml"
@@ -236,7 +235,7 @@ def run_irsim_mission(config: TeamConfig, scenario: MissionScenario | None = Non
                       [planner.report() for planner in planners])
         if on_step is not None:
             on_step(step_record(later, team.poses, planners, connected, team.seen,
-                                team.done, events))
+                                team.done, events, tuple(team.graph().edges)))
         if bar is not None:
             bar.set_description_str(f"mission time {now:.0f} s, coverage "
                                     f"{team.coverage:.0%}", refresh=False)

@@ -6,8 +6,24 @@ maps, methods, failure scenarios, team sizes and communication ranges
 (:mod:`~epiplan.missions.runner`), and their summary and figures
 (:mod:`~epiplan.missions.report`). ``epiplan simulate`` and ``epiplan sweep`` are the command
 lines. Needs the ``planner`` extra.
+
+The names below are imported when first asked for, so that a driver of another simulator
+(``epiplan.irsim_bridge``) can use ``epiplan.missions.records`` and ``measures`` without the
+builtin simulator.
 """
 
-from epiplan.missions.mission import MissionResult, StepRecord, run_mission
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from epiplan.missions.mission import MissionResult, StepRecord, run_mission
 
 __all__ = ["MissionResult", "StepRecord", "run_mission"]
+
+
+def __getattr__(name: str) -> Any:
+    """``run_mission``, ``MissionResult`` and ``StepRecord`` on first use."""
+    if name in __all__:
+        from epiplan.missions import mission
+
+        return getattr(mission, name)
+    raise AttributeError(f"module 'epiplan.missions' has no attribute {name!r}")

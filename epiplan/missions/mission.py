@@ -96,7 +96,7 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
                       [planner.report() for planner in planners])
         if on_step is not None:
             on_step(step_record(now + config.time_step, truth.poses, planners, team_connected,
-                            truth.seen, truth.done, events))
+                                truth.seen, truth.done, events, tuple(truth.graph().edges)))
         if bar is not None:  # coverage toward the goal, which ends the mission with the tasks
             bar.set_description_str(f"mission time {now:.0f} s, coverage "
                                     f"{truth.coverage:.0%}", refresh=False)

@@ -1,10 +1,12 @@
 """A mission run with its outputs: pictures, the scenario file, a trace and the robots' models.
 
-:class:`MissionRecorder` runs :func:`~epiplan.missions.mission.run_mission` and, as asked, writes
+:class:`MissionRecorder` runs :func:`~epiplan.missions.mission.run_mission` (or, with
+``simulator="irsim"``, :func:`~epiplan.irsim_bridge.run_irsim_mission`) and, as asked, writes
 into its output folder the snapshots (``snapshots.png``), the coverage over time
 (``coverage.png``), an animation (``mission.gif``) and the scenario (``scenario.json``, which
 ``epiplan simulate --scenario`` runs again); a trace file of one JSON object per step (time,
-poses, particles, anchors, tracks, events); and each robot's Kripke model at each of its events
+poses, particles, anchors, tracks, events); a recording for Foxglove (an MCAP file,
+:mod:`epiplan.missions.mcap_recording`); and each robot's Kripke model at each of its events
 as a model file ``del-check`` reads (``A1_0003.json``, listed in ``index.tsv``).
 """
 
@@ -18,10 +20,14 @@ from typing import IO, Any
 from del_core import KripkeModel, OutputError, save_model, write_files_atomically
 from epiplan.config import TeamConfig
 from epiplan.errors import EpiplanError
+from epiplan.extras import require
 from epiplan.missions.mission import MissionResult, StepRecord, run_mission
 from epiplan.sim.scenarios import MissionScenario, save_scenario
 
-__all__ = ["MissionRecorder"]
+__all__ = ["SIMULATORS", "MissionRecorder"]
+
+SIMULATORS = ("builtin", "irsim")
+"""The simulators a mission runs in: ours (``epiplan.sim``), or IR-SIM through the bridge."""
 
 _KEEP_EVERY = 4  # records kept for pictures: one a second at 0.25 s steps
 
@@ -30,12 +36,25 @@ class MissionRecorder:
     """Runs one mission of ``scenario`` and writes what was asked (module docstring).
 
     ``out``: folder for pictures and the scenario file (None: none); ``animate``: also the GIF;
-    ``trace``: path of the JSON-lines trace; ``dump_models``: folder for the models.
+    ``trace``: path of the JSON-lines trace; ``dump_models``: folder for the models;
+    ``record``: path of the MCAP recording (the ``record`` extra);
+    ``simulator``: one of :data:`SIMULATORS` (``"irsim"`` needs the ``irsim`` extra).
     ``written`` lists the files written, in order."""
 
     def __init__(self, scenario: MissionScenario, config: TeamConfig, *,
                  out: str | Path | None = None, animate: bool = False,
-                 trace: str | Path | None = None, dump_models: str | Path | None = None) -> None:
+                 trace: str | Path | None = None, dump_models: str | Path | None = None,
+                 record: str | Path | None = None, simulator: str = "builtin") -> None:
+        if simulator not in SIMULATORS:
+            raise EpiplanError(f"simulator: one of {', '.join(SIMULATORS)}, not {simulator!r}")
+        if simulator == "irsim":  # a missing extra is refused before anything is written
+            from epiplan.irsim_bridge import load_irsim
+
+            load_irsim()
+        self.simulator = simulator
+        self.record = None if record is None else Path(record)
+        if self.record is not None:  # the extra is asked for before anything is written
+            require("mcap", "record", "epiplan simulate --record")
         self.scenario = scenario
         self.config = config
         self.out = None if out is None else Path(out)
@@ -59,6 +78,11 @@ class MissionRecorder:
         counts = [0] * len(self.scenario.starts)
         if index is not None:
             index.write("file\trobot\ttime\tevents\n")
+        recording = None
+        if self.record is not None:
+            from epiplan.missions.mcap_recording import McapRecording
+
+            recording = McapRecording(self.scenario, self.config)
 
         def on_step(record: StepRecord) -> None:
             if self.out is not None and (len(self.records) == 0 or round(
@@ -68,13 +92,21 @@ class MissionRecorder:
                 trace.write(json.dumps(_trace_line(record)) + "\n")
             if index is not None:
                 self._dump(record, last_models, counts, index)
+            if recording is not None:
+                recording.add(record)
 
-        result = run_mission(self.config, self.scenario, method, self.scenario.seed,
-                             on_step=on_step if (self.out or trace or index) else None,
+        runner = run_mission
+        if self.simulator == "irsim":
+            from epiplan.irsim_bridge import run_irsim_mission as runner
+        result = runner(self.config, self.scenario, method, self.scenario.seed,
+                             on_step=on_step if (self.out or trace or index or recording)
+                             else None,
                              progress=progress)
         files = [(path, stream.getvalue().encode("utf-8")) for path, stream in (
             (self.trace, trace), (self.dump_models and self.dump_models / "index.tsv", index))
             if stream is not None]
+        if recording is not None and self.record is not None:
+            files.append((self.record, recording.finish()))
         try:  # all or nothing, after the mission: a failed one leaves earlier files intact
             write_files_atomically(files)
         except OutputError as error:
@@ -83,6 +115,8 @@ class MissionRecorder:
             self.written.append(self.trace)
         if self.dump_models is not None:
             self.written.append(self.dump_models / "index.tsv")
+        if self.record is not None:
+            self.written.append(self.record)
         if self.out is not None:
             self._pictures(result)
         return result

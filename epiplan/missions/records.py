@@ -73,7 +73,8 @@ class StepRecord:
     decisions); ``targets`` ``(N, 2)``: where each robot steers; ``detouring``: off its particle
     for a task; ``connected``: the whole team is connected; ``team_map``: the ``CellState`` of
     every cell on the team's maps merged; ``seen``: cells any lidar has seen; ``tasks_known``
-    and ``tasks_done`` by identifier; ``events``: what happened in the step; ``models``: each
+    and ``tasks_done`` by identifier; ``events``: what happened in the step; ``links``: the
+    pairs of robots (indices from 0) the true communication graph joins; ``models``: each
     robot's Kripke model (immutable, so held by reference)."""
 
     time: float
@@ -90,6 +91,7 @@ class StepRecord:
     tasks_done: frozenset[int]
     events: tuple[str, ...]
     models: tuple[KripkeModel, ...]
+    links: tuple[tuple[int, int], ...] = ()
 
 
 def planners_disagree(planners: list[RobotPlanner]) -> bool:
@@ -108,7 +110,9 @@ def planners_disagree(planners: list[RobotPlanner]) -> bool:
 
 
 def step_record(now: float, poses: np.ndarray, planners: list[RobotPlanner], connected: bool,
-            seen: np.ndarray, done: set[int], events: list[str]) -> StepRecord:
+                seen: np.ndarray, done: set[int], events: list[str],
+                links: tuple[tuple[int, int], ...] = ()) -> StepRecord:
+    """The record of a step: the true state handed in, and what each planner decided."""
     team = planners[0].grid
     for planner in planners[1:]:
         team = team.merged_with(planner.grid)
@@ -125,7 +129,8 @@ def step_record(now: float, poses: np.ndarray, planners: list[RobotPlanner], con
         tasks_known=frozenset().union(*(p.tasks for p in planners)),
         tasks_done=frozenset(done),
         events=tuple(events) + tuple(f"A{p.robot}: {entry}" for p in planners for entry in p.log),
-        models=tuple(p.epistemic.model for p in planners))
+        models=tuple(p.epistemic.model for p in planners),
+        links=tuple(sorted((min(a, b), max(a, b)) for a, b in links)))
 
 
 def progress_bar() -> Any:
