@@ -101,3 +101,4 @@ nav:
       - epiplan.planner: api/epiplan.planner.md
       - epiplan.sim: api/epiplan.sim.md
       - epiplan.missions: api/epiplan.missions.md
+      - epiplan.irsim_bridge: api/epiplan.irsim_bridge.md

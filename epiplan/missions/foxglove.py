@@ -21,18 +21,24 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["FRAME", "LOG_INFO", "LOG_WARNING", "SCHEMAS", "color", "cylinder", "grid", "line",
-           "log", "pose", "pose_in_frame", "scene_entity", "scene_update", "sphere", "text",
-           "timestamp"]
+__all__ = ["FRAME", "LINE_LIST", "LINE_STRIP", "LOG_INFO", "LOG_WARNING", "SCHEMAS", "color",
+           "cylinder", "grid", "line", "log", "pose", "pose_in_frame", "scene_entity",
+           "scene_update", "sphere", "text", "timestamp"]
 
 FRAME = "map"
 """The frame of every message: the mission's map, metres, x right, y up, origin at a corner."""
 
-LOG_INFO, LOG_WARNING = 2, 3
-"""foxglove.Log levels (its LogLevel enumeration)."""
+LOG_INFO = 2
+"""foxglove.Log's level INFO (its LogLevel enumeration)."""
 
-LINE_STRIP, LINE_LOOP, LINE_LIST = 0, 1, 2
-"""foxglove.LinePrimitive types."""
+LOG_WARNING = 3
+"""foxglove.Log's level WARNING."""
+
+LINE_STRIP = 0
+"""foxglove.LinePrimitive's type LINE_STRIP: the points joined in order."""
+
+LINE_LIST = 2
+"""foxglove.LinePrimitive's type LINE_LIST: the points joined in pairs."""
 
 _UINT8 = 1  # foxglove.PackedElementField's NumericType
 
