@@ -4,8 +4,11 @@ Worlds are drawn with their name and true atoms (events with their name, precond
 assignments), designated ones with a double border, one
 colour per agent; knowledge edges are solid, belief edges dashed. For partitions (S5) the
 reflexive loops are left implicit and each block is drawn as undirected edges between its
-members. SVG and PNG go through Graphviz's ``dot`` program when it is installed, otherwise
-through matplotlib and networkx.
+members. A model whose worlds differ in at most four atoms is laid out as the cube of its
+valuations (:mod:`del_core.render_layout`), and the edges of several agents between the same
+two nodes are one edge labelled with all of them in DOT. SVG and PNG go through Graphviz
+when it is installed, otherwise through matplotlib (outside pyplot: a user's backend is left
+alone) and networkx.
 
 >>> import numpy as np
 >>> from del_core.models.kripke import KripkeModel
@@ -34,6 +37,7 @@ from del_core.files import write_atomically
 from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation
+from del_core.render_layout import merged_edges, valuation_positions
 
 __all__ = ["to_dot", "picture", "render", "svg", "RenderError"]
 
@@ -43,6 +47,7 @@ PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e
 MAX_RENDERED_WORLDS = 400
 #: A DOT file with more edges than this takes minutes and gigabytes to write; counted first.
 MAX_DOT_EDGES = 1_000_000
+_CUBE_LABEL = 16  # the valuation cube for labels this short (longer ones would overlap there)
 
 
 class RenderError(DelError):
@@ -64,6 +69,7 @@ class _Drawing:
     agents: tuple[str, ...]
     knowledge: Mapping[str, Relation]
     belief: Mapping[str, Relation]
+    positions: np.ndarray | None = None  # the cube of the valuations, when there is one
 
     @property
     def size(self) -> int:
@@ -77,8 +83,10 @@ def _drawing(model: KripkeModel | EventModel) -> _Drawing:
                         model.knowledge, model.belief)
     if isinstance(model, KripkeModel):
         labels = tuple(_world_label(model, world) for world in range(model.n_worlds))
+        short = max(len(line) for label in labels for line in label.split("\n")) <= _CUBE_LABEL
         return _Drawing("worlds", labels, frozenset(model.designated), model.agents,
-                        model.knowledge, model.belief)
+                        model.knowledge, model.belief,
+                        valuation_positions(model) if short else None)
     raise RenderError(f"cannot draw {type(model).__name__}: expected a KripkeModel or an "
                       "EventModel")
 
@@ -140,18 +148,29 @@ def _edge_label(agent: str, is_belief: bool) -> str:
     return ("B " if is_belief else "") + agent
 
 
+_DOT_INCHES = 2.4  # a unit of the valuation cube, in Graphviz's inches
+
+
 def to_dot(model: KripkeModel | EventModel) -> str:
-    """The model (a Kripke model or an event model) as Graphviz DOT text."""
+    """The model (a Kripke model or an event model) as Graphviz DOT text; a model with a
+    valuation cube pins its worlds there (``pos``, drawn by neato)."""
     drawing = _drawing(model)
     lines = [f"digraph {'model' if drawing.kind == 'worlds' else 'event_model'} {{",
              "  node [shape=ellipse, fontname=Helvetica];",
              "  edge [fontname=Helvetica, fontsize=10];"]
+    if drawing.positions is not None:
+        lines.append("  graph [layout=neato, splines=true];")
     for node, label in enumerate(drawing.labels):
         shape = ", peripheries=2" if node in drawing.designated else ""
+        if drawing.positions is not None:
+            x, y = _DOT_INCHES * drawing.positions[node]
+            shape += f', pos="{x:.3f},{y:.3f}!"'
         lines.append(f"  w{node} [label={_quote(label)}{shape}];")
-    for source, target, agent, colour, undirected, is_belief in _labelled_edges(drawing):
-        attributes = [f"label={_quote(_edge_label(agent, is_belief))}",
-                      f"color={_quote(colour)}", f"fontcolor={_quote(colour)}"]
+    for source, target, agents, colours, undirected, is_belief in merged_edges(
+            _labelled_edges(drawing)):
+        text = ", ".join(_edge_label(agent, is_belief) for agent in agents)
+        attributes = [f"label={_quote(text)}", f"color={_quote(':'.join(colours))}",
+                      f"fontcolor={_quote(colours[0] if len(colours) == 1 else '#333333')}"]
         if undirected:
             attributes.append("dir=none")
         if is_belief:
@@ -193,16 +212,21 @@ def _figure(drawing: _Drawing):
 
 
 def _canvas(drawing: _Drawing, edges: list):
-    """The figure, its axes, the nodes' positions (a spring layout) and the layout's span: a
-    figure sized for a grid of about sqrt(n) labels a side, with room between them."""
-    import matplotlib.pyplot as plt
+    """The figure, its axes, the nodes' positions (the valuation cube, or a spring layout) and
+    the layout's span: a figure sized for a grid of about sqrt(n) labels a side, with room
+    between them."""
     import networkx as nx
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    graph = nx.Graph()
-    graph.add_nodes_from(range(drawing.size))
-    graph.add_edges_from((s, t) for s, t, *_ in edges if s != t)
-    positions = (nx.spring_layout(graph, seed=0, k=2.0 / np.sqrt(drawing.size))
-                 if drawing.size > 1 else {0: np.zeros(2)})
+    if drawing.positions is not None:
+        positions = dict(enumerate(drawing.positions))
+    else:
+        graph = nx.Graph()
+        graph.add_nodes_from(range(drawing.size))
+        graph.add_edges_from((s, t) for s, t, *_ in edges if s != t)
+        positions = (nx.spring_layout(graph, seed=0, k=2.0 / np.sqrt(drawing.size))
+                     if drawing.size > 1 else {0: np.zeros(2)})
     # Room for the labels: a grid of about sqrt(n) boxes a side, each as wide as the widest
     # label and as tall as the tallest, with as much space again between them.
     lines = [label.split("\n") for label in drawing.labels]
@@ -211,7 +235,9 @@ def _canvas(drawing: _Drawing, edges: list):
     across = np.sqrt(drawing.size)
     width = min(24.0, max(4.0, across * 2.0 * (0.075 * widest + 0.3)))
     height = min(24.0, max(4.0, across * 2.0 * (0.17 * tallest + 0.3)))
-    figure, axes = plt.subplots(figsize=(width, height))
+    figure = Figure(figsize=(width, height))
+    FigureCanvasAgg(figure)  # its own canvas: no pyplot, no backend switch
+    axes = figure.add_subplot()
     points = np.array([positions[node] for node in range(drawing.size)], dtype=float)
     low, high = points.min(axis=0), points.max(axis=0)
     span = float(max(high - low)) or 1.0
@@ -300,28 +326,29 @@ class _Boxes:
 
     def _draw_loop(self, node: int, colour: str, style: str, text: str):
         """A small circle (round on screen: its radius in data units per axis) at the box's
-        top right corner, the next loop of the node beside it; returns its label."""
+        top right corner, the next loop of the node above it, each label right of its loop
+        (so that labels never run into one another); returns its label."""
         from matplotlib.patches import Ellipse
 
         seen = self.pair_count.get((node, node), 0)
         self.pair_count[(node, node)] = seen + 1
         rx, ry = np.abs(self.to_data.transform((_LOOP_PIXELS, _LOOP_PIXELS))
                         - self.to_data.transform((0.0, 0.0)))
-        centre = self.corner(node) + np.array([rx * (0.6 + 2.4 * seen), 0.0])
+        centre = self.corner(node) + np.array([rx * 0.6, ry * 2.4 * seen])
         self.axes.add_patch(Ellipse(tuple(centre), 2 * rx, 2 * ry, fill=False, ec=colour,
                                     ls=style, lw=1.0, zorder=2))
-        return self.axes.text(centre[0] + 1.2 * rx, centre[1] + ry, text, color=colour,
-                              fontsize=_FONT_SIZE - 1, zorder=5)
+        return self.axes.text(centre[0] + 1.3 * rx, centre[1], text, color=colour,
+                              va="center", fontsize=_FONT_SIZE - 1, zorder=5)
 
 
 def _legend(axes, drawing: _Drawing):
     """The agents' colours (and the dashes of belief), outside the drawing, right of it."""
-    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
 
-    handles = [plt.Line2D([], [], color=PALETTE[i % len(PALETTE)], label=agent)
+    handles = [Line2D([], [], color=PALETTE[i % len(PALETTE)], label=agent)
                for i, agent in enumerate(drawing.agents)]
     if any(agent in drawing.belief for agent in drawing.agents):
-        handles.append(plt.Line2D([], [], color="black", ls="--", label="belief (B)"))
+        handles.append(Line2D([], [], color="black", ls="--", label="belief (B)"))
     return axes.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
                        borderaxespad=0.0, fontsize=_FONT_SIZE, frameon=False)
 
@@ -350,14 +377,10 @@ def _draw_with_matplotlib(drawing: _Drawing, fmt: str) -> bytes:
 
     matplotlib = require("matplotlib", "render",
                          "drawing a model without Graphviz's dot program")
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     with matplotlib.rc_context({"svg.fonttype": "none"}):  # SVG text stays text
         figure, _ = _figure(drawing)
         buffer = io.BytesIO()
         figure.savefig(buffer, format=fmt, bbox_inches="tight")
-        plt.close(figure)
     return buffer.getvalue()
 
 

@@ -261,7 +261,12 @@ def _sweep(args: argparse.Namespace) -> int:
                 group = f"{counted(robots, 'robot')}, {comm_range:g} m, " + counted(failures,
                                                                                      "failure")
                 print(f"{group}: {claim.text}: {verdict} ({claim.evidence})")
-    for path in write_report(out, rows, goal=config.coverage_goal, figures=not args.no_plots):
+    def making(path: Path) -> None:  # the report takes seconds: say what it is doing
+        sys.stderr.write(f"epiplan sweep: writing {path}\n")
+        sys.stderr.flush()
+
+    for path in write_report(out, rows, goal=config.coverage_goal, figures=not args.no_plots,
+                             on_file=making):
         print(f"wrote {path}")
     return 0
 
@@ -300,17 +305,29 @@ def _demo() -> int:
           f"at {scenario.failures[0].time:g} s):")
     header = f"{'method':<10} {'time (s)':>8} {'complete':>8} {'coverage':>8} {'tasks':>5} " \
              f"{'rendezvous':>10} {'collisions':>10}"
-    rows, curves = [header], {}
+    rows, curves, records = [header], {}, {}
     for method in ("epistemic", "connected", "ideal"):
         recorder = MissionRecorder(scenario, config, out=out / method, animate=False)
         result = recorder.run(method, progress=True)
-        curves[method] = result.coverage_curve
+        curves[method], records[method] = result.coverage_curve, recorder.records
         rows.append(f"{method:<10} {result.mission_time:>8g} {str(result.complete).lower():>8} "
                     f"{result.coverage:>8.1%} {result.tasks_done:>2}/{result.tasks_total:<2} "
                     f"{result.rendezvous:>10} {result.collisions:>10}")
-    from epiplan.missions.plots import save_coverage_plot
+        if method == "epistemic":
+            marks = recorder.marks()
+    from epiplan.missions.moments import mission_moments
+    from epiplan.missions.plots import save_comparison, save_coverage_plot
 
-    save_coverage_plot(curves, out / "coverage.png", goal=config.coverage_goal)
+    moments = mission_moments(records["epistemic"])
+    shown = {kind: next((m for m in moments if m.kind == kind), None)
+             for kind in ("failure", "meeting", "reunion")}
+    columns = sorted((m.time, m.label) for m in shown.values() if m is not None)
+    columns.append((max(r[-1].time for r in records.values()), "end"))
+    save_comparison(records, scenario, config, out / "comparison.png",
+                    [time for time, _ in columns], [label for _, label in columns])
+    save_coverage_plot(curves, out / "coverage.png", goal=config.coverage_goal,
+                       title=f"Coverage on one map: seed {scenario.seed}, 2 robots, 1 failure",
+                       marks=marks)
     print("\n".join(rows))
-    print(f"pictures: {out}/<method>/snapshots.png, {out}/coverage.png")
+    print(f"pictures: {out}/comparison.png, {out}/coverage.png, {out}/<method>/snapshots.png")
     return 0

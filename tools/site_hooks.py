@@ -3,12 +3,16 @@ made at build time (see :mod:`sitegen`)."""
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 from mkdocs.config.defaults import MkDocsConfig
 from mkdocs.structure.files import File, Files, InclusionLevel
 from mkdocs.structure.pages import Page
 from sitegen import api_reference, cli_reference, pictures, repository_files
+
+_LOG = logging.getLogger("mkdocs.hooks.site")  # mkdocs shows its loggers' INFO lines
+_PAGES: dict[str, int] = {}  # the pages to build, and how many have been read
 
 
 def _root(config: MkDocsConfig) -> Path:
@@ -35,9 +39,15 @@ def on_files(files: Files, config: MkDocsConfig) -> Files:
         files.append(File.generated(config, f"{repository_files.FOLDER}/{path}",
                                     abs_src_path=str(root / path),
                                     inclusion=InclusionLevel.NOT_IN_NAV))
+    _PAGES.clear()
+    _PAGES.update(total=len(files.documentation_pages()), read=0)
+    _LOG.info("building %d pages (API reference, pictures drawn now: about half a minute)",
+              _PAGES["total"])
     return files
 
 
 def on_page_markdown(markdown: str, page: Page, **kwargs: object) -> str:
-    """Point links to repository files at the site's copies."""
+    """Point links to repository files at the site's copies (and say which page is read)."""
+    _PAGES["read"] = _PAGES.get("read", 0) + 1
+    _LOG.info("page %d of %d: %s", _PAGES["read"], _PAGES.get("total", 0), page.file.src_uri)
     return repository_files.relinked(markdown, page.file.src_uri)

@@ -29,7 +29,6 @@ __all__ = ["SIMULATORS", "MissionRecorder"]
 SIMULATORS = ("builtin", "irsim")
 """The simulators a mission runs in: ours (``epiplan.sim``), or IR-SIM through the bridge."""
 
-_KEEP_EVERY = 4  # records kept for pictures: one a second at 0.25 s steps
 
 
 class MissionRecorder:
@@ -84,10 +83,17 @@ class MissionRecorder:
 
             recording = McapRecording(self.scenario, self.config)
 
+        every = max(1, round(1.0 / self.config.time_step))
+
+        latest: list[StepRecord] = []
+
         def on_step(record: StepRecord) -> None:
-            if self.out is not None and (len(self.records) == 0 or round(
-                    record.time / self.config.time_step) % _KEEP_EVERY == 0):
-                self.records.append(record)
+            latest[:] = [record]
+            if self.out is not None and (
+                    not self.records or record.events or record.connected != self.records[
+                        -1].connected or record.anchors != self.records[-1].anchors
+                    or round(record.time / self.config.time_step) % every == 0):
+                self.records.append(record)  # a second apart, and every step with an event
             if trace is not None:
                 trace.write(json.dumps(_trace_line(record)) + "\n")
             if index is not None:
@@ -102,6 +108,9 @@ class MissionRecorder:
                              on_step=on_step if (self.out or trace or index or recording)
                              else None,
                              progress=progress)
+        if self.out is not None and latest and (not self.records
+                                                or self.records[-1] is not latest[0]):
+            self.records.append(latest[0])  # the pictures end where the mission ended
         files = [(path, stream.getvalue().encode("utf-8")) for path, stream in (
             (self.trace, trace), (self.dump_models and self.dump_models / "index.tsv", index))
             if stream is not None]
@@ -118,7 +127,7 @@ class MissionRecorder:
         if self.record is not None:
             self.written.append(self.record)
         if self.out is not None:
-            self._pictures(result)
+            self._pictures(result, progress)
         return result
 
     def _dump(self, record: StepRecord, last: list[KripkeModel | None], counts: list[int],
@@ -135,25 +144,43 @@ class MissionRecorder:
             events = "; ".join(e for e in record.events if e.startswith(f"A{i + 1}: "))
             index.write(f"{name}\tA{i + 1}\t{record.time:g}\t{events or 'start'}\n")
 
-    def _pictures(self, result: MissionResult) -> None:
-        from epiplan.missions.plots import save_animation, save_coverage_plot, save_snapshots
+    def _pictures(self, result: MissionResult, progress: bool) -> None:
+        from epiplan.missions.plots import (
+            mission_title,
+            save_animation,
+            save_coverage_plot,
+            save_snapshots,
+        )
 
         assert self.out is not None
         scenario_path = self.out / "scenario.json"
         save_scenario(self.scenario, scenario_path)
         self.written.append(scenario_path)
+        title = mission_title(result.method, self.scenario)
+        if self.simulator == "irsim":
+            title += " (IR-SIM)"
         if self.records:
             snapshots = self.out / "snapshots.png"
-            save_snapshots(self.records, self.scenario, self.config, snapshots)
+            save_snapshots(self.records, self.scenario, self.config, snapshots, title=title)
             self.written.append(snapshots)
         coverage = self.out / "coverage.png"
         save_coverage_plot({result.method: result.coverage_curve}, coverage,
-                           goal=self.config.coverage_goal)
+                           goal=self.config.coverage_goal, title=title,
+                           marks=self.marks())
         self.written.append(coverage)
         if self.animate and self.records:
             animation = self.out / "mission.gif"
-            save_animation(self.records, self.scenario, self.config, animation, every=2)
+            save_animation(self.records, self.scenario, self.config, animation, title=title,
+                           progress=progress)
             self.written.append(animation)
+
+    def marks(self) -> dict[str, list[float]]:
+        """The times of the failures and the reunions in the records kept (for coverage)."""
+        from epiplan.missions.moments import mission_moments
+
+        moments = mission_moments(self.records)
+        return {kind: [m.time for m in moments if m.kind == kind]
+                for kind in ("failure", "reunion")}
 
 
 def _trace_line(record: StepRecord) -> dict[str, Any]:

@@ -74,7 +74,9 @@ class StepRecord:
     for a task; ``connected``: the whole team is connected; ``team_map``: the ``CellState`` of
     every cell on the team's maps merged; ``seen``: cells any lidar has seen; ``tasks_known``
     and ``tasks_done`` by identifier; ``events``: what happened in the step; ``links``: the
-    pairs of robots (indices from 0) the true communication graph joins; ``models``: each
+    pairs of robots (indices from 0) the true communication graph joins; ``waiting``: per robot,
+    the anchor of the meeting in its grace period (its anchor particles met and wait), or None;
+    ``models``: each
     robot's Kripke model (immutable, so held by reference)."""
 
     time: float
@@ -92,6 +94,7 @@ class StepRecord:
     events: tuple[str, ...]
     models: tuple[KripkeModel, ...]
     links: tuple[tuple[int, int], ...] = ()
+    waiting: tuple[int | None, ...] = ()
 
 
 def planners_disagree(planners: list[RobotPlanner]) -> bool:
@@ -130,7 +133,9 @@ def step_record(now: float, poses: np.ndarray, planners: list[RobotPlanner], con
         tasks_done=frozenset(done),
         events=tuple(events) + tuple(f"A{p.robot}: {entry}" for p in planners for entry in p.log),
         models=tuple(p.epistemic.model for p in planners),
-        links=tuple(sorted((min(a, b), max(a, b)) for a, b in links)))
+        links=tuple(sorted((min(a, b), max(a, b)) for a, b in links)),
+        waiting=tuple(None if (pending := p.report().pending) is None else pending.anchor
+                      for p in planners))
 
 
 def progress_bar() -> Any:

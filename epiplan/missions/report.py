@@ -27,7 +27,7 @@ import math
 import os
 import statistics
 from collections import defaultdict
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -241,6 +241,9 @@ def save_comparison(rows: Sequence[Mapping[str, Any]], path: str | os.PathLike[s
             ax.set_ylabel("mission time (s)" if j == 0 else "")
             ax.grid(True, axis="y", linewidth=0.5, alpha=0.6)
             ax.tick_params(labelsize=8)
+    maps = len({int(r["map"]) for r in rows})
+    figure.suptitle(f"Mission time by method: {counted(maps, 'map')} "
+                    f"(box: quartiles, line: median)", fontsize=10)
     figure.savefig(os.fspath(path), dpi=110)
 
 
@@ -269,28 +272,36 @@ def save_coverage_curves(curves: Mapping[tuple, Sequence[Sequence[float]]],
         ax.set_ylim(0.0, 102.0)
         ax.grid(True, linewidth=0.5, alpha=0.6)
         ax.legend(fontsize=7, loc="lower right")
+    maps = len({key[0] for key in curves})
+    figure.suptitle(f"Median coverage over time: {counted(maps, 'map')}", fontsize=10)
     figure.savefig(os.fspath(path), dpi=110)
 
 
 def write_report(out: str | os.PathLike[str], rows: Sequence[Mapping[str, Any]],
-                 goal: float | None = None, figures: bool = True) -> list[Path]:
+                 goal: float | None = None, figures: bool = True,
+                 on_file: Callable[[Path], None] | None = None) -> list[Path]:
     """Write ``summary.md`` and (with ``figures``) ``comparison.png`` and ``coverage.png`` into
     ``out`` from the rows of ``results.csv`` and the curves of ``coverage.jsonl``; the files
-    written."""
+    written. ``on_file`` hears of each file before it is made (for progress messages)."""
     folder = Path(out)
     written = []
     from epiplan.missions.runner import read_curves
 
+    def starting(path: Path) -> Path:
+        if on_file is not None:
+            on_file(path)
+        return path
+
     curves = read_curves(folder / "coverage.jsonl")
-    summary = folder / "summary.md"
+    summary = starting(folder / "summary.md")
     summary.write_text(summary_markdown(rows, curves=curves, goal=goal) + "\n",
                        encoding="utf-8")
     written.append(summary)
     if not figures:
         return written
-    save_comparison(rows, folder / "comparison.png")
+    save_comparison(rows, starting(folder / "comparison.png"))
     written.append(folder / "comparison.png")
     if curves:
-        save_coverage_curves(curves, folder / "coverage.png", goal)
+        save_coverage_curves(curves, starting(folder / "coverage.png"), goal)
         written.append(folder / "coverage.png")
     return written

@@ -24,8 +24,8 @@ def small_model() -> KripkeModel:
 
 def test_dot_marks_designated_worlds_atoms_agents_and_beliefs():
     dot = to_dot(small_model())
-    assert 'w0 [label="w0\\np", peripheries=2];' in dot
-    assert 'w2 [label="w2\\np, q"];' in dot
+    assert 'w0 [label="w0\\np", peripheries=2, pos="2.400,0.000!"];' in dot
+    assert 'w2 [label="w2\\np, q", pos="2.400,2.400!"];' in dot
     # A partition block is one undirected edge, its reflexive loops left implicit.
     assert 'w0 -> w1 [label="a", color="#1f77b4", fontcolor="#1f77b4", dir=none];' in dot
     assert "w0 -> w0" not in dot and "w2 -> w2 [label=\"a\"" not in dot
@@ -182,3 +182,66 @@ def test_a_dot_file_with_millions_of_edges_is_refused_before_it_is_written():
     small = KripkeModel(("a",), names[:10], (), np.zeros((10, 0)), {"a": Partition.total(10)},
                         (0,))
     assert picture(small, "small.dot").count(b" -> ") == 45 <= MAX_DOT_EDGES
+
+
+def muddy_children(n: int = 3) -> KripkeModel:
+    from del_core.examples.muddy_children import initial_model
+
+    return initial_model(n)
+
+
+def test_worlds_that_differ_in_few_atoms_stand_on_the_cube_of_their_valuations():
+    from del_core.render_layout import valuation_positions
+
+    model = muddy_children()
+    points = valuation_positions(model)
+    assert points is not None and len({tuple(p) for p in points.round(6)}) == 8
+    for world, name in enumerate(model.world_names):  # w101: m0 and m2 true
+        bits = [int(model.valuation[world, k]) for k in range(3)]
+        expected = bits[0] * np.array([1.0, 0.0]) + bits[1] * np.array([0.0, 1.0]) + (
+            bits[2] * np.array([0.55, 0.4]))
+        assert np.allclose(points[world], expected), name
+    dot = to_dot(model)
+    assert "layout=neato" in dot and dot.count('!"]') == 8
+    # two worlds with one valuation, or five varying atoms: no cube
+    twins = KripkeModel(("a",), ("u", "v"), ("p",), np.array([[1], [1]]),
+                        {"a": Partition.total(2)}, (0,))
+    assert valuation_positions(twins) is None
+    assert valuation_positions(muddy_children(5)) is None
+    assert "layout=neato" not in to_dot(muddy_children(5))
+
+
+def test_edges_of_several_agents_between_the_same_worlds_are_one_labelled_edge():
+    model = KripkeModel(
+        ("a", "b"), ("w0", "w1"), ("p",), np.array([[1], [0]]),
+        {"a": Partition.total(2), "b": Partition.total(2)}, (0,),
+        belief={"a": SparseRelation.from_edges([(0, 0), (1, 0)], 2),
+                "b": SparseRelation.from_edges([(0, 0), (1, 1)], 2)})
+    dot = to_dot(model)
+    assert 'w0 -> w1 [label="a, b", color="#1f77b4:#d62728", fontcolor="#333333", ' \
+           'dir=none];' in dot
+    assert 'w0 -> w0 [label="B a, B b", color="#1f77b4:#d62728"' in dot
+    assert dot.count("w0 -> w0") == 1 and 'w1 -> w1 [label="B b", color="#d62728"' in dot
+
+
+def test_matplotlib_loop_labels_of_one_world_do_not_overlap():
+    model = KripkeModel(
+        ("a", "b", "c"), ("w0", "w1"), ("p",), np.array([[1], [0]]),
+        {agent: SparseRelation.from_edges([(0, 0), (1, 1)], 2) for agent in "abc"}, (0,))
+    figure, artists = _figure_of(model)
+    figure.canvas.draw()
+    boxes = [text.get_window_extent() for text in artists["edge_labels"]]
+    assert len(boxes) == 6
+    for i, first in enumerate(boxes):
+        for second in boxes[i + 1:]:
+            assert not first.overlaps(second)
+
+
+def test_drawing_without_graphviz_leaves_pyplot_and_the_backend_alone(monkeypatch):
+    import matplotlib
+    import matplotlib.pyplot as plt
+
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    backend, figures = matplotlib.get_backend(), plt.get_fignums()
+    assert picture(muddy_children(), "muddy.png").startswith(b"\x89PNG")
+    assert matplotlib.get_backend() == backend and plt.get_fignums() == figures

@@ -23,9 +23,12 @@ import ast
 import base64
 import html
 import io
+import logging
 from typing import Any
 
 __all__ = ["PictureError", "draw", "fence"]
+
+_LOG = logging.getLogger("mkdocs.hooks.pictures")  # mkdocs shows its loggers' INFO lines
 
 
 class PictureError(ValueError):
@@ -76,6 +79,7 @@ def draw(source: str) -> tuple[str, str]:
 
     matplotlib.use("Agg")
     caption = _caption(source)
+    _LOG.info("drawing the picture %r", caption)
     try:
         value = _value(source, caption)
     except PictureError:

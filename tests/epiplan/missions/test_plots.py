@@ -44,12 +44,11 @@ def test_draw_snapshot_adds_artists_and_colours_the_anchor_line(mission):
         ax = Figure().add_subplot()
         plots.draw_snapshot(ax, dataclasses.replace(record, connected=connected), scenario, CONFIG)
         assert len(ax.patches) + len(ax.lines) + len(ax.collections) > 0
-        assert len(ax.images) == 1
+        assert len(ax.images) == 2  # the map, and the unknown cells over the true outlines
         assert anchor_colour(ax) == colour
         assert ax.get_xlim() == (0.0, scenario.world.width)
         assert ax.get_ylim() == (0.0, scenario.world.height)
         assert ax.get_title() == f"t = {round(record.time, 2):g} s"
-        assert ax.get_legend() is not None
     assert plots.CONNECTED_COLOUR != plots.DISCONNECTED_COLOUR
 
 
@@ -76,7 +75,7 @@ def test_snapshots_at_given_times_show_the_nearest_records_with_their_titles(mis
     records, scenario, _ = mission
     drawn = []
     monkeypatch.setattr(plots, "draw_snapshot",
-                        lambda ax, record, *rest: drawn.append((record.time, rest[-1])))
+                        lambda ax, record, *rest: drawn.append((record.time, rest[2])))
     wanted = (records[1].time + 0.01, records[-1].time)
     plots.save_snapshots(records, scenario, CONFIG, tmp_path / "events.png", times=wanted,
                          titles=("a meeting", "the end"))
@@ -112,16 +111,20 @@ def test_save_coverage_plot_with_two_curves_and_a_goal(mission, tmp_path):
     assert "<svg" in (tmp_path / "coverage.svg").read_text(encoding="utf-8")
 
 
-def test_save_animation_writes_a_gif_with_one_frame_per_every_records(mission, tmp_path):
+def test_save_animation_writes_a_gif_840_px_wide_with_a_frame_a_second(mission, tmp_path,
+                                                                         capsys):
     records, scenario, _ = mission
-    short = records[:9]
-    plots.save_animation(short, scenario, CONFIG, tmp_path / "mission.gif", every=4, fps=5)
+    short = records[:9]  # 0.25 s to 2.25 s
+    plots.save_animation(short, scenario, CONFIG, tmp_path / "mission.gif", fps=5,
+                         title="a title", progress=True)
     data = (tmp_path / "mission.gif").read_bytes()
     assert data.startswith(b"GIF8")
     from PIL import Image
 
     with Image.open(tmp_path / "mission.gif") as image:
-        assert image.n_frames == 3  # records 0, 4 and 8
+        assert image.n_frames == 4  # 0.25 s, 1 s, 2 s and the last record
+        assert image.size[0] >= 800
+    assert capsys.readouterr().err == ""  # no bar when standard error is not a terminal
     with pytest.raises(plots.PlotError):
         plots.save_animation(short, scenario, CONFIG, tmp_path / "mission.png")
 
@@ -145,7 +148,7 @@ def test_without_matplotlib_the_error_names_the_render_extra(mission, monkeypatc
 
 
 def test_map_image_colours_the_cell_states():
-    image = plots._map_image(np.array([[0, 1, 2]], dtype=np.int8))
+    image = plots.map_image(np.array([[0, 1, 2]], dtype=np.int8))
     free, occupied, unknown = image[0]
     assert free.tolist() == [1.0, 1.0, 1.0]
     assert occupied.max() < unknown.min() < free.min()
