@@ -226,14 +226,21 @@ def _sweep(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     bars: list[Any] = []
+    terminal = bool(getattr(sys.stderr, "isatty", None) and sys.stderr.isatty())
+    done = [0]
 
     def start(outcome: Any) -> None:
+        done[0] = outcome.earlier
         bars.append(tqdm(total=total, initial=outcome.earlier, unit="mission",
-                         dynamic_ncols=True, file=sys.stderr))
+                         dynamic_ncols=True, file=sys.stderr, disable=not terminal))
 
     def advance(row: dict[str, Any]) -> None:
-        bars[0].set_postfix_str(f"map {row['map']} {row['method']} {row['failures']}f: "
-                                f"{row['mission_time']:g} s", refresh=False)
+        done[0] += 1
+        mission = (f"map {row['map']} {row['method']} {counted(int(row['failures']), 'failure')}"
+                   f": {row['mission_time']:g} s")
+        if not terminal:  # a log gets a line per mission, not a bar
+            sys.stderr.write(f"epiplan sweep: {done[0]} of {total} missions; {mission}\n")
+        bars[0].set_postfix_str(mission, refresh=False)
         bars[0].update()
 
     try:

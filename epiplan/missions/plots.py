@@ -271,9 +271,12 @@ def save_animation(records: Sequence[StepRecord], scenario: MissionScenario, con
 
 
 def _frames_bar(total: int, name: str) -> Any:
-    """A bar of the frames written, on standard error when it is a terminal."""
+    """A bar of the frames written, on standard error when it is a terminal (a line saying what
+    is written, otherwise)."""
     from tqdm import tqdm
 
     terminal = bool(getattr(sys.stderr, "isatty", None) and sys.stderr.isatty())
+    if not terminal:  # a log gets one line
+        sys.stderr.write(f"writing {name}: {total} frames\n")
     return tqdm(total=total, unit="frame", desc=f"writing {Path(name).name}", leave=False,
                 dynamic_ncols=True, disable=not terminal)

@@ -124,7 +124,8 @@ def test_save_animation_writes_a_gif_840_px_wide_with_a_frame_a_second(mission, 
     with Image.open(tmp_path / "mission.gif") as image:
         assert image.n_frames == 4  # 0.25 s, 1 s, 2 s and the last record
         assert image.size[0] >= 800
-    assert capsys.readouterr().err == ""  # no bar when standard error is not a terminal
+    # no bar when standard error is not a terminal: one line
+    assert capsys.readouterr().err == f"writing {tmp_path / 'mission.gif'}: 4 frames\n"
     with pytest.raises(plots.PlotError):
         plots.save_animation(short, scenario, CONFIG, tmp_path / "mission.png")
 

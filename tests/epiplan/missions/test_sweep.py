@@ -9,6 +9,7 @@ import dataclasses
 import io
 import json
 import shlex
+import sys
 from pathlib import Path
 
 import pytest
@@ -46,11 +47,12 @@ def cli_sweep(toy, tmp_path_factory) -> tuple[int, str, Path]:
     it printed and its folder. Its table is shared: one worker, a Dask cluster, a resumed
     sweep and a row run again alone are each compared with it."""
     out = tmp_path_factory.mktemp("cli") / "sweep"
-    printed = io.StringIO()
-    with contextlib.redirect_stdout(printed):
+    printed, said = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(printed), contextlib.redirect_stderr(said):
         status = main(["sweep", "--config", str(toy), "--maps", "2", "--failures", "0",
                        "--workers", "2", "--out", str(out)])
-    return status, printed.getvalue(), out
+    sys.stderr.write(said.getvalue())
+    return status, printed.getvalue(), out, said.getvalue()
 
 
 @pytest.fixture(scope="module")
@@ -77,8 +79,19 @@ def without_wall(rows):
                    for row in rows), key=repr)
 
 
+def test_a_sweep_in_a_log_says_each_mission_and_each_report_file(cli_sweep):
+    """Standard error is no terminal here: a line per mission, no bar, then the report's."""
+    *_, out, said = cli_sweep
+    lines = said.splitlines()
+    missions = [line for line in lines if " of 6 missions; map " in line]
+    assert len(missions) == 6 and missions[-1].startswith("epiplan sweep: 6 of 6 missions; ")
+    assert "0 failures: " in missions[0] and "\r" not in said
+    assert lines[-3:] == [f"epiplan sweep: writing {out / name}"
+                          for name in ("summary.md", "comparison.png", "coverage.png")]
+
+
 def test_the_cli_writes_the_table_the_summary_and_the_figures(cli_sweep):
-    status, printed, out = cli_sweep
+    status, printed, out, _ = cli_sweep
     assert status == 0
     assert "6 missions (6 run now, 0 found done)" in printed
     assert "epistemic beats connected: " in printed and "epistemic close to ideal" in printed
