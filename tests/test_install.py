@@ -98,3 +98,18 @@ def test_the_base_install_alone_runs_del_check(tmp_path):
                    "solve_assignment; print(solve_assignment(np.array([[1.0, 2.0], "
                    "[3.0, 1.0]])).owners.tolist())"], empty)
     assert (result.returncode, result.stdout) == (0, "[0, 1]\n"), result.stderr
+
+
+def test_every_package_on_disk_is_listed_for_the_wheel():
+    """pyproject.toml lists the packages by hand (the grammar folder is mapped): a package left
+    out would work in an editable install and be missing from a real one."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10: the planner extra's tomli
+        import tomli as tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "packages"]) - {"del_core.grammar"}
+    on_disk = {".".join(path.parent.relative_to(ROOT).parts)
+               for top in ("del_core", "epiplan") for path in (ROOT / top).rglob("__init__.py")}
+    assert on_disk == listed

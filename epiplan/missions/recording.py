@@ -30,7 +30,6 @@ SIMULATORS = ("builtin", "irsim")
 """The simulators a mission runs in: ours (``epiplan.sim``), or IR-SIM through the bridge."""
 
 
-
 class MissionRecorder:
     """Runs one mission of ``scenario`` and writes what was asked (module docstring).
 
@@ -82,9 +81,7 @@ class MissionRecorder:
             from epiplan.missions.mcap_recording import McapRecording
 
             recording = McapRecording(self.scenario, self.config)
-
         every = max(1, round(1.0 / self.config.time_step))
-
         latest: list[StepRecord] = []
 
         def on_step(record: StepRecord) -> None:
@@ -104,10 +101,9 @@ class MissionRecorder:
         runner = run_mission
         if self.simulator == "irsim":
             from epiplan.irsim_bridge import run_irsim_mission as runner
+        wanted = self.out or trace or index or recording
         result = runner(self.config, self.scenario, method, self.scenario.seed,
-                             on_step=on_step if (self.out or trace or index or recording)
-                             else None,
-                             progress=progress)
+                        on_step=on_step if wanted else None, progress=progress)
         if self.out is not None and latest and (not self.records
                                                 or self.records[-1] is not latest[0]):
             self.records.append(latest[0])  # the pictures end where the mission ended
