@@ -26,12 +26,18 @@ from typing import ClassVar
 
 from del_core.errors import BudgetError, ModelError
 
-__all__ = ["MAX_INPUT_SIZE", "MAX_WORLDS", "Budget", "ModelTooLargeError", "check_worlds"]
+__all__ = ["MAX_INPUT_SIZE", "MAX_VOCABULARY", "MAX_WORLDS", "Budget", "ModelTooLargeError",
+           "check_worlds"]
 
 #: The default limit on the size of one input (a model file, an event model, standard input):
 #: 256 MiB of JSON, eight times the largest model files the benchmarks write, and already a few
 #: gigabytes once decoded. Inputs are read no further than their limit.
 MAX_INPUT_SIZE = 256 * 2**20
+
+MAX_VOCABULARY = 20_000
+"""The most atoms a structure file or SMCDEL input may declare (``del-check --max-vocabulary``
+raises it): each atom is two BDD variables; 20,000 atoms take about 2 s to set up and 100,000
+about 30 s and 2 GB, so a larger vocabulary is refused before CUDD is asked for anything."""
 
 
 @dataclass(frozen=True)

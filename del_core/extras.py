@@ -15,6 +15,7 @@ del_core.extras.MissingExtraError: picture needs no_such_library, ... pip instal
 from __future__ import annotations
 
 import importlib
+import sys
 from types import ModuleType
 
 from del_core.errors import DelError
@@ -28,6 +29,11 @@ EXTRA_OF = {
 }
 """The extra that installs each optional library del_core uses."""
 
+_LEFT_OUT = {"dd": "networkx"}
+"""Libraries an optional one imports for features del_core never calls, kept out while it is
+imported: dd imports networkx only to export BDDs as graphs, and importing networkx is 0.13 s
+of the 0.4 s a ``del-check`` on a structure file spends starting up."""
+
 
 class MissingExtraError(DelError, ModuleNotFoundError):
     """An optional library is not installed; the message names the extra that installs it."""
@@ -40,7 +46,7 @@ def require(module: str, extra: str, needed_by: str) -> ModuleType:
     import failure inside it propagates unchanged.
     """
     try:
-        return importlib.import_module(module)
+        return _imported(module)
     except ModuleNotFoundError as error:
         if error.name is None or not (module == error.name
                                        or module.startswith(error.name + ".")):
@@ -50,3 +56,17 @@ def require(module: str, extra: str, needed_by: str) -> ModuleType:
             f"pip install 'epiplan[{extra}]'",
             name=module,
         ) from None
+
+
+def _imported(module: str) -> ModuleType:
+    """``module``, imported with the library :data:`_LEFT_OUT` names for it hidden (unless
+    something imported either already)."""
+    top = module.partition(".")[0]
+    hidden = _LEFT_OUT.get(top)
+    if hidden is None or hidden in sys.modules or top in sys.modules:
+        return importlib.import_module(module)
+    sys.modules[hidden] = None  # type: ignore[assignment]  # import fails: the library skips it
+    try:
+        return importlib.import_module(module)
+    finally:
+        del sys.modules[hidden]

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from del_core._version import __version__
-from del_core.budget import MAX_INPUT_SIZE, Budget
+from del_core.budget import MAX_INPUT_SIZE, MAX_VOCABULARY, Budget
 from del_core.messages import quoted, size_text
 
 __all__ = ["PROGRAM", "Step", "StepKind", "build_parser", "input_size", "world_count"]
@@ -56,14 +56,24 @@ def input_size(text: str) -> int:
     return int(digits) * _SIZE_UNITS[unit]
 
 
+def _positive(text: str, what: str) -> int:
+    """A positive whole number of ``what`` (``10_000_000`` and ``10,000,000`` allowed)."""
+    digits = text.strip().replace("_", "").replace(",", "")
+    if not digits.isdigit() or int(digits) == 0:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number of {what}, not "
+                                         f"{quoted(text)}")
+    return int(digits)
+
+
 def world_count(text: str) -> int:
     """The value of --max-worlds: a positive whole number (``10_000_000`` allowed), so large
     budgets can be written readably."""
-    digits = text.strip().replace("_", "").replace(",", "")
-    if not digits.isdigit() or int(digits) == 0:
-        raise argparse.ArgumentTypeError(f"expected a positive whole number of worlds, not "
-                                         f"{quoted(text)}")
-    return int(digits)
+    return _positive(text, "worlds")
+
+
+def atom_count(text: str) -> int:
+    """The value of --max-vocabulary: a positive whole number of atoms."""
+    return _positive(text, "atoms")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -112,5 +122,9 @@ def build_parser() -> argparse.ArgumentParser:
                         default=Budget().max_worlds,
                         help="load or build no model with more than N worlds, 20 N relation "
                         f"entries or 100 N valuation entries (default {Budget().max_worlds:,})")
+    parser.add_argument("--max-vocabulary", metavar="N", type=atom_count,
+                        default=MAX_VOCABULARY,
+                        help="read no structure file or SMCDEL input of more than N atoms "
+                        f"(default {MAX_VOCABULARY:,}; each atom is two BDD variables)")
     parser.set_defaults(steps=[])
     return parser

@@ -78,21 +78,23 @@ class LoadedInput:
 
 
 def load_input(source: str, backend: str, *, name: str | None = None,
-               max_input_size: int | None = None, budget: Budget | None = None) -> LoadedInput:
+               max_input_size: int | None = None, budget: Budget | None = None,
+               max_vocabulary: int | None = None) -> LoadedInput:
     """Read MODEL in whichever form it has (within the input limit and the size budget) and
     translate it for the chosen backend."""
-    from del_core.io.smcdel import SmcdelInput
+    from del_core.io.any_model import load_any_model_file
+    from del_core.io.reading import ModelFile
     from del_core.io.sources import MAX_INPUT_SIZE
-    from del_core.io.structures import StructureFile, load_any_model_file
 
     loaded = load_any_model_file(source, name=name, budget=budget, max_input_size=(
-        MAX_INPUT_SIZE if max_input_size is None else max_input_size))
-    if isinstance(loaded, SmcdelInput):
-        result = LoadedInput(loaded.structure, {}, loaded.queries)
-    elif isinstance(loaded, StructureFile):
-        result = LoadedInput(loaded.structure, loaded.event_models)
-    else:
+        MAX_INPUT_SIZE if max_input_size is None else max_input_size),
+        max_vocabulary=max_vocabulary)
+    if isinstance(loaded, ModelFile):  # an explicit model: nothing symbolic is imported
         result = LoadedInput(loaded.model, loaded.event_models)
+    elif hasattr(loaded, "queries"):  # SMCDEL input
+        result = LoadedInput(loaded.structure, {}, loaded.queries)
+    else:  # a structure file
+        result = LoadedInput(loaded.structure, loaded.event_models)
     from del_core.models.kripke import KripkeModel
 
     if backend == "symbolic" and isinstance(result.model, KripkeModel):
@@ -173,7 +175,7 @@ def load_plan(args: argparse.Namespace) -> Plan:
     budget = Budget(max_worlds=args.max_worlds)
     loaded = load_input(args.model, args.backend, name=None if args.model == "-" else
                         shown_path(args.model), max_input_size=args.max_input_size,
-                        budget=budget)
+                        budget=budget, max_vocabulary=args.max_vocabulary)
     event_models = _event_models(args, loaded)
     steps = _steps(args)
     formulas = tuple(

@@ -264,9 +264,26 @@ def _state(numbers: list[Any] | None) -> tuple[str, ...]:
     return tuple(variable_atom(n).name for n in (numbers or []))
 
 
-def smcdel_from_text(text: str, *, source: str = "<text>") -> SmcdelInput:
+def _vocabulary(numbers: Any, source: str, max_vocabulary: int | None) -> tuple[str, ...]:
+    """The atoms of VARS: each once, and no more than the vocabulary limit."""
+    from del_core.budget import MAX_VOCABULARY
+    from del_core.io.structures import vocabulary_limit
+    from del_core.io.validation import _Reader
+
+    vocabulary = _state(numbers)
+    vocabulary_limit(_Reader(source), len(vocabulary),
+                     MAX_VOCABULARY if max_vocabulary is None else max_vocabulary, "VARS")
+    if len(set(vocabulary)) != len(vocabulary):
+        repeated = next(v for v in vocabulary if vocabulary.count(v) > 1)
+        raise ModelError(f"{source}: VARS: variable {repeated[1:]} listed twice")
+    return vocabulary
+
+
+def smcdel_from_text(text: str, *, source: str = "<text>", max_vocabulary: int | None = None
+                     ) -> SmcdelInput:
     """Read SMCDEL input: its structure and queries. Errors are ``ModelError``s naming
-    ``source``, the line and the column."""
+    ``source``, the line and the column; more than ``max_vocabulary`` variables (default
+    ``del_core.budget.MAX_VOCABULARY``) are refused before any BDD is built."""
     from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
     from del_core.symbolic.structures import KnowledgeStructure
@@ -295,10 +312,7 @@ def smcdel_from_text(text: str, *, source: str = "<text>") -> SmcdelInput:
     numbers, law, *rest = tree.children
     observations = [item for item in rest if getattr(item, "data", None) == "obs_line"]
     jobs = [item for item in rest if getattr(item, "data", None) != "obs_line"]
-    vocabulary = _state(numbers)
-    if len(set(vocabulary)) != len(vocabulary):
-        repeated = next(v for v in vocabulary if vocabulary.count(v) > 1)
-        raise ModelError(f"{source}: VARS: variable {repeated[1:]} listed twice")
+    vocabulary = _vocabulary(numbers, source, max_vocabulary)
     observables: dict[str, tuple[str, ...]] = {}
     for line in observations:
         agent, observed = line.children

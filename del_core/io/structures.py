@@ -1,5 +1,5 @@
 """Knowledge-structure files (``docs/models.md``, "Knowledge structure"): validation and
-reading, and the one loader that tells the three kinds of model file apart.
+reading (``del_core.io.any_model`` tells the three kinds of model file apart).
 
 A file whose ``format`` is ``knowledge-structure`` holds a vocabulary, a law, each agent's
 observables and the actual state; ``belief-structure`` holds, instead of observables, each
@@ -26,17 +26,9 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
-from del_core.budget import Budget
+from del_core.budget import MAX_VOCABULARY
 from del_core.errors import DelError, ModelError
-from del_core.io.reading import ModelFile, _read_agents, _read_event_model, _read_model_file
-from del_core.io.sources import (
-    MAX_INPUT_SIZE,
-    Source,
-    _collection_paused,
-    _decode,
-    _read_text,
-    _source_name,
-)
+from del_core.io.reading import _read_agents, _read_event_model
 from del_core.io.validation import _child, _item, _Reader
 from del_core.messages import quoted
 from del_core.models.events import EventModel
@@ -45,10 +37,12 @@ from del_core.syntax.formula import Formula, is_name
 if TYPE_CHECKING:
     from del_core.symbolic.structures import Structure
 
-__all__ = ["FORMATS", "StructureFile", "load_any_model_file", "structure_file_from_dict"]
+__all__ = ["FORMATS", "MAX_VOCABULARY", "StructureFile", "structure_file_from_dict",
+           "vocabulary_limit"]
 
 FORMATS = ("knowledge-structure", "belief-structure")
 """The values of ``format`` that mark a structure file."""
+
 
 _KEYS = {
     "knowledge-structure": ("format", "agents", "vocabulary", "law", "observables", "beliefs",
@@ -122,14 +116,26 @@ def _relation(reader: _Reader, value: object, path: str, vocabulary: set[str]) -
     return formula
 
 
-def _read_structure_file(reader: _Reader, data: Mapping[str, Any]) -> StructureFile:
+def vocabulary_limit(reader: _Reader, count: int, limit: int, where: str = "vocabulary"
+                     ) -> None:
+    """Refuse a vocabulary of more than ``limit`` atoms, naming the limit and the flag."""
+    if count > limit:
+        raise reader.error(where, f"{count:,} atoms, more than the limit of {limit:,} (each "
+                           "atom is two BDD variables; del-check --max-vocabulary N, or "
+                           "max_vocabulary=N, raises it)")
+
+
+def _read_structure_file(reader: _Reader, data: Mapping[str, Any], max_vocabulary: int
+                         ) -> StructureFile:
+    kind = data["format"]
+    reader.keys(data, "", _KEYS[kind], _REQUIRED[kind])
+    if isinstance(data["vocabulary"], list):
+        vocabulary_limit(reader, len(data["vocabulary"]), max_vocabulary)
     from del_core.extras import require
 
     require("dd.cudd", "symbolic", "a knowledge-structure file")
     from del_core.symbolic.structures import BeliefStructure, KnowledgeStructure
 
-    kind = data["format"]
-    reader.keys(data, "", _KEYS[kind], _REQUIRED[kind])
     agents = _read_agents(reader, data["agents"], "agents")
     vocabulary = _atoms(reader, data["vocabulary"], "vocabulary", None)
     known = set(vocabulary)
@@ -193,44 +199,14 @@ def _relation_text(formula: Formula) -> str:
     return str(formula).replace("__primed", "'")
 
 
-def structure_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>"
-                             ) -> StructureFile:
-    """Validate a decoded structure file and build its structure; errors name ``source``."""
+def structure_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
+                             max_vocabulary: int = MAX_VOCABULARY) -> StructureFile:
+    """Validate a decoded structure file and build its structure; errors name ``source``. A
+    vocabulary of more than ``max_vocabulary`` atoms is refused before any BDD is built."""
     reader = _Reader(source)
     reader.object(data, "", "a JSON object (a knowledge structure)")
     kind = data.get("format")
     if kind not in FORMATS:
         raise reader.error("format", f"expected one of {', '.join(map(repr, FORMATS))}, got "
                            f"{kind!r}")
-    return _read_structure_file(reader, data)
-
-
-def _is_smcdel(text: str) -> bool:
-    """Whether the text is SMCDEL input: its first word, after comments, is ``VARS``."""
-    for line in text.splitlines():
-        stripped = line.split("--", 1)[0].strip()
-        if stripped:
-            return stripped.startswith("VARS")
-    return False
-
-
-def load_any_model_file(source: Source, *, name: str | None = None,
-                        max_input_size: int = MAX_INPUT_SIZE, budget: Budget | None = None
-                        ) -> object:
-    """Read a Kripke-model file (a ``ModelFile``), a structure file (a ``StructureFile``) or
-    SMCDEL input (an ``SmcdelInput``), told apart by their content; the limits as for
-    ``load_model_file``."""
-    display = _source_name(source, name)
-    text = _read_text(source, display, max_input_size)
-    if _is_smcdel(text):
-        from del_core.io.smcdel import smcdel_from_text
-
-        return smcdel_from_text(text, source=display)
-    with _collection_paused():
-        data = _decode(text, display)
-        reader = _Reader(display)
-        if isinstance(data, Mapping) and "format" in data:
-            return structure_file_from_dict(data, source=display)
-        loaded: ModelFile = _read_model_file(reader, data, budget or Budget())
-        del data
-    return loaded
+    return _read_structure_file(reader, data, max_vocabulary)

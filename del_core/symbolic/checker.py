@@ -114,9 +114,10 @@ class SymbolicChecker:
 
     def count(self, formula: Formula | str) -> int:
         """How many worlds satisfy the formula."""
+        from del_core.symbolic.counting import count_states
+
         structure = self._structure
-        return int(manager().count(structure.law & self.extension(formula),
-                                   len(structure.variables)))
+        return count_states(structure.law & self.extension(formula), structure.variables)
 
     def worlds_where(self, formula: Formula | str) -> tuple[str, ...]:
         """The names of the worlds where the formula holds, in binary order (for few)."""

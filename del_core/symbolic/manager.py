@@ -39,8 +39,9 @@ _CACHE = 1 << 18
 def manager() -> BDD:
     """The process's BDD manager, made on first use (reordering off)."""
     if not _MANAGER:
-        from dd import cudd
+        from del_core.extras import require
 
+        cudd = require("dd.cudd", "symbolic", "del_core.symbolic")
         bdd = cudd.BDD(memory_estimate=_MEMORY, initial_cache_size=_CACHE)
         bdd.configure(reordering=False)
         _MANAGER.append(bdd)
@@ -70,10 +71,9 @@ def fresh_names(role: str, size: int) -> tuple[str, ...]:
 
 
 def state_cube(values: Mapping[str, bool]) -> Function:
-    """The conjunction of the literals that fix each named variable to its value."""
-    bdd = manager()
-    result = bdd.true
-    for name, value in values.items():
-        variable = bdd.var(name)
-        result &= variable if value else ~variable
-    return result
+    """The conjunction of the literals that fix each named variable to its value (CUDD builds
+    it bottom up, in time linear in the variables: a conjunction taken top down is
+    quadratic, 5 s for 5,000 atoms)."""
+    if not values:
+        return manager().true
+    return manager().cube(dict(values))

@@ -70,8 +70,10 @@ class Structure:
 
     @property
     def n_worlds(self) -> int:
-        """How many states satisfy the law (exact below 2^53)."""
-        return int(manager().count(self.law, len(self.variables)))
+        """How many states satisfy the law (exactly, however many variables)."""
+        from del_core.symbolic.counting import count_states
+
+        return count_states(self.law, self.variables)
 
     @property
     def size(self) -> int:
@@ -240,4 +242,11 @@ class Structure:
     def __repr__(self) -> str:
         return (f"{type(self).__name__}(agents={list(self.agents)}, "
                 f"vocabulary={len(self.vocabulary)} atoms, hidden={len(self.hidden)}, "
-                f"worlds={manager().count(self.law, len(self.variables)):.6g})")
+                f"worlds={_shown_count(self.n_worlds)})")
+
+
+def _shown_count(count: int) -> str:
+    """A count for a repr: whole below a trillion, else its power of two."""
+    if count < 10**12:
+        return str(count)
+    return f"about 2^{count.bit_length() - 1}"

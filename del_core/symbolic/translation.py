@@ -147,8 +147,7 @@ def to_symbolic(model: KripkeModel) -> Structure:
 def to_explicit(structure: Structure, *, max_worlds: int | None = None) -> KripkeModel:
     """The Kripke model a structure describes, its worlds named as the structure names them,
     in binary order; refused with a ``ModelTooLargeError`` above the world budget."""
-    check_worlds(manager().count(structure.law, len(structure.variables)),
-                 "the structure's explicit model", max_worlds)
+    check_worlds(structure.n_worlds, "the structure's explicit model", max_worlds)
     bdd = manager()
     states = list(structure.states())
     variables = structure.variables
