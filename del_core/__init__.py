@@ -55,6 +55,8 @@ _EXPORTS = {
     "read_text": "del_core.io.sources",
     "save_event_model": "del_core.io",
     "save_model": "del_core.io",
+    "load_structure": "del_core.io",
+    "save_structure": "del_core.io",
     "from_indistinguishability": "del_core.models.builders",
     "from_observations": "del_core.models.builders",
     "announcement_event": "del_core.models.event_builders",

@@ -30,8 +30,8 @@ class Answer:
     explanation: object | None
 
 
-def write_outputs(model: KripkeModel, event_models: Mapping[str, EventModel],
-                   args: argparse.Namespace) -> None:
+def write_outputs(model: KripkeModel | None, event_models: Mapping[str, EventModel],
+                  args: argparse.Namespace, *, saved_text: str | None = None) -> None:
     """Write the saved model and the picture together or not at all: both are made in memory
     first, then written through temporary files that replace the targets only once both are
     complete and both targets were checked (regular files or new ones, not the same file
@@ -39,18 +39,24 @@ def write_outputs(model: KripkeModel, event_models: Mapping[str, EventModel],
     to standard output instead).
 
     The saved file carries the event models formulas could name (MODEL's ``event_models`` and
-    ``--events``), so it answers formulas as this command did."""
+    ``--events``), so it answers formulas as this command did; ``saved_text``, when given, is
+    the file to save instead of the model's (a structure file), and ``model`` is then needed
+    only for the picture."""
     files: list[tuple[str, bytes]] = []
-    model_text = None
-    if args.save_model:
+    model_text = saved_text
+    if args.save_model and model_text is None:
         from del_core.io import dumps_model
 
+        assert model is not None
         model_text = dumps_model(model, event_models=event_models)
+    if args.save_model:
+        assert model_text is not None
         if args.save_model != "-":
             files.append((args.save_model, model_text.encode("utf-8")))
     if args.render:
         from del_core.render import picture
 
+        assert model is not None
         files.append((args.render, picture(model, args.render)))
     if files:
         from del_core.files import write_files_atomically

@@ -1,8 +1,9 @@
 """``del-check`` on knowledge structures: the answers of the symbolic checker.
 
-On a structure, ``--worlds``, ``--explain``, ``--render``, ``--save-model`` and ``--minimize``
-need the worlds listed: they work up to :data:`LISTING_LIMIT` worlds and are refused, naming
-the size, above it (``--json`` then gives ``"worlds": null``). The queries of SMCDEL input are
+On a structure, ``--save-model`` writes a structure file (any size), and ``--worlds``,
+``--explain``, ``--render`` and ``--minimize`` need the worlds listed: they work up to
+:data:`LISTING_LIMIT` worlds and are refused, naming the size, above it (``--json`` then gives
+``"worlds": null``). The queries of SMCDEL input are
 answered first, one line each, then the formulas of the command line.
 """
 
@@ -96,8 +97,7 @@ def run_symbolic(plan: Plan, args: argparse.Namespace, out: TextIO) -> int:
     structure, _ = apply_steps(plan)
     listing = [option for option, wanted in (("--worlds", args.worlds),
                                              ("--explain", args.explain),
-                                             ("--render", args.render),
-                                             ("--save-model", args.save_model)) if wanted]
+                                             ("--render", args.render)) if wanted]
     explicit_model = _listable(structure, listing[0]) if listing else None
     bdd = manager()
     if args.world is not None:
@@ -129,8 +129,13 @@ def run_symbolic(plan: Plan, args: argparse.Namespace, out: TextIO) -> int:
         except DelError as error:
             raise UsageError(f"{plan.formula_label(index)}: {error}") from None
         answers.append(Answer(formula, holds, worlds, explanation))  # type: ignore[arg-type]
-    if explicit_model is not None:
-        write_outputs(explicit_model, plan.event_models, args)
+    if explicit_model is not None or args.save_model:
+        saved = None
+        if args.save_model:
+            from del_core.io.structure_writing import dumps_structure
+
+            saved = dumps_structure(structure, event_models=plan.event_models)
+        write_outputs(explicit_model, plan.event_models, args, saved_text=saved)
     if args.json:  # one array: the queries' records, then the formulas'
         from del_core.io.writing import json_text
 

@@ -63,6 +63,13 @@ _EXPORTS = {
     "model_to_dict": "writing",
     "save_event_model": "writing",
     "save_model": "writing",
+    "StructureFile": "structures",
+    "load_structure": "structures",
+    "load_structure_file": "structures",
+    "structure_file_from_dict": "structures",
+    "dumps_structure": "structure_writing",
+    "save_structure": "structure_writing",
+    "structure_to_dict": "structure_writing",
 }
 
 if TYPE_CHECKING:
@@ -77,6 +84,13 @@ if TYPE_CHECKING:
         model_from_dict,
     )
     from del_core.io.sources import MAX_INPUT_SIZE, Source
+    from del_core.io.structure_writing import dumps_structure, save_structure, structure_to_dict
+    from del_core.io.structures import (
+        StructureFile,
+        load_structure,
+        load_structure_file,
+        structure_file_from_dict,
+    )
     from del_core.io.writing import (
         dumps_event_model,
         dumps_model,
@@ -106,6 +120,13 @@ __all__ = [
     "dumps_event_model",
     "save_model",
     "save_event_model",
+    "StructureFile",
+    "load_structure",
+    "load_structure_file",
+    "structure_file_from_dict",
+    "structure_to_dict",
+    "dumps_structure",
+    "save_structure",
 ]
 
 

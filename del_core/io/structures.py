@@ -29,26 +29,29 @@ from typing import TYPE_CHECKING, Any
 from del_core.budget import MAX_VOCABULARY
 from del_core.errors import DelError, ModelError
 from del_core.io.reading import _read_agents, _read_event_model
+from del_core.io.sources import MAX_INPUT_SIZE, Source
 from del_core.io.validation import _child, _item, _Reader
 from del_core.messages import quoted
 from del_core.models.events import EventModel
 from del_core.syntax.formula import Formula, is_name
 
 if TYPE_CHECKING:
+    from dd.cudd import Function
+
     from del_core.symbolic.structures import Structure
 
-__all__ = ["FORMATS", "MAX_VOCABULARY", "StructureFile", "structure_file_from_dict",
-           "vocabulary_limit"]
+__all__ = ["FORMATS", "MAX_VOCABULARY", "StructureFile", "load_structure",
+           "load_structure_file", "structure_file_from_dict", "vocabulary_limit"]
 
 FORMATS = ("knowledge-structure", "belief-structure")
 """The values of ``format`` that mark a structure file."""
 
 
 _KEYS = {
-    "knowledge-structure": ("format", "agents", "vocabulary", "law", "observables", "beliefs",
-                            "actual", "event_models"),
-    "belief-structure": ("format", "agents", "vocabulary", "law", "relations", "beliefs",
-                         "actual", "event_models"),
+    "knowledge-structure": ("format", "agents", "vocabulary", "hidden", "law", "observables",
+                            "beliefs", "actual", "designated", "event_models", "bdd"),
+    "belief-structure": ("format", "agents", "vocabulary", "hidden", "law", "relations",
+                         "beliefs", "actual", "designated", "event_models", "bdd"),
 }
 _REQUIRED = {
     "knowledge-structure": ("format", "agents", "vocabulary", "law", "observables"),
@@ -125,43 +128,86 @@ def vocabulary_limit(reader: _Reader, count: int, limit: int, where: str = "voca
                            "max_vocabulary=N, raises it)")
 
 
-def _read_structure_file(reader: _Reader, data: Mapping[str, Any], max_vocabulary: int
-                         ) -> StructureFile:
-    kind = data["format"]
-    reader.keys(data, "", _KEYS[kind], _REQUIRED[kind])
-    if isinstance(data["vocabulary"], list):
-        vocabulary_limit(reader, len(data["vocabulary"]), max_vocabulary)
-    from del_core.extras import require
+class _Functions:
+    """How one file's functions are read: formulas over the vocabulary, the hidden labels and
+    (in relations) their primed twins, or rows of the file's node table."""
 
-    require("dd.cudd", "symbolic", "a knowledge-structure file")
-    from del_core.symbolic.structures import BeliefStructure, KnowledgeStructure
+    def __init__(self, reader: _Reader, data: Mapping[str, Any], vocabulary: list[str],
+                 hidden: list[str]) -> None:
+        from del_core.symbolic.manager import declare, fresh_names, primed
 
-    agents = _read_agents(reader, data["agents"], "agents")
-    vocabulary = _atoms(reader, data["vocabulary"], "vocabulary", None)
-    known = set(vocabulary)
-    law = _boolean(reader, reader.formula(data["law"], "law"), "law")
-    from del_core.syntax.analysis import atom_keys
+        declare(vocabulary)
+        secret = fresh_names("h", len(hidden))
+        self.reader = reader
+        self.hidden = secret
+        self.names = dict(zip(vocabulary, vocabulary, strict=True)) | dict(
+            zip(hidden, secret, strict=True))
+        self.twins = self.names | {primed(name): primed(variable)
+                                   for name, variable in self.names.items()}
+        self.nodes = []
+        if "bdd" in data:
+            from del_core.symbolic.function_json import read_nodes
 
-    outside = sorted(atom_keys(law) - known)
-    if outside:
-        raise reader.error("law", f"atom {quoted(outside[0])} is not in the vocabulary")
-    per_agent = "observables" if kind == "knowledge-structure" else "relations"
-    entries = reader.object(data[per_agent], per_agent, "an object (agent -> "
-                            f"{'atoms' if per_agent == 'observables' else 'formula'})")
+            try:
+                self.nodes = read_nodes(data["bdd"], self.twins)
+            except ModelError as error:
+                place, _, reason = str(error).partition(": ")
+                raise reader.error(place, reason) from None
+
+    def law(self, value: object, path: str) -> Function:
+        """A formula over the variables (``law``, ``designated``)."""
+        if isinstance(value, dict):
+            return self._row(value, path)
+        from del_core.symbolic.boolean import boolean_function
+        from del_core.syntax.analysis import atom_keys
+
+        formula = _boolean(self.reader, self.reader.formula(value, path), path)
+        outside = sorted(atom_keys(formula) - set(self.names))
+        if outside:
+            raise self.reader.error(path, f"atom {quoted(outside[0])} is not in the vocabulary")
+        return boolean_function(formula, frozenset(self.names), self.names)
+
+    def relation(self, value: object, path: str) -> Function:
+        """A formula over the variables and their primed twins (relations, beliefs)."""
+        if isinstance(value, dict):
+            return self._row(value, path)
+        from del_core.symbolic.boolean import boolean_function
+
+        formula = _relation(self.reader, value, path, set(self.names))
+        plain = {name.replace("'", "__primed"): variable
+                 for name, variable in self.twins.items()}
+        return boolean_function(formula, frozenset(plain), plain)
+
+    def _row(self, value: object, path: str) -> Function:
+        from del_core.symbolic.function_json import read_function
+
+        try:
+            return read_function(value, self.nodes, self.twins, path)
+        except ModelError as error:
+            place, _, reason = str(error).partition(": ")
+            raise self.reader.error(place, reason) from None
+
+
+def _agent_entries(reader: _Reader, data: Mapping[str, Any], key: str, agents: tuple[str, ...],
+                   required: bool) -> dict[str, Any]:
+    """The object ``key`` (agent -> entry), every agent named known, each agent present when
+    ``required``."""
+    if key not in data:
+        return {}
+    what = {"observables": "atoms", "relations": "formula", "beliefs": "formula"}[key]
+    entries = reader.object(data[key], key, f"an object (agent -> {what})")
     for agent in entries:
         if agent not in agents:
-            raise reader.error(_child(per_agent, agent), f"unknown agent {agent!r}")
-    for agent in agents:
-        if agent not in entries:
-            raise reader.error(per_agent, f"agent {agent!r} has no {per_agent[:-1]}")
-    beliefs: dict[str, Formula] = {}
-    if "beliefs" in data:
-        given = reader.object(data["beliefs"], "beliefs", "an object (agent -> formula)")
-        for agent, value in given.items():
-            if agent not in agents:
-                raise reader.error(_child("beliefs", agent), f"unknown agent {agent!r}")
-            beliefs[agent] = _relation(reader, value, _child("beliefs", agent), known)
-    actual = (_atoms(reader, data["actual"], "actual", known) if "actual" in data else None)
+            raise reader.error(_child(key, agent), f"unknown agent {agent!r}")
+    if required:
+        for agent in agents:
+            if agent not in entries:
+                raise reader.error(key, f"agent {agent!r} has no {key[:-1]}")
+    return dict(entries)
+
+
+def _read_event_models(reader: _Reader, data: Mapping[str, Any], agents: tuple[str, ...]
+                       ) -> dict[str, EventModel]:
     event_models: dict[str, EventModel] = {}
     if "event_models" in data:
         models = reader.object(data["event_models"], "event_models",
@@ -172,31 +218,90 @@ def _read_structure_file(reader: _Reader, data: Mapping[str, Any], max_vocabular
                                    "are [A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
             event_models[name] = _read_event_model(reader, entry, _child("event_models", name),
                                                    agents)
-    try:
-        belief = {agent: _relation_text(formula) for agent, formula in beliefs.items()}
-        if kind == "knowledge-structure":
-            observables = {agent: _atoms(reader, entries[agent], _child("observables", agent),
-                                         known) for agent in agents}
-            structure: Structure = KnowledgeStructure(vocabulary, law, observables, actual,
-                                                      belief=belief)
-        else:
-            relations = {agent: _relation_text(_relation(reader, entries[agent],
-                                                         _child("relations", agent), known))
-                         for agent in agents}
-            structure = BeliefStructure(vocabulary, law, relations, actual, belief=belief)
-    except ModelError as error:
-        message = str(error)
-        if message.startswith(f"{reader.source}: "):
-            raise  # the reader's own error, which names the file already
-        place, _, reason = message.partition(": ")
-        if place in ("law", "actual"):
-            raise reader.error(place, reason) from None
-        raise reader.error("", message) from None
+    return event_models
+
+
+def _hidden_labels(reader: _Reader, data: Mapping[str, Any], known: set[str]) -> list[str]:
+    """The hidden variables' labels: plain names, none of them an atom of the vocabulary."""
+    if "hidden" not in data:
+        return []
+    labels = _atoms(reader, data["hidden"], "hidden", None)
+    for position, label in enumerate(labels):
+        if label in known or not is_name(label):
+            raise reader.error(_item("hidden", position), f"{quoted(label)} is "
+                               + ("an atom of the vocabulary" if label in known
+                                  else "not a plain name ([A-Za-z][A-Za-z0-9_]*)"))
+    return labels
+
+
+def _designated(reader: _Reader, data: Mapping[str, Any], functions: _Functions,
+                known: set[str], law: Function) -> Function:
+    """The designated states: ``actual`` (one state of the vocabulary), ``designated`` (a
+    function) or, without either, every state of the law."""
+    from del_core.symbolic.manager import manager, state_cube
+
+    if "actual" in data and "designated" in data:
+        raise reader.error("designated", "give actual or designated, not both")
+    if "designated" in data:
+        designated = functions.law(data["designated"], "designated") & law
+        if designated == manager().false:
+            raise reader.error("designated", "no state of the law is designated")
+        return designated
+    if "actual" not in data:
+        return law
+    if functions.hidden:
+        raise reader.error("actual", "a structure with hidden variables names its designated "
+                           "states by designated")
+    true = set(_atoms(reader, data["actual"], "actual", known))
+    cube = state_cube({name: name in true for name in functions.names})
+    if (cube & law) == manager().false:
+        raise reader.error("actual", f"the state where exactly {sorted(true)} hold does not "
+                           "satisfy the law")
+    return cube
+
+
+def _read_structure_file(reader: _Reader, data: Mapping[str, Any], max_vocabulary: int
+                         ) -> StructureFile:
+    kind = data["format"]
+    reader.keys(data, "", _KEYS[kind], _REQUIRED[kind])
+    if isinstance(data["vocabulary"], list):
+        vocabulary_limit(reader, len(data["vocabulary"]), max_vocabulary)
+    from del_core.extras import require
+
+    require("dd.cudd", "symbolic", "a knowledge-structure file")
+    from del_core.symbolic.manager import manager
+    from del_core.symbolic.structures import BeliefStructure, KnowledgeStructure
+
+    agents = _read_agents(reader, data["agents"], "agents")
+    vocabulary = _atoms(reader, data["vocabulary"], "vocabulary", None)
+    known = set(vocabulary)
+    hidden = _hidden_labels(reader, data, known)
+    functions = _Functions(reader, data, vocabulary, hidden)
+    law = functions.law(data["law"], "law")
+    if law == manager().false:
+        shown = data["law"] if isinstance(data["law"], str) else "the law"
+        raise reader.error("law", f"{shown} is unsatisfiable (the structure would have no "
+                           "world)")
+    per_agent = "observables" if kind == "knowledge-structure" else "relations"
+    entries = _agent_entries(reader, data, per_agent, agents, required=True)
+    belief = {agent: functions.relation(value, _child("beliefs", agent)) for agent, value
+              in _agent_entries(reader, data, "beliefs", agents, required=False).items()}
+    designated = _designated(reader, data, functions, known, law)
+    event_models = _read_event_models(reader, data, agents)
+    variables = vocabulary + hidden
+    if kind == "knowledge-structure":
+        observables = {agent: [functions.names[name] for name in _atoms(
+            reader, entries[agent], _child("observables", agent), set(variables))]
+            for agent in agents}
+        structure: Structure = KnowledgeStructure(
+            vocabulary, law, observables, hidden=functions.hidden, designated=designated,
+            belief=belief)
+    else:
+        relations = {agent: functions.relation(entries[agent], _child("relations", agent))
+                     for agent in agents}
+        structure = BeliefStructure(vocabulary, law, relations, hidden=functions.hidden,
+                                    designated=designated, belief=belief)
     return StructureFile(structure, event_models)
-
-
-def _relation_text(formula: Formula) -> str:
-    return str(formula).replace("__primed", "'")
 
 
 def structure_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
@@ -210,3 +315,25 @@ def structure_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",
         raise reader.error("format", f"expected one of {', '.join(map(repr, FORMATS))}, got "
                            f"{kind!r}")
     return _read_structure_file(reader, data, max_vocabulary)
+
+
+def load_structure_file(source: Source, *, name: str | None = None,
+                        max_input_size: int = MAX_INPUT_SIZE,
+                        max_vocabulary: int = MAX_VOCABULARY) -> StructureFile:
+    """Read a structure file (a path, an open file or ``-``): the structure and its event
+    models; errors as for ``structure_file_from_dict``, naming ``name`` or the path."""
+    from del_core.io.sources import _collection_paused, _decode, _read_text, _source_name
+
+    display = _source_name(source, name)
+    text = _read_text(source, display, max_input_size)
+    with _collection_paused():
+        data = _decode(text, display)
+    return structure_file_from_dict(data, source=display, max_vocabulary=max_vocabulary)
+
+
+def load_structure(source: Source, *, name: str | None = None,
+                   max_input_size: int = MAX_INPUT_SIZE,
+                   max_vocabulary: int = MAX_VOCABULARY) -> Structure:
+    """The structure of a structure file (``save_structure`` writes them)."""
+    return load_structure_file(source, name=name, max_input_size=max_input_size,
+                               max_vocabulary=max_vocabulary).structure

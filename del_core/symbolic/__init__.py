@@ -17,6 +17,7 @@ from del_core.extras import require
 require("dd.cudd", "symbolic", "del_core.symbolic")
 
 from del_core.symbolic.checker import SymbolicChecker  # noqa: E402
+from del_core.symbolic.comparison import same_structure  # noqa: E402
 from del_core.symbolic.structures import (  # noqa: E402
     BeliefStructure,
     KnowledgeStructure,
@@ -31,6 +32,7 @@ __all__ = [
     "Structure",
     "SymbolicChecker",
     "announce",
+    "same_structure",
     "to_explicit",
     "to_symbolic",
     "transform",

@@ -18,14 +18,14 @@ that an update changes) have names beginning with ``#``, which no atom key can.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from itertools import count
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from dd.cudd import BDD, Function
 
-__all__ = ["declare", "fresh_names", "manager", "primed", "state_cube"]
+__all__ = ["declare", "fresh_names", "fresh_names_near", "manager", "primed", "state_cube"]
 
 _MANAGER: list[Any] = []
 _FRESH = count()
@@ -67,6 +67,27 @@ def fresh_names(role: str, size: int) -> tuple[str, ...]:
     stamp = next(_FRESH)
     names = tuple(f"#{stamp}.{role}{index}" for index in range(size))
     declare(names)
+    return names
+
+
+def fresh_names_near(role: str, anchors: Sequence[str | None]) -> tuple[str, ...]:
+    """As :func:`fresh_names`, one name per anchor, each placed in the variable order right
+    below its anchor variable (after the twin, and after the names placed there before it),
+    or last where the anchor is None: an update's variables go where its law ties them to
+    the structure's, which keeps the law's BDD small (b_i <-> m_i for 20 pairs: linear
+    interleaved, 2^20 nodes with the new variables last)."""
+    stamp = next(_FRESH)
+    names = tuple(f"#{stamp}.{role}{index}" for index in range(len(anchors)))
+    bdd = manager()
+    below: dict[str, str] = {}
+    for name, anchor in zip(names, anchors, strict=True):
+        if anchor is None or anchor not in bdd.vars:
+            declare([name])
+            continue
+        level = bdd.level_of_var(below.get(anchor, primed(anchor))) + 1
+        bdd.insert_var(name, level)
+        bdd.insert_var(primed(name), level + 1)
+        below[anchor] = primed(name)
     return names
 
 

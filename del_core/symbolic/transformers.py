@@ -13,6 +13,15 @@ to the states before it, for one event: ``[E:e]ψ`` is pre(e) → back(ψ, e).
 >>> after = update(light, flip)
 >>> after.check("on & K_a on"), len(after.hidden), after.n_worlds
 (True, 1, 2)
+
+A symbolic event model is applied without listing its events: here a coin is tossed (event
+atom ``x``), the new value of ``on`` is the coin's, and only ``a`` sees the coin.
+
+>>> from del_core.models.symbolic_events import KnowledgeTransformer
+>>> toss = KnowledgeTransformer(["a"], ["x"], "true", observables={"a": ["x"]},
+...                             postconditions={"on": "x"})
+>>> update(light, toss).check("Kw_a on"), update(light, toss).n_worlds
+(True, 4)
 """
 
 from __future__ import annotations
@@ -21,6 +30,7 @@ from collections.abc import Mapping
 
 from del_core.errors import UpdateError
 from del_core.models.events import EventModel
+from del_core.models.symbolic_events import SymbolicEventModel
 from del_core.symbolic.checker import SymbolicChecker
 from del_core.symbolic.manager import manager
 from del_core.symbolic.product import Product, transform
@@ -30,11 +40,26 @@ from del_core.syntax.formula import Formula, as_formula
 __all__ = ["Product", "announce", "transform", "update"]
 
 
-def update(structure: Structure, event_model: EventModel, *, event: str | None = None,
+def update(structure: Structure, event_model: EventModel | SymbolicEventModel, *,
+           event: str | None = None,
            event_models: Mapping[str, EventModel] | None = None) -> Structure:
-    """The public update F ⊗ E with every designated event of E, or the one named ``event``.
+    """The update F ⊗ E with every designated event of E, or the one named ``event``; E is an
+    event model or a symbolic one (a knowledge or belief transformer, applied without listing
+    its events).
 
     Raises ``UpdateError`` when no designated state survives or when the agents differ."""
+    if isinstance(event_model, SymbolicEventModel):
+        if event is not None:
+            raise UpdateError(f"a symbolic event model's events have no names ({event!r}): "
+                              "its designated formula chooses them")
+        from del_core.symbolic.transformer_product import transform_symbolic
+
+        checker = SymbolicChecker(structure, event_models)
+        after = transform_symbolic(structure, event_model, checker.extension)
+        if after.designated == manager().false:
+            raise UpdateError("no designated world survives: the event law holds for no "
+                              "designated event at any designated world")
+        return after
     if event is not None:
         event_model = event_model.with_designated([event])
     checker = SymbolicChecker(structure, event_models)

@@ -75,15 +75,30 @@ def test_a_hundred_children_are_checked_symbolically(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("option", [["--worlds"], ["--explain"], ["--render", "x.dot"],
-                                    ["--save-model", "x.json"], ["--minimize"]])
+                                    ["--minimize"]])
 def test_listing_options_refuse_large_structures_naming_the_size(capsys, tmp_path, option):
     path = write(tmp_path, muddy_structure(30))
-    if option[0] in ("--render", "--save-model"):
+    if option[0] == "--render":
         option = [option[0], str(tmp_path / option[1])]
     status, out, err = run(capsys, path, "K_c0 m0", *option)
     assert (status, out) == (2, "")
     assert f"{option[0]} needs the worlds listed" in err and "1,073,741,824 worlds" in err
-    assert not (tmp_path / "x.json").exists() and not (tmp_path / "x.dot").exists()
+    assert not (tmp_path / "x.dot").exists()
+
+
+def test_a_large_updated_structure_is_saved_as_a_structure_file(capsys, tmp_path):
+    path = write(tmp_path, muddy_structure(30))
+    saved = tmp_path / "after.json"
+    father = " | ".join(f"m{i}" for i in range(30))
+    nobody = " & ".join(f"!Kw_c{i} m{i}" for i in range(30))
+    steps = ["--announce", father, "--announce", nobody, "--announce", nobody]
+    status, out, _ = run(capsys, path, *steps, "--save-model", str(saved), "K_c0 m0")
+    assert (status, out) == (1, "false\n")
+    data = json.loads(saved.read_text())
+    assert data["format"] == "knowledge-structure" and "worlds" not in data
+    again = run(capsys, path, *steps, "--announce", nobody, "E_{c0,c1} (m0 | m1)", "Kw_c5 m5")
+    assert run(capsys, str(saved), "--announce", nobody, "E_{c0,c1} (m0 | m1)",
+               "Kw_c5 m5") == again
 
 
 def test_json_of_a_large_structure_has_no_world_list(capsys, tmp_path):
