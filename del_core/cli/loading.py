@@ -62,9 +62,21 @@ def _split_update(text: str, label: str) -> tuple[str, str | None]:
 
 
 def _load_event_file(path: str, max_input_size: int) -> EventModel:
-    from del_core.io import load_event_model
+    """An event-model file (a symbolic one is for ``--update`` only: formulas name events)."""
+    from del_core.models.events import EventModel
 
-    return load_event_model(path, name=shown_path(path), max_input_size=max_input_size)
+    event_model = _load_update_file(path, max_input_size)
+    if not isinstance(event_model, EventModel):
+        raise UsageError(f"{shown_path(path)}: a symbolic event model's events have no names "
+                         "for [E:e] to use (apply it with --update FILE)")
+    return event_model
+
+
+def _load_update_file(path: str, max_input_size: int) -> object:
+    """An event-model file or a symbolic event-model file, for ``--update``."""
+    from del_core.io.any_model import load_any_event_model
+
+    return load_any_event_model(path, name=shown_path(path), max_input_size=max_input_size)
 
 
 @dataclass(frozen=True)
@@ -159,8 +171,11 @@ def _steps(args: argparse.Namespace) -> tuple[tuple[str, StepKind, object], ...]
         else:
             label = f"--update {shown_path(step.text)} (step {index})"
             path, event = _split_update(step.text, label)
-            event_model = _load_event_file(path, args.max_input_size)
+            event_model = _load_update_file(path, args.max_input_size)
             if event is not None:
+                if hasattr(event_model, "to_event_model"):
+                    raise UsageError(f"{label}: a symbolic event model's events have no names "
+                                     f"({quoted(event)}): its designated formula chooses them")
                 try:
                     event_model.event(event)
                 except DelError as error:

@@ -32,6 +32,8 @@ def _explicit_step(plan: Plan) -> _Step:
             return announce(model, payload, event_models=plan.event_models,  # type: ignore[arg-type]
                             budget=plan.budget)
         event_model, event = payload  # type: ignore[misc]
+        if hasattr(event_model, "to_event_model"):  # a symbolic event model: list its events
+            event_model = event_model.to_event_model()
         return product_update(model, event_model, event=event,  # type: ignore[arg-type]
                               event_models=plan.event_models, budget=plan.budget)
 

@@ -1,5 +1,6 @@
-"""The one loader that tells the three kinds of model file apart: a Kripke-model file, a
-structure file (``"format"`` key) and SMCDEL input (first word ``VARS``). An explicit model's
+"""The loaders that tell the kinds of file apart: a Kripke-model file, a structure file
+(``"format"`` key) and SMCDEL input (first word ``VARS``); an event-model file and a symbolic
+event-model file (``"format"`` key). An explicit model's
 file imports nothing of the symbolic backend: the structure and SMCDEL readers are imported
 only for a file that needs them.
 """
@@ -20,7 +21,7 @@ from del_core.io.sources import (
 )
 from del_core.io.validation import _Reader
 
-__all__ = ["load_any_model_file"]
+__all__ = ["load_any_event_model", "load_any_model_file"]
 
 
 def _is_smcdel(text: str) -> bool:
@@ -56,3 +57,19 @@ def load_any_model_file(source: Source, *, name: str | None = None,
         loaded: ModelFile = _read_model_file(reader, data, budget or Budget())
         del data
     return loaded
+
+
+def load_any_event_model(source: Source, *, name: str | None = None,
+                         max_input_size: int = MAX_INPUT_SIZE) -> object:
+    """Read an event-model file (an ``EventModel``) or a symbolic event-model file (a
+    ``SymbolicEventModel``: its ``format`` is ``knowledge-transformer`` or
+    ``belief-transformer``), told apart by their content."""
+    display = _source_name(source, name)
+    data = _decode(_read_text(source, display, max_input_size), display)
+    if isinstance(data, Mapping) and "format" in data:
+        from del_core.io.symbolic_events import symbolic_event_model_from_dict
+
+        return symbolic_event_model_from_dict(data, source=display)
+    from del_core.io.reading import _read_event_model
+
+    return _read_event_model(_Reader(display), data, "")

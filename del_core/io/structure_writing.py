@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 
     from del_core.symbolic.structures import Structure
 
-__all__ = ["dumps_structure", "save_structure", "structure_to_dict"]
+__all__ = ["dumps_structure", "json_layout", "save_structure", "structure_to_dict"]
 
 _SHORT = 60
 """The longest nested value (with its indent) written on one line."""
@@ -55,8 +55,8 @@ def _single_state(structure: Structure, designated: Function) -> list[str] | Non
 
 
 def structure_to_dict(structure: Structure, *,
-                      event_models: Mapping[str, object] | None = None) -> dict[str, Any]:
-    """The structure (and its event models, explicit or symbolic) as the dict of a structure
+                      event_models: Mapping[str, EventModel] | None = None) -> dict[str, Any]:
+    """The structure (and the event models its formulas may name) as the dict of a structure
     file."""
     from del_core.symbolic.function_json import FunctionWriter
     from del_core.symbolic.manager import primed
@@ -90,26 +90,16 @@ def structure_to_dict(structure: Structure, *,
         else:
             data["designated"] = writer.entry(structure.designated)
     if event_models:
-        data["event_models"] = {name: _event_model_dict(model)
+        from del_core.io.writing import event_model_to_dict
+
+        data["event_models"] = {name: event_model_to_dict(model)
                                 for name, model in event_models.items()}
     if writer.nodes:
         data["bdd"] = writer.nodes
     return data
 
 
-def _event_model_dict(model: object) -> dict[str, Any]:
-    """An event model's entry: the event-model file's dict, or a symbolic event model's."""
-    if isinstance(model, EventModel):
-        from del_core.io.writing import event_model_to_dict
-
-        return event_model_to_dict(model)
-    to_dict = getattr(model, "to_dict", None)
-    if to_dict is None:
-        raise TypeError(f"not an event model: {type(model).__name__}")
-    return to_dict()  # type: ignore[no-any-return]
-
-
-def _layout(value: object, depth: int) -> str:
+def json_layout(value: object, depth: int) -> str:
     """JSON with one member of each object per line, and arrays on one line unless they hold
     arrays or objects (node table rows, event lists), then one item per line; a value nested
     in the file that fits in a short line stays on it."""
@@ -118,25 +108,25 @@ def _layout(value: object, depth: int) -> str:
     if depth > 0 and len(compact) + depth <= _SHORT:
         return compact
     if isinstance(value, dict) and value:
-        members = [f"{pad}{json.dumps(key)}: {_layout(item, depth + 1)}"
+        members = [f"{pad}{json.dumps(key)}: {json_layout(item, depth + 1)}"
                    for key, item in value.items()]
         return "{\n" + ",\n".join(members) + "\n" + " " * depth + "}"
     if isinstance(value, list) and any(isinstance(item, (list, dict)) for item in value):
         items = [pad + (json.dumps(item, ensure_ascii=False) if isinstance(item, list)
-                        else _layout(item, depth + 1)) for item in value]
+                        else json_layout(item, depth + 1)) for item in value]
         return "[\n" + ",\n".join(items) + "\n" + " " * depth + "]"
     return json.dumps(value, ensure_ascii=False)
 
 
 def dumps_structure(structure: Structure, *,
-                    event_models: Mapping[str, object] | None = None) -> str:
+                    event_models: Mapping[str, EventModel] | None = None) -> str:
     """The structure file's text: deterministic JSON, one member per line, one node table row
     per line."""
-    return _layout(structure_to_dict(structure, event_models=event_models), 0) + "\n"
+    return json_layout(structure_to_dict(structure, event_models=event_models), 0) + "\n"
 
 
 def save_structure(structure: Structure, target: str | os.PathLike | IO[str], *,
-                   event_models: Mapping[str, object] | None = None) -> None:
+                   event_models: Mapping[str, EventModel] | None = None) -> None:
     """Write the structure as a structure file; loading it gives the same structure.
     ``target`` is a path (written atomically), ``"-"`` (stdout) or a text stream."""
     from del_core.io.writing import _write_atomically

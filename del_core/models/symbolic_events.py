@@ -226,6 +226,10 @@ class SymbolicEventModel:
             for agent, value in (belief or {}).items()}))
         return known
 
+    def changed_atoms(self) -> set[str]:
+        """Every atom a postcondition assigns (as ``EventModel.changed_atoms``)."""
+        return set(self.postconditions)
+
     def check_agents(self, agents: Iterable[str]) -> None:
         """An ``UpdateError`` unless the transformer's agents are ``agents`` (a structure's)."""
         difference = agents_difference(self.agents, agents)

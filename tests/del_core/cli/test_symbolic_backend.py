@@ -230,3 +230,31 @@ def test_the_installed_command_reads_structures_from_standard_input():
                              "symbolic"], input=text, capture_output=True, text=True,
                             check=False)
     assert (result.returncode, result.stdout, result.stderr) == (0, "true\n", "")
+
+
+PEEK = str(Path(__file__).parents[3] / "examples" / "peek_c1.json")
+PEEK_FORMULAS = ("K_c1 m1", "K_c0 (Kw_c1 m1)", "K_c2 m1", "C_{c0,c2} (Kw_c1 m1)", "K_c0 m0")
+
+
+@pytest.mark.parametrize("backend", ["auto", "explicit", "symbolic"])
+def test_a_symbolic_event_model_updates_either_backend_alike(capsys, backend):
+    status, out, err = run(capsys, STRUCTURE, "--backend", backend, "--update", PEEK,
+                           *PEEK_FORMULAS)
+    assert (status, out, err) == (1, "true\ntrue\ntrue\ntrue\nfalse\n", "")
+
+
+def test_a_symbolic_event_model_is_not_named_in_formulas(capsys):
+    status, _, err = run(capsys, STRUCTURE, "--events", f"P={PEEK}", "K_c0 m0")
+    assert status == 2 and "have no names for [E:e] to use (apply it with --update FILE)" in err
+    status, _, err = run(capsys, STRUCTURE, "--update", f"{PEEK}:x1", "K_c0 m0")
+    assert status == 2 and "its designated formula chooses them" in err
+
+
+def test_a_bad_symbolic_event_model_names_the_file_and_place(capsys, tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"format": "knowledge-transformer", "agents": ["c0"],
+                               "event_vocabulary": ["x"], "law": "K_c0 x",
+                               "observables": {"c0": []}}))
+    status, out, err = run(capsys, STRUCTURE, "--update", str(bad), "m0")
+    assert (status, out) == (2, "")
+    assert "bad.json: law: event atom 'x' inside K_c0 x" in err
