@@ -10,8 +10,10 @@ in one run, in-process, medians of repeats:
   ∀(V \\ O_i)(θ → φ), Kw as two of them, announcements as θ ∧ φ), with reordering off and on;
 * symbolic with CUDD's dynamic reordering switched on.
 
-Then dining cryptographers (n = 50: structure, announcements, the anonymity check) and whole
-``del-check`` processes on a knowledge-structure file (start-up included).
+Then dining cryptographers (n = 50: structure, announcements, the anonymity check), symbolic
+event models on muddy n = 40 (k event bits, 2^k events, applied without listing them, and the
+same event model listed), structure files written and read, and whole ``del-check`` processes
+on a knowledge-structure file (start-up included).
 
 Run: ``python benchmarks/bench_symbolic.py [n ...]`` (default 10 14 18 20 40 60 100; the
 explicit backend up to n = 20).
@@ -168,10 +170,67 @@ def del_check_table(sizes: list[int]) -> None:
                   f"difference {process - in_process:+.3f})", flush=True)
 
 
+def told_transformer(n: int, bits: int):
+    """The first ``bits`` children each learn privately whether they are muddy: event atoms
+    b_i <-> m_i, child i observing b_i (2^bits events)."""
+    from del_core.models.symbolic_events import KnowledgeTransformer
+
+    return KnowledgeTransformer(
+        [f"c{i}" for i in range(n)], [f"b{i}" for i in range(bits)],
+        " & ".join(f"(b{i} <-> m{i})" for i in range(bits)),
+        observables={f"c{i}": [f"b{i}"] if i < bits else [] for i in range(n)})
+
+
+def transformer_table(n: int, bit_counts: list[int]) -> None:
+    """A symbolic event model on muddy children, against the same event model listed."""
+    from del_core.symbolic.transformers import update
+
+    print(f"\nSymbolic event models on muddy n = {n}: the first k children learn privately "
+          "whether they are muddy (2^k events; seconds, medians)")
+    print(f"{'k':>4} {'events':>9} {'update':>9} {'+ check':>9} {'listed':>9}")
+    children = muddy_children.knowledge_structure(n)
+    knows = lambda k: " & ".join(f"K_c{i} m{i}" for i in range(k))  # noqa: E731
+    for k in bit_counts:
+        told = told_transformer(n, k)
+        applied = median_seconds(lambda told=told: update(children, told), 5)
+
+        def checked(told=told, k=k):
+            assert update(children, told).check(knows(k))
+
+        with_check = median_seconds(checked, 5)
+        listed = "-"
+        if k <= 10:
+            event_model = told.to_event_model()
+            listed = f"{median_seconds(lambda e=event_model: update(children, e), 3):9.3f}"
+        print(f"{k:>4} {2 ** k:>9,} {applied:9.3f} {with_check:9.3f} {listed:>9}", flush=True)
+
+
+def structure_files_table(n: int) -> None:
+    """Writing and reading a structure after half the protocol (hidden-free) and after a
+    symbolic update (hidden variables)."""
+    from del_core.io import dumps_structure, structure_file_from_dict
+    from del_core.symbolic import same_structure
+    from del_core.symbolic.transformers import update
+
+    print(f"\nStructure files, muddy n = {n} (medians)")
+    rounds = list(muddy_children.symbolic_protocol(n))
+    for label, structure in (("after round n/2", rounds[n // 2]),
+                             ("after 20 event bits", update(rounds[0],
+                                                            told_transformer(n, 20)))):
+        text = dumps_structure(structure)
+        write = median_seconds(lambda s=structure: dumps_structure(s), 3)
+        read = median_seconds(lambda t=text: structure_file_from_dict(json.loads(t)), 3)
+        assert same_structure(structure, structure_file_from_dict(json.loads(text)).structure)
+        print(f"{label:>20}: {len(text):>9,} bytes, {structure.law.dag_size:>7,} BDD nodes, "
+              f"write {write:.3f} s, read {read:.3f} s", flush=True)
+
+
 def main(sizes: list[int]) -> None:
     manager()  # the manager's start-up is not part of any measurement
     muddy_table(sizes)
     dining_table([10, 20, 50])
+    transformer_table(40, [4, 8, 10, 16, 20])
+    structure_files_table(40)
     del_check_table([n for n in sizes if n >= 40])
 
 

@@ -3,7 +3,8 @@ structure, updated ones included, as a file that reads back as the same structur
 (:func:`~del_core.symbolic.comparison.same_structure`).
 
 Hidden variables are written under labels (``h0``, ``h1``, ...; never an atom of the
-vocabulary) and read back as fresh variables; each function (law, designated states,
+vocabulary) and read back as fresh variables, placed in the variable order where ``order``
+says; each function (law, designated states,
 relations) is a formula when it is short and a row of the file's node table ``bdd`` otherwise,
 so the file grows with the BDDs, not with the worlds.
 
@@ -43,6 +44,15 @@ def _hidden_labels(structure: Structure) -> dict[str, str]:
     return {name: f"{prefix}{index}" for index, name in enumerate(structure.hidden)}
 
 
+def _level_order(structure: Structure) -> list[str]:
+    """The structure's variables in the manager's order (where the file's reader places the
+    hidden ones again: a law that pairs each event bit with an atom is linear in that order
+    and exponential with the hidden variables last)."""
+    from del_core.symbolic.manager import manager
+
+    return sorted(structure.variables, key=manager().level_of_var)
+
+
 def _single_state(structure: Structure, designated: Function) -> list[str] | None:
     """The atoms true in the one designated state, when there is exactly one and no hidden
     variable (what ``actual`` can say); else None."""
@@ -73,6 +83,7 @@ def structure_to_dict(structure: Structure, *,
     }
     if labels:
         data["hidden"] = list(labels.values())
+        data["order"] = [names[variable] for variable in _level_order(structure)]
     data["law"] = writer.entry(structure.law)
     if knowledge:
         data["observables"] = {agent: [names[name] for name in structure.observables[agent]]

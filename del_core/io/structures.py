@@ -48,10 +48,11 @@ FORMATS = ("knowledge-structure", "belief-structure")
 
 
 _KEYS = {
-    "knowledge-structure": ("format", "agents", "vocabulary", "hidden", "law", "observables",
-                            "beliefs", "actual", "designated", "event_models", "bdd"),
-    "belief-structure": ("format", "agents", "vocabulary", "hidden", "law", "relations",
-                         "beliefs", "actual", "designated", "event_models", "bdd"),
+    "knowledge-structure": ("format", "agents", "vocabulary", "hidden", "order", "law",
+                            "observables", "beliefs", "actual", "designated", "event_models",
+                            "bdd"),
+    "belief-structure": ("format", "agents", "vocabulary", "hidden", "order", "law",
+                         "relations", "beliefs", "actual", "designated", "event_models", "bdd"),
 }
 _REQUIRED = {
     "knowledge-structure": ("format", "agents", "vocabulary", "law", "observables"),
@@ -134,10 +135,10 @@ class _Functions:
 
     def __init__(self, reader: _Reader, data: Mapping[str, Any], vocabulary: list[str],
                  hidden: list[str]) -> None:
-        from del_core.symbolic.manager import declare, fresh_names, primed
+        from del_core.symbolic.manager import declare, primed
 
         declare(vocabulary)
-        secret = fresh_names("h", len(hidden))
+        secret = _placed_hidden(reader, data, vocabulary, hidden)
         self.reader = reader
         self.hidden = secret
         self.names = dict(zip(vocabulary, vocabulary, strict=True)) | dict(
@@ -186,6 +187,31 @@ class _Functions:
         except ModelError as error:
             place, _, reason = str(error).partition(": ")
             raise self.reader.error(place, reason) from None
+
+
+def _placed_hidden(reader: _Reader, data: Mapping[str, Any], vocabulary: list[str],
+                   hidden: list[str]) -> tuple[str, ...]:
+    """Fresh variables for the hidden labels, each placed right below the variable before it
+    in ``order`` (the order the file was written in), or last without ``order``."""
+    from del_core.symbolic.manager import fresh_names, fresh_names_near
+
+    if "order" not in data:
+        return fresh_names("h", len(hidden))
+    order = _atoms(reader, data["order"], "order", set(vocabulary) | set(hidden))
+    if len(order) != len(vocabulary) + len(hidden):
+        raise reader.error("order", "must list every atom of the vocabulary and every hidden "
+                           "label once")
+    placed: dict[str, str] = {}
+    atoms = set(vocabulary)
+    previous: str | None = None
+    for name in order:
+        if name in atoms:
+            previous = name
+            continue
+        anchor = placed.get(previous, previous) if previous is not None else None
+        placed[name] = fresh_names_near("h", [anchor])[0]
+        previous = name
+    return tuple(placed[label] for label in hidden)
 
 
 def _agent_entries(reader: _Reader, data: Mapping[str, Any], key: str, agents: tuple[str, ...],

@@ -96,3 +96,25 @@ def test_bad_structure_files_name_the_place(change, message):
     with pytest.raises(ModelError, match="^s.json: " + message.replace("[", r"\[")
                        .replace("]", r"\]").replace("(", r"\(").replace(")", r"\)")):
         structure_file_from_dict(data, source="s.json")
+
+
+def test_hidden_variables_are_placed_back_where_they_were():
+    from del_core.models.symbolic_events import KnowledgeTransformer
+
+    children = muddy_children.knowledge_structure(16)
+    told = KnowledgeTransformer(children.agents, [f"b{i}" for i in range(8)],
+                                " & ".join(f"(b{i} <-> m{i})" for i in range(8)),
+                                observables={f"c{i}": [f"b{i}"] if i < 8 else []
+                                             for i in range(16)})
+    after = update(children, told)
+    back = read_back(after).structure
+    assert same_structure(after, back)
+    assert back.law.dag_size == after.law.dag_size  # 2^8 times larger with the bits last
+
+
+def test_order_must_list_every_variable():
+    data = {"format": "knowledge-structure", "agents": ["a"], "vocabulary": ["p", "q"],
+            "hidden": ["h0"], "order": ["p", "h0"], "law": "p | h0",
+            "observables": {"a": ["p"]}}
+    with pytest.raises(ModelError, match="order: must list every atom of the vocabulary"):
+        structure_file_from_dict(data)
