@@ -142,6 +142,12 @@ def del_check_table(sizes: list[int]) -> None:
         return
     print("\ndel-check on a knowledge-structure file, the whole protocol as --announce steps "
           "(seconds, medians, start-up included)")
+    import del_core
+
+    # An installed wheel has its bytecode compiled; an editable install under
+    # PYTHONDONTWRITEBYTECODE would compile every module in every process.
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(Path(del_core.__file__).parent)],
+                   check=True, capture_output=True)
     start = time.perf_counter()
     subprocess.run([command, "--help"], capture_output=True, check=True)
     print(f"start-up (del-check --help): {time.perf_counter() - start:.3f} s")

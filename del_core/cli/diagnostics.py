@@ -34,8 +34,11 @@ def unknown_atom_warnings(plan: Plan) -> list[str]:
     labelled += [(plan.formula_label(index), formula)
                  for index, formula in enumerate(plan.formulas)]
     warnings = []
+    keys: dict[int, frozenset[str]] = {}  # by identity: a formula given again is parsed once
     for label, formula in labelled:
-        unknown = sorted(atom_keys(formula) - known)
+        if id(formula) not in keys:
+            keys[id(formula)] = atom_keys(formula)
+        unknown = sorted(keys[id(formula)] - known)
         if unknown:
             named = quoted_list(unknown)
             verb = "does" if len(unknown) == 1 else "do"

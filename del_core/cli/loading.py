@@ -40,15 +40,23 @@ def shown_path(path: str) -> str:
     return shortened(path, width=_PATH_WIDTH)
 
 
-def parse_formula(text: str, label: str) -> Formula:
+def parse_formula(text: str, label: str, parsed: dict[str, Formula] | None = None) -> Formula:
     """The formula; a syntax error names it by ``label``, whose ``{}`` stands for the text,
-    quoted shortened around the error, so the message says which argument is wrong."""
+    quoted shortened around the error, so the message says which argument is wrong. With
+    ``parsed`` (the command line's formulas by text), a text given again (the muddy children's
+    "nobody knows", once per round) is parsed once and is the same object, which the
+    diagnostics then read once."""
     from del_core.syntax.parser import parse
 
+    if parsed is not None and text in parsed:
+        return parsed[text]
     try:
-        return parse(text)
+        formula = parse(text)
+        if parsed is not None:
+            parsed[text] = formula
     except FormulaSyntaxError as error:
         raise UsageError(f"{label.format(quoted(text, at=error.offset))}: {error}") from None
+    return formula
 
 
 def _split_update(text: str, label: str) -> tuple[str, str | None]:
@@ -160,14 +168,15 @@ def _event_models(args: argparse.Namespace, loaded: LoadedInput) -> dict[str, Ev
     return event_models
 
 
-def _steps(args: argparse.Namespace) -> tuple[tuple[str, StepKind, object], ...]:
+def _steps(args: argparse.Namespace, parsed: dict[str, Formula]
+           ) -> tuple[tuple[str, StepKind, object], ...]:
     """Each ``--announce`` and ``--update`` as (label, kind, formula or (event model, event))."""
     steps: list[tuple[str, StepKind, object]] = []
     for index, step in enumerate(args.steps, start=1):
         if step.kind is StepKind.ANNOUNCE:
             label = f"--announce {{}} (step {index})"
             steps.append((label.format(quoted(step.text)), StepKind.ANNOUNCE,
-                          parse_formula(step.text, label)))
+                          parse_formula(step.text, label, parsed)))
         else:
             label = f"--update {shown_path(step.text)} (step {index})"
             path, event = _split_update(step.text, label)
@@ -192,9 +201,10 @@ def load_plan(args: argparse.Namespace) -> Plan:
                         shown_path(args.model), max_input_size=args.max_input_size,
                         budget=budget, max_vocabulary=args.max_vocabulary)
     event_models = _event_models(args, loaded)
-    steps = _steps(args)
+    parsed: dict[str, Formula] = {}
+    steps = _steps(args, parsed)
     formulas = tuple(
-        parse_formula(text, f"formula {index} ({{}})")
+        parse_formula(text, f"formula {index} ({{}})", parsed)
         for index, text in enumerate(args.formulas, start=1)
     )
     return Plan(loaded.model, event_models, steps, formulas, tuple(args.formulas), budget,
