@@ -18,10 +18,10 @@ one readable line whatever the input (a 100,000-character formula, an escape seq
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
-__all__ = ["QUOTED_WIDTH", "escaped", "listed", "quoted", "quoted_list", "shortened",
-           "size_text"]
+__all__ = ["QUOTED_WIDTH", "agents_difference", "escaped", "listed", "quoted", "quoted_list",
+           "shortened", "size_text"]
 
 #: How many characters of a user's text a message quotes.
 QUOTED_WIDTH = 60
@@ -85,3 +85,29 @@ def escaped(text: str) -> str:
         return text
     return "".join(character if character == "\t" or character.isprintable()
                    else repr(character)[1:-1] for character in text)
+
+
+def agents_difference(event_agents: Iterable[str], model_agents: Iterable[str]) -> str:
+    """How an event model's agents differ from a model's, in words: the one message every check
+    of the agents gives (updates, ``[E:e]``, model files, ``--events``), "" when they agree.
+
+    >>> difference = agents_difference(("a", "c"), ("a", "b"))
+    >>> difference.startswith("the event model's agents must be the model's (a, b): ")
+    True
+    >>> difference.split(": ", 1)[1]
+    "missing agents 'b'; agents not in the model 'c'"
+    >>> agents_difference(("b", "a"), ("a", "b"))
+    ''
+    """
+    theirs, wanted = tuple(event_agents), tuple(model_agents)
+    if set(wanted) == set(theirs):
+        return ""
+    missing = [agent for agent in wanted if agent not in theirs]
+    unknown = [agent for agent in theirs if agent not in wanted]
+    details = []
+    if missing:
+        details.append(f"missing agents {', '.join(map(repr, missing))}")
+    if unknown:
+        details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
+    return (f"the event model's agents must be the model's ({', '.join(wanted)}): "
+            f"{'; '.join(details)}")

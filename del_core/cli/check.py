@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from del_core.cli.arguments import PROGRAM, build_parser
 from del_core.cli.diagnostics import mentions_distributed_knowledge, unknown_atom_warnings
 from del_core.cli.errors import UsageError, guarded
-from del_core.cli.loading import load_plan
+from del_core.cli.loading import is_structure, load_plan
 from del_core.cli.output import write_standard_output
 
 __all__ = ["main"]
@@ -41,9 +41,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.minimize and plan.steps and mentions_distributed_knowledge(plan.formulas):
             print(f"{PROGRAM}: warning: --minimize can change the answers of D_ formulas "
                   "(distributed knowledge is not invariant under bisimulation)", file=sys.stderr)
-        from del_core.models.kripke import KripkeModel
-
-        if not isinstance(plan.model, KripkeModel):  # a structure: the symbolic backend
+        if is_structure(plan.model):  # the symbolic backend
             from del_core.cli.symbolic import run_symbolic
 
             return run_symbolic(plan, args, sys.stdout)

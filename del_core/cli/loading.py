@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
@@ -28,7 +29,7 @@ if TYPE_CHECKING:  # the models (and numpy with them) load when a model file is 
     from del_core.models.kripke import KripkeModel
     from del_core.symbolic.structures import Structure
 
-__all__ = ["LoadedInput", "Plan", "load_input", "load_plan", "parse_formula",
+__all__ = ["LoadedInput", "Plan", "is_structure", "load_input", "load_plan", "parse_formula",
            "shown_path"]
 
 #: How many characters of a file name messages show (a longer text is no file name anyway).
@@ -38,6 +39,13 @@ _PATH_WIDTH = 240
 def shown_path(path: str) -> str:
     """A file name as messages show it: whole, unless it is longer than any file name."""
     return shortened(path, width=_PATH_WIDTH)
+
+
+def is_structure(model: object) -> bool:
+    """Whether the model is a knowledge or belief structure, told without importing either
+    backend (the Kripke models load numpy): a structure exists only once its module is."""
+    module = sys.modules.get("del_core.symbolic.structure_base")
+    return module is not None and isinstance(model, module.Structure)
 
 
 def parse_formula(text: str, label: str, parsed: dict[str, Formula] | None = None) -> Formula:
@@ -103,31 +111,31 @@ def load_input(source: str, backend: str, *, name: str | None = None,
     """Read MODEL in whichever form it has (within the input limit and the size budget) and
     translate it for the chosen backend."""
     from del_core.io.any_model import load_any_model_file
-    from del_core.io.reading import ModelFile
     from del_core.io.sources import MAX_INPUT_SIZE
 
     loaded = load_any_model_file(source, name=name, budget=budget, max_input_size=(
         MAX_INPUT_SIZE if max_input_size is None else max_input_size),
         max_vocabulary=max_vocabulary)
-    if isinstance(loaded, ModelFile):  # an explicit model: nothing symbolic is imported
-        result = LoadedInput(loaded.model, loaded.event_models)
+    # told apart by what they hold, so that each kind imports only its own modules (an
+    # explicit model nothing symbolic, a structure no numpy)
+    explicit = hasattr(loaded, "model")
+    if explicit:  # a Kripke-model file
+        result = LoadedInput(loaded.model, loaded.event_models)  # type: ignore[attr-defined]
     elif hasattr(loaded, "queries"):  # SMCDEL input
-        result = LoadedInput(loaded.structure, {}, loaded.queries)
+        result = LoadedInput(loaded.structure, {}, loaded.queries)  # type: ignore[attr-defined]
     else:  # a structure file
-        result = LoadedInput(loaded.structure, loaded.event_models)
-    from del_core.models.kripke import KripkeModel
-
-    if backend == "symbolic" and isinstance(result.model, KripkeModel):
+        result = LoadedInput(loaded.structure, loaded.event_models)  # type: ignore[attr-defined]
+    if backend == "symbolic" and explicit:
         from del_core.extras import require
 
         require("dd.cudd", "symbolic", "--backend symbolic")
         from del_core.symbolic.translation import to_symbolic
 
-        return replace(result, model=to_symbolic(result.model))
-    if backend == "explicit" and not isinstance(result.model, KripkeModel):
+        return replace(result, model=to_symbolic(result.model))  # type: ignore[arg-type]
+    if backend == "explicit" and not explicit:
         from del_core.symbolic.translation import to_explicit
 
-        return replace(result, model=to_explicit(result.model))
+        return replace(result, model=to_explicit(result.model))  # type: ignore[arg-type]
     return result
 
 

@@ -63,9 +63,9 @@ def apply_steps(plan: Plan, minimize: bool = False, world: str | None = None
     model: object = plan.model
     if not plan.steps:
         return plan.model, None
-    from del_core.models.kripke import KripkeModel
+    from del_core.cli.loading import is_structure
 
-    step = _explicit_step(plan) if isinstance(model, KripkeModel) else _symbolic_step(plan)
+    step = _symbolic_step(plan) if is_structure(model) else _explicit_step(plan)
     if minimize:
         from del_core.semantics.bisimulation import contract
     gone: str | None = None

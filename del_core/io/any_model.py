@@ -8,9 +8,9 @@ only for a file that needs them.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from del_core.budget import MAX_VOCABULARY, Budget
-from del_core.io.reading import ModelFile, _read_model_file
 from del_core.io.sources import (
     MAX_INPUT_SIZE,
     Source,
@@ -20,6 +20,9 @@ from del_core.io.sources import (
     _source_name,
 )
 from del_core.io.validation import _Reader
+
+if TYPE_CHECKING:
+    from del_core.io.reading import ModelFile
 
 __all__ = ["load_any_event_model", "load_any_model_file"]
 
@@ -54,6 +57,8 @@ def load_any_model_file(source: Source, *, name: str | None = None,
 
             return structure_file_from_dict(data, source=display, max_vocabulary=(
                 MAX_VOCABULARY if max_vocabulary is None else max_vocabulary))
+        from del_core.io.reading import _read_model_file
+
         loaded: ModelFile = _read_model_file(reader, data, budget or Budget())
         del data
     return loaded

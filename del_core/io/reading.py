@@ -13,6 +13,7 @@ import numpy as np
 
 from del_core.budget import Budget
 from del_core.errors import DelError
+from del_core.io.flat import _check_strings, _first_repeat, _Flat, _flatten, _indices
 from del_core.io.sources import (
     MAX_INPUT_SIZE,
     Source,
@@ -30,13 +31,9 @@ from del_core.io.validation import (
     _RELATION_KINDS,
     _SURROGATE,
     _WORLD_NAME,
-    _check_strings,
     _child,
-    _first_repeat,
-    _Flat,
-    _flatten,
-    _indices,
     _item,
+    _read_agents,
     _Reader,
 )
 from del_core.messages import quoted
@@ -72,23 +69,6 @@ class ModelFile:
 
 
 # -- the parts of a file --------------------------------------------------------------------------
-
-
-def _read_agents(reader: _Reader, value: object, path: str) -> tuple[str, ...]:
-    agents = reader.array(value, path)
-    seen: dict[str, int] = {}
-    for position, agent in enumerate(agents):
-        place = _item(path, position)
-        reader.string(agent, place, "a string (an agent name)")
-        if not is_name(agent):
-            raise reader.error(place, f"invalid agent name {quoted(agent)} (names are "
-                               "[A-Za-z][A-Za-z0-9_]*, not a keyword, not beginning with K_, "
-                               "B_, Kw_, E_, C_, D_ or CB_)")
-        if agent in seen:
-            raise reader.error(place, f"duplicate agent {quoted(agent)} (also at "
-                               f"{_item(path, seen[agent])})")
-        seen[agent] = position
-    return tuple(agents)
 
 
 def _read_worlds(reader: _Reader, value: object, path: str, budget: Budget

@@ -28,16 +28,15 @@ from typing import TYPE_CHECKING, Any
 
 from del_core.budget import MAX_VOCABULARY
 from del_core.errors import DelError, ModelError
-from del_core.io.reading import _read_agents, _read_event_model
 from del_core.io.sources import MAX_INPUT_SIZE, Source
-from del_core.io.validation import _child, _item, _Reader
+from del_core.io.validation import _child, _item, _read_agents, _Reader
 from del_core.messages import quoted
-from del_core.models.events import EventModel
 from del_core.syntax.formula import Formula, is_name
 
 if TYPE_CHECKING:
     from dd.cudd import Function
 
+    from del_core.models.events import EventModel
     from del_core.symbolic.structures import Structure
 
 __all__ = ["FORMATS", "MAX_VOCABULARY", "StructureFile", "load_structure",
@@ -236,6 +235,8 @@ def _read_event_models(reader: _Reader, data: Mapping[str, Any], agents: tuple[s
                        ) -> dict[str, EventModel]:
     event_models: dict[str, EventModel] = {}
     if "event_models" in data:
+        from del_core.io.reading import _read_event_model
+
         models = reader.object(data["event_models"], "event_models",
                                "an object (name -> event model)")
         for name, entry in models.items():

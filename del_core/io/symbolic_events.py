@@ -25,9 +25,8 @@ from collections.abc import Mapping
 from typing import IO, Any
 
 from del_core.errors import DelError
-from del_core.io.reading import _read_agents
 from del_core.io.sources import MAX_INPUT_SIZE, Source
-from del_core.io.validation import _child, _Reader
+from del_core.io.validation import _child, _read_agents, _Reader
 from del_core.models.symbolic_events import (
     BeliefTransformer,
     KnowledgeTransformer,

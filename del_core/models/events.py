@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from del_core.errors import ModelError, UnknownAgentError, UpdateError
-from del_core.messages import listed, quoted
+from del_core.messages import agents_difference, listed, quoted
 from del_core.models.relations import Relation, as_relation, check_relations
 from del_core.syntax.formula import EventUpdate, EventUpdateDual, Formula
 
@@ -199,29 +199,3 @@ def event_model_cycle(name: str, event_models: Mapping[str, EventModel]) -> tupl
                 parent[used] = current
                 stack.append(used)
     return None
-
-
-def agents_difference(event_agents: Iterable[str], model_agents: Iterable[str]) -> str:
-    """How an event model's agents differ from a model's, in words: the one message every check
-    of the agents gives (updates, ``[E:e]``, model files, ``--events``), "" when they agree.
-
-    >>> difference = agents_difference(("a", "c"), ("a", "b"))
-    >>> difference.startswith("the event model's agents must be the model's (a, b): ")
-    True
-    >>> difference.split(": ", 1)[1]
-    "missing agents 'b'; agents not in the model 'c'"
-    >>> agents_difference(("b", "a"), ("a", "b"))
-    ''
-    """
-    theirs, wanted = tuple(event_agents), tuple(model_agents)
-    if set(wanted) == set(theirs):
-        return ""
-    missing = [agent for agent in wanted if agent not in theirs]
-    unknown = [agent for agent in theirs if agent not in wanted]
-    details = []
-    if missing:
-        details.append(f"missing agents {', '.join(map(repr, missing))}")
-    if unknown:
-        details.append(f"agents not in the model {', '.join(map(repr, unknown))}")
-    return (f"the event model's agents must be the model's ({', '.join(wanted)}): "
-            f"{'; '.join(details)}")

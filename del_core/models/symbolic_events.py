@@ -31,10 +31,9 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from itertools import product
 from types import MappingProxyType
+from typing import TYPE_CHECKING
 
 from del_core.errors import ModelError, UpdateError
-from del_core.models.events import EventModel, agents_difference
-from del_core.models.relations import Relation
 from del_core.syntax.formula import (
     And,
     AtomicFormula,
@@ -47,6 +46,10 @@ from del_core.syntax.formula import (
     Top,
     as_formula,
 )
+
+if TYPE_CHECKING:  # the models load numpy: a structure's update does not need them
+    from del_core.models.events import EventModel
+    from del_core.models.relations import Relation
 
 __all__ = ["MAX_LISTED_EVENT_ATOMS", "BeliefTransformer", "KnowledgeTransformer",
            "SymbolicEventModel", "boolean_skeleton", "literal", "substituted"]
@@ -232,6 +235,8 @@ class SymbolicEventModel:
 
     def check_agents(self, agents: Iterable[str]) -> None:
         """An ``UpdateError`` unless the transformer's agents are ``agents`` (a structure's)."""
+        from del_core.messages import agents_difference
+
         difference = agents_difference(self.agents, agents)
         if difference:
             raise UpdateError(difference)
@@ -261,6 +266,7 @@ class SymbolicEventModel:
         """The explicit event model: an event per valuation of the event atoms where the law
         can hold (precondition: the law with the event atoms fixed), named ``x`` and the
         bits; a ``ModelError`` beyond :data:`MAX_LISTED_EVENT_ATOMS` event atoms."""
+        from del_core.models.events import EventModel
         from del_core.models.relations import SparseRelation
 
         k = len(self.event_vocabulary)

@@ -16,15 +16,31 @@ from del_core.extras import require
 
 require("dd.cudd", "symbolic", "del_core.symbolic")
 
-from del_core.symbolic.checker import SymbolicChecker  # noqa: E402
-from del_core.symbolic.comparison import same_structure  # noqa: E402
-from del_core.symbolic.structures import (  # noqa: E402
-    BeliefStructure,
-    KnowledgeStructure,
-    Structure,
-)
-from del_core.symbolic.transformers import announce, transform, update  # noqa: E402
-from del_core.symbolic.translation import to_explicit, to_symbolic, translate  # noqa: E402
+import importlib  # noqa: E402
+from typing import TYPE_CHECKING  # noqa: E402
+
+# Each public name and its module, imported on first use: checking a structure file does not
+# load the translations to and from Kripke models (numpy).
+_EXPORTS = {
+    "BeliefStructure": "structures",
+    "KnowledgeStructure": "structures",
+    "Structure": "structures",
+    "SymbolicChecker": "checker",
+    "announce": "transformers",
+    "same_structure": "comparison",
+    "to_explicit": "translation",
+    "to_symbolic": "translation",
+    "transform": "transformers",
+    "translate": "translation",
+    "update": "transformers",
+}
+
+if TYPE_CHECKING:
+    from del_core.symbolic.checker import SymbolicChecker
+    from del_core.symbolic.comparison import same_structure
+    from del_core.symbolic.structures import BeliefStructure, KnowledgeStructure, Structure
+    from del_core.symbolic.transformers import announce, transform, update
+    from del_core.symbolic.translation import to_explicit, to_symbolic, translate
 
 __all__ = [
     "BeliefStructure",
@@ -39,3 +55,17 @@ __all__ = [
     "translate",
     "update",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """Import a public name from its module on first use (PEP 562)."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -32,7 +32,6 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 from del_core.errors import DelError, ModelError
-from del_core.models.events import EventModel, event_model_cycle
 from del_core.semantics.evaluation import evaluate
 from del_core.symbolic.boolean import boolean_function, connective, fold
 from del_core.symbolic.manager import manager
@@ -58,6 +57,7 @@ from del_core.syntax.formula import (
 if TYPE_CHECKING:
     from dd.cudd import Function
 
+    from del_core.models.events import EventModel
     from del_core.symbolic.product import Product
     from del_core.symbolic.structure_base import State
 
@@ -151,6 +151,8 @@ class SymbolicChecker:
         """The product with the event model called ``name`` and its checker (built once)."""
         if name not in self._products:
             event_model = self.event_model(name)
+            from del_core.models.events import event_model_cycle
+
             cycle = event_model_cycle(name, self._event_models)
             if cycle is not None:
                 raise ModelError(

@@ -26,14 +26,15 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from del_core.models.events import EventModel
-from del_core.models.relations import Partition, Relation
 from del_core.symbolic.manager import fresh_names, manager, primed, state_cube
 from del_core.symbolic.structures import BeliefStructure, KnowledgeStructure, Structure
 from del_core.syntax.formula import Formula
 
 if TYPE_CHECKING:
     from dd.cudd import Function
+
+    from del_core.models.events import EventModel
+    from del_core.models.relations import Partition, Relation
 
 __all__ = ["Product", "transform"]
 
@@ -136,6 +137,8 @@ def transform(structure: Structure, event_model: EventModel,
         for atom, copy in copies.items():
             substitution[copy] = bdd.var(atom)
         substitutions.append(substitution)
+    from del_core.models.relations import Partition
+
     partitions = all(isinstance(event_model.knowledge_relation(a), Partition)
                      for a in structure.agents)
     if isinstance(structure, KnowledgeStructure) and partitions:
@@ -165,8 +168,7 @@ def _knowledge_product(structure: KnowledgeStructure, event_model: EventModel,
     observables: dict[str, tuple[str, ...]] = {}
     labels_added: list[str] = []
     for agent in structure.agents:
-        partition = event_model.knowledge_relation(agent)
-        assert isinstance(partition, Partition)
+        partition: Partition = event_model.knowledge_relation(agent)  # type: ignore[assignment]
         old = tuple(copies.get(name, name) for name in structure.observables[agent])
         if partition.n_blocks == 1:
             observables[agent] = old

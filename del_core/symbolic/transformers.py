@@ -27,15 +27,18 @@ atom ``x``), the new value of ``on`` is the coin's, and only ``a`` sees the coin
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from del_core.errors import UpdateError
-from del_core.models.events import EventModel
 from del_core.models.symbolic_events import SymbolicEventModel
 from del_core.symbolic.checker import SymbolicChecker
 from del_core.symbolic.manager import manager
 from del_core.symbolic.product import Product, transform
 from del_core.symbolic.structures import Structure
 from del_core.syntax.formula import Formula, as_formula
+
+if TYPE_CHECKING:
+    from del_core.models.events import EventModel
 
 __all__ = ["Product", "announce", "transform", "update"]
 

@@ -21,6 +21,7 @@ require("hypothesis", "testing", "del_core.testing")
 from del_core.testing.events import event_models  # noqa: E402
 from del_core.testing.formulas import formula_texts, formulas, spellings  # noqa: E402
 from del_core.testing.models import kripke_models, pointed_models  # noqa: E402
+from del_core.testing.symbolic_events import symbolic_event_models  # noqa: E402
 
 # The strategy ``formulas`` hides its module as the attribute del_core.testing.formulas, so it
 # carries the module's other strategies too: del_core.testing.formulas.spellings(f) works.
@@ -34,4 +35,5 @@ __all__ = [
     "kripke_models",
     "pointed_models",
     "spellings",
+    "symbolic_event_models",
 ]

@@ -68,10 +68,11 @@ def test_smcdel_input_over_the_limit_is_refused_at_vars():
     assert smcdel_from_text(text, source="s.txt", max_vocabulary=40).structure.n_worlds == 2**40
 
 
-def _modules_after(arguments: list[str]) -> list[str]:
+def _modules_after(arguments: list[str], prefixes: tuple[str, ...] = ("dd", "networkx")
+                   ) -> list[str]:
     code = ("import json, sys\nfrom del_core.cli import main\nmain(" + repr(arguments) + ")\n"
-            "print(json.dumps(sorted(m for m in sys.modules if m.startswith(('dd', "
-            "'networkx')) or m.startswith('del_core.symbolic') or m in ("
+            "print(json.dumps(sorted(m for m in sys.modules if m.startswith(" + repr(prefixes)
+            + ") or m.startswith('del_core.symbolic') or m in ("
             "'del_core.io.structures', 'del_core.io.smcdel'))))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True)
@@ -91,3 +92,11 @@ def test_a_structure_file_imports_dd_without_networkx_and_networkx_still_works()
             "print(del_core.convert.to_networkx(load_model('examples/muddy3.json')))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
+
+
+def test_checking_and_updating_a_structure_file_imports_no_numpy():
+    loaded = _modules_after(["examples/muddy3_structure.json", "--update",
+                             "examples/peek_c1.json", "--announce", "m0 | m1 | m2", "K_c1 m1"],
+                            prefixes=("numpy", "dd"))
+    assert "del_core.symbolic.transformer_product" in loaded
+    assert not any(name == "numpy" or name.startswith("numpy.") for name in loaded)
