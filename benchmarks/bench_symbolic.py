@@ -154,7 +154,7 @@ def del_check_table(sizes: list[int]) -> None:
     imports = [sys.executable, "-c", "import del_core.cli, del_core.cli.symbolic, "
                "del_core.io.structures, del_core.symbolic.transformers, del_core.syntax.parser"]
     loading = median_seconds(lambda: subprocess.run(imports, check=True), 3)
-    print(f"a process that imports what a structure file needs (dd, numpy, lark): "
+    print(f"a process that imports what a structure file needs (dd and lark, no numpy): "
           f"{loading:.3f} s")
     with tempfile.TemporaryDirectory() as folder:
         for n in sizes:
