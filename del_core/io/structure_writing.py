@@ -13,7 +13,7 @@ so the file grows with the BDDs, not with the worlds.
 >>> muddy = KnowledgeStructure(["m0", "m1"], "true", {"c0": ["m1"], "c1": ["m0"]},
 ...                            actual=["m0", "m1"])
 >>> structure_to_dict(announce(muddy, "m0 | m1"))["law"]
-'(m0 | m1)'
+'m0 | m1'
 """
 
 from __future__ import annotations

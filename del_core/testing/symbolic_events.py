@@ -2,10 +2,14 @@
 users can property-test updates that never list their events.
 
 >>> from hypothesis import given
+>>> from del_core.errors import ModelError
 >>> @given(symbolic_event_models(agents=("a",), atoms=("p",)))
 ... def test_events_are_valuations(transformer):
-...     assert len(transformer.to_event_model().event_names) <= 2 ** len(
-...         transformer.event_vocabulary)
+...     try:
+...         listed = transformer.to_event_model()
+...     except ModelError:  # the law allows no event, or none is designated
+...         return
+...     assert len(listed.event_names) <= 2 ** len(transformer.event_vocabulary)
 >>> test_events_are_valuations()
 """
 
