@@ -63,7 +63,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = argparse.ArgumentParser(
         prog=PROGRAM,
-        usage="%(prog)s INITIAL --actions FILE [FILE ...] --goal FORMULA [options]",
+        usage="%(prog)s INITIAL --actions FILE [FILE ...] --goal FORMULA [--validate PLAN] "
+              "[options]",
         description="Search for a sequence of actions (event models) after which a goal "
                     "formula holds, from the initial model in INITIAL (JSON). Prints the plan, "
                     "one action a line, and the search statistics. Exit status 0: plan found; "
@@ -88,6 +89,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--implicit", action="store_true",
                         help="only implicitly coordinated plans: each action chosen by its "
                         "agent from what it knows")
+    parser.add_argument("--validate", metavar="PLAN",
+                        help="check the plan in PLAN (one action a line, as del-plan prints "
+                        "plans; - reads standard input) instead of searching")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress on standard error")
     parser.add_argument("--progress", action="store_true",
@@ -164,6 +168,41 @@ def _report(result: SearchResult, args: argparse.Namespace) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _validation(args: argparse.Namespace, initial: KripkeModel, actions: tuple[Action, ...],
+                goal: Formula, budget: Budget) -> int:
+    """``--validate PLAN``: the verdict on the plan, printed; 0 valid, 1 invalid."""
+    from del_core.io.sources import read_text
+    from del_core.planning.plans import check_actions
+    from del_core.planning.validation import read_plan, validate_plan
+
+    searching = [option for option, given in (
+        ("--search", args.search != "bfs"), ("--heuristic", args.heuristic != "goal-count"),
+        ("--max-depth", args.max_depth is not None), ("--max-nodes", args.max_nodes is not None),
+        ("--max-seconds", args.max_seconds is not None)) if given]
+    if searching:
+        raise UsageError(f"--validate checks a plan without searching: {searching[0]} does "
+                         "not apply")
+    check_actions(actions, initial.agents, args.implicit)
+    shown = "<stdin>" if args.validate == "-" else shown_path(args.validate)
+    text = read_text(args.validate, name=shown, limit=args.max_input_size)
+    verdict = validate_plan(initial, actions, read_plan(text), goal, coordinated=args.implicit,
+                            budget=budget)
+    if args.json:
+        from del_core.io.writing import json_text
+
+        record = {"valid": verdict.valid, "length": verdict.length, "line": verdict.line,
+                  "reason": verdict.reason, "implicit": args.implicit}
+        write_standard_output(json_text(record) + "\n")
+    elif verdict.valid:
+        write_standard_output(f"valid: {verdict.length} actions, each applicable"
+                              f"{' and known so by its agent' if args.implicit else ''}, "
+                              "reach the goal\n")
+    else:
+        where = f"{shown}: line {verdict.line}: " if verdict.line is not None else f"{shown}: "
+        write_standard_output(f"invalid: {where}{verdict.reason}\n")
+    return 0 if verdict.valid else 1
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``del-plan`` with ``argv`` (default: the process arguments); returns the status."""
     parser = build_parser()
@@ -178,6 +217,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         initial, actions, goal, budget = _load(args)
         if sys.stdout is None:
             raise UsageError("standard output is closed: there is nowhere to print the plan")
+        if args.validate is not None:
+            return _validation(args, initial, actions, goal, budget)
         limits = SearchBudget(args.max_nodes, args.max_seconds, budget)
         result = search(initial, actions, goal, search=args.search, heuristic=args.heuristic,
                         max_depth=args.max_depth, budget=limits, coordinated=args.implicit,

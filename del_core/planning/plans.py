@@ -120,8 +120,8 @@ def replay(initial: KripkeModel, actions: Sequence[Action], *, coordinated: bool
         if not Checker(model, budget=budget).check(action.precondition):
             who = (f"{action.agent} cannot know it is applicable" if coordinated
                    else "not applicable")
-            where = "at a world " + (f"{action.agent} considers possible" if coordinated
-                                     else "designated")
+            where = (f"at a world {action.agent} considers possible" if coordinated
+                     else "at a designated world")
             raise UpdateError(f"{step}: {who}: its precondition "
                               f"{shortened(str(action.precondition))} is false {where}")
         model = product_update(model, action.event_model, budget=budget)

@@ -111,3 +111,51 @@ def test_no_progress_lines_when_standard_error_is_not_a_terminal(tmp_path):
         cwd=tmp_path, check=False)
     assert result.returncode == 0 and result.stderr == ""
     assert result.stdout.splitlines()[:2] == ["share_b_sb_1@a+c", "share_c_sc_1@a+b"]
+
+
+COIN = [str(PLANNING / "coin_in_the_box" / "initial.json"), "--actions",
+        str(PLANNING / "coin_in_the_box" / "actions.json"), "--goal", "B_a tail"]
+
+
+def test_validate_a_plan_del_plan_printed(capsys, tmp_path):
+    status, found, _ = run(capsys, *COIN)
+    assert status == 0
+    plan = tmp_path / "plan.txt"
+    plan.write_text(found)
+    assert run(capsys, *COIN, "--validate", plan) == (
+        0, "valid: 2 actions, each applicable, reach the goal\n", "")
+
+
+@pytest.mark.parametrize(("text", "verdict"), [
+    ("peek_a@none\nopen_a@none\n", "line 1: 'peek_a@none': not applicable: its precondition"),
+    ("open_a@none\n\n# a comment\nfly  # no such action\n", "line 4: no action is named 'fly'"),
+    ("open_a@none\n", "the goal B_a tail does not hold after the plan"),
+])
+def test_an_invalid_plan_is_named_with_its_line(capsys, tmp_path, text, verdict):
+    plan = tmp_path / "plan.txt"
+    plan.write_text(text)
+    status, out, err = run(capsys, *COIN, "--validate", plan)
+    assert (status, err) == (1, "")
+    assert out.startswith(f"invalid: {plan}: {verdict}")
+    status, out, _ = run(capsys, *COIN, "--validate", plan, "--json")
+    record = json.loads(out)
+    assert status == 1 and record["valid"] is False and verdict.split(": ", 1)[-1][:20] in (
+        record["reason"])
+
+
+def test_an_implicit_plan_is_checked_from_each_agent_s_view(capsys, tmp_path):
+    plan = tmp_path / "plan.txt"
+    plan.write_text("open_a@none\npeek_a@none\n")
+    status, out, _ = run(capsys, *COIN[:-1], "B_a tail | B_a !tail", "--implicit",
+                         "--validate", plan)
+    assert (status, out) == (0, "valid: 2 actions, each applicable and known so by its "
+                                "agent, reach the goal\n")
+
+
+def test_validate_refuses_search_options_and_missing_files(capsys, tmp_path):
+    status, out, err = run(capsys, *COIN, "--validate", tmp_path / "none.txt")
+    assert (status, out) == (2, "") and "none.txt: cannot read the file" in err
+    plan = tmp_path / "plan.txt"
+    plan.write_text("open_a@none\n")
+    status, _, err = run(capsys, *COIN, "--validate", plan, "--max-depth", "3")
+    assert status == 2 and "--max-depth does not apply" in err
