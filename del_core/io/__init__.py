@@ -38,8 +38,9 @@ del_core.errors.ModelError: demo.json: designated[0]: unknown world 'w7'
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING
+
+from del_core.lazy import lazy_attributes
 
 # Each public name and the module of the package that defines it (loaded on first use, so that
 # reading a model does not load the writers).
@@ -129,16 +130,4 @@ __all__ = [
     "save_structure",
 ]
 
-
-def __getattr__(name: str) -> object:
-    """Import a public name from its module on first use (PEP 562)."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_attributes(__name__, _EXPORTS, globals())

@@ -305,6 +305,22 @@ def _read_event_model(reader: _Reader, value: object, path: str,
     )
 
 
+def _read_event_models(reader: _Reader, data: Mapping[str, Any], agents: tuple[str, ...]
+                       ) -> dict[str, EventModel]:
+    """A file's ``event_models`` (name -> event model), each over ``agents``; none without."""
+    event_models: dict[str, EventModel] = {}
+    if "event_models" in data:
+        entries = reader.object(data["event_models"], "event_models",
+                                "an object (name -> event model)")
+        for name, entry in entries.items():
+            if not is_name(name):
+                raise reader.error("event_models", f"invalid event model name {quoted(name)} "
+                                   "(names are [A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
+            event_models[name] = _read_event_model(reader, entry, _child("event_models", name),
+                                                   agents)
+    return event_models
+
+
 def _read_model_file(reader: _Reader, value: object, budget: Budget) -> ModelFile:
     data = reader.object(value, "", "a JSON object (a Kripke model)")
     if "events" in data and "worlds" not in data:
@@ -326,16 +342,7 @@ def _read_model_file(reader: _Reader, value: object, budget: Budget) -> ModelFil
         belief = _read_relations(reader, data["beliefs"], "beliefs", agents, index, "world",
                                  required=False)
     designated = _read_designated(reader, data["designated"], "designated", index, "world")
-    event_models: dict[str, EventModel] = {}
-    if "event_models" in data:
-        entries = reader.object(data["event_models"], "event_models",
-                                "an object (name -> event model)")
-        for name, entry in entries.items():
-            if not is_name(name):
-                raise reader.error("event_models", f"invalid event model name {quoted(name)} "
-                                   "(names are [A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
-            event_models[name] = _read_event_model(reader, entry, _child("event_models", name),
-                                                   agents)
+    event_models = _read_event_models(reader, data, agents)
     model = KripkeModel(agents=agents, world_names=names, atoms=atoms, valuation=valuation,
                         knowledge=knowledge, designated=designated, belief=belief)
     return ModelFile(model, event_models)

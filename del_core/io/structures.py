@@ -231,23 +231,6 @@ def _agent_entries(reader: _Reader, data: Mapping[str, Any], key: str, agents: t
     return dict(entries)
 
 
-def _read_event_models(reader: _Reader, data: Mapping[str, Any], agents: tuple[str, ...]
-                       ) -> dict[str, EventModel]:
-    event_models: dict[str, EventModel] = {}
-    if "event_models" in data:
-        from del_core.io.reading import _read_event_model
-
-        models = reader.object(data["event_models"], "event_models",
-                               "an object (name -> event model)")
-        for name, entry in models.items():
-            if not is_name(name):
-                raise reader.error("event_models", f"invalid event model name {name!r} (names "
-                                   "are [A-Za-z][A-Za-z0-9_]*, as in formulas [E:e])")
-            event_models[name] = _read_event_model(reader, entry, _child("event_models", name),
-                                                   agents)
-    return event_models
-
-
 def _hidden_labels(reader: _Reader, data: Mapping[str, Any], known: set[str]) -> list[str]:
     """The hidden variables' labels: plain names, none of them an atom of the vocabulary."""
     if "hidden" not in data:
@@ -314,7 +297,11 @@ def _read_structure_file(reader: _Reader, data: Mapping[str, Any], max_vocabular
     belief = {agent: functions.relation(value, _child("beliefs", agent)) for agent, value
               in _agent_entries(reader, data, "beliefs", agents, required=False).items()}
     designated = _designated(reader, data, functions, known, law)
-    event_models = _read_event_models(reader, data, agents)
+    event_models: dict[str, EventModel] = {}
+    if "event_models" in data:  # the Kripke-model reader (and numpy) only for event models
+        from del_core.io.reading import _read_event_models
+
+        event_models = _read_event_models(reader, data, agents)
     variables = vocabulary + hidden
     if kind == "knowledge-structure":
         observables = {agent: [functions.names[name] for name in _atoms(

@@ -16,8 +16,9 @@ from del_core.extras import require
 
 require("dd.cudd", "symbolic", "del_core.symbolic")
 
-import importlib  # noqa: E402
 from typing import TYPE_CHECKING  # noqa: E402
+
+from del_core.lazy import lazy_attributes  # noqa: E402
 
 # Each public name and its module, imported on first use: checking a structure file does not
 # load the translations to and from Kripke models (numpy).
@@ -56,16 +57,4 @@ __all__ = [
     "update",
 ]
 
-
-def __getattr__(name: str) -> object:
-    """Import a public name from its module on first use (PEP 562)."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_attributes(__name__, _EXPORTS, globals())
