@@ -102,11 +102,11 @@ def _boolean(reader: _Reader, formula: Formula, path: str) -> Formula:
 
 def _relation(reader: _Reader, value: object, path: str, vocabulary: set[str]) -> Formula:
     """A relation formula; primed atoms ``p'`` are read as the atom ``p__primed``."""
-    from del_core.syntax.parser import parse
+    from del_core.syntax.primed import parse_primed
 
     text = reader.string(value, path, "a string (a formula over atoms and primed atoms p')")
     try:
-        formula = parse(text.replace("'", "__primed"))
+        formula = parse_primed(text)
     except DelError as error:
         raise reader.syntax_error(path, "relation", text, error) from None
     _boolean(reader, formula, path)
@@ -123,9 +123,19 @@ def vocabulary_limit(reader: _Reader, count: int, limit: int, where: str = "voca
                      ) -> None:
     """Refuse a vocabulary of more than ``limit`` atoms, naming the limit and the flag."""
     if count > limit:
-        raise reader.error(where, f"{count:,} atoms, more than the limit of {limit:,} (each "
-                           "atom is two BDD variables; del-check --max-vocabulary N, or "
+        what, each = (("atoms", "atom") if where != "hidden"
+                      else ("atoms and hidden variables", "atom or hidden variable"))
+        raise reader.error(where, f"{count:,} {what}, more than the limit of {limit:,} (each "
+                           f"{each} is two BDD variables; del-check --max-vocabulary N, or "
                            "max_vocabulary=N, raises it)")
+
+
+def _reserved(reader: _Reader, names: list[str], path: str) -> None:
+    """Refuse a name that ends in ``__primed``: relations spell the primed copy p' so."""
+    for position, name in enumerate(names):
+        if name.endswith("__primed"):
+            raise reader.error(_item(path, position), f"{quoted(name)} ends in __primed, "
+                               "which is reserved (relations read p' as p__primed)")
 
 
 class _Functions:
@@ -136,6 +146,8 @@ class _Functions:
                  hidden: list[str]) -> None:
         from del_core.symbolic.manager import declare, primed
 
+        _reserved(reader, vocabulary, "vocabulary")
+        _reserved(reader, hidden, "hidden")
         declare(vocabulary)
         secret = _placed_hidden(reader, data, vocabulary, hidden)
         self.reader = reader
@@ -157,7 +169,16 @@ class _Functions:
     def law(self, value: object, path: str) -> Function:
         """A formula over the variables (``law``, ``designated``)."""
         if isinstance(value, dict):
-            return self._row(value, path)
+            from del_core.symbolic.manager import manager
+
+            function = self._row(value, path)
+            twins = sorted(manager().support(function) - set(self.names.values()))
+            if twins:
+                shown = {variable: name for name, variable in self.twins.items()}
+                raise self.reader.error(path, f"row {value.get('bdd')} uses "
+                                        f"{shown.get(twins[0], twins[0])!r}, a primed copy "
+                                        "(only relations and beliefs may)")
+            return function
         from del_core.symbolic.boolean import boolean_function
         from del_core.syntax.analysis import atom_keys
 
@@ -276,6 +297,9 @@ def _read_structure_file(reader: _Reader, data: Mapping[str, Any], max_vocabular
     reader.keys(data, "", _KEYS[kind], _REQUIRED[kind])
     if isinstance(data["vocabulary"], list):
         vocabulary_limit(reader, len(data["vocabulary"]), max_vocabulary)
+    if isinstance(data.get("hidden"), list) and isinstance(data["vocabulary"], list):
+        vocabulary_limit(reader, len(data["vocabulary"]) + len(data["hidden"]), max_vocabulary,
+                         "hidden")
     from del_core.extras import require
 
     require("dd.cudd", "symbolic", "a knowledge-structure file")

@@ -46,15 +46,36 @@ _PER_AGENT = {"knowledge-transformer": "observables", "belief-transformer": "rel
 
 
 def _strings(reader: _Reader, value: object, path: str) -> list[str]:
+    """An array of atoms, each checked to be one (its place named otherwise)."""
     items = reader.array(value, path, "an array of atoms")
-    return [reader.string(item, f"{path}[{index}]", "a string (an atom)")
-            for index, item in enumerate(items)]
+    atoms = []
+    for index, item in enumerate(items):
+        place = f"{path}[{index}]"
+        atoms.append(reader.atom_key(reader.string(item, place, "a string (an atom)"), place))
+    return atoms
 
 
 def _formulas(reader: _Reader, value: object, path: str, what: str) -> dict[str, str]:
     entries = reader.object(value, path, f"an object ({what} -> formula)")
     return {key: reader.string(text, _child(path, key), "a string (a formula)")
             for key, text in entries.items()}
+
+
+def _relations(reader: _Reader, value: object, path: str, agents: tuple[str, ...]
+               ) -> dict[str, str]:
+    """Agent -> relation text, every agent known and every text a formula once ``x'`` is
+    read as ``x__primed`` (the place and the text as written named otherwise)."""
+    from del_core.syntax.primed import parse_primed
+
+    texts = _formulas(reader, value, path, "agent")
+    for agent, text in texts.items():
+        if agent not in agents:
+            raise reader.error(_child(path, agent), f"unknown agent {agent!r}")
+        try:
+            parse_primed(text)
+        except DelError as error:
+            raise reader.syntax_error(_child(path, agent), "relation", text, error) from None
+    return texts
 
 
 def _read(reader: _Reader, data: Mapping[str, Any]) -> SymbolicEventModel:
@@ -65,22 +86,24 @@ def _read(reader: _Reader, data: Mapping[str, Any]) -> SymbolicEventModel:
     agents = _read_agents(reader, data["agents"], "agents")
     events = _strings(reader, data["event_vocabulary"], "event_vocabulary")
     law = reader.formula(data["law"], "law")
-    post = {key: reader.formula(text, _child("postconditions", key)) for key, text in
-            _formulas(reader, data.get("postconditions", {}), "postconditions",
-                      "atom").items()}
+    post = {reader.atom_key(key, _child("postconditions", key)): reader.formula(
+        text, _child("postconditions", key)) for key, text in _formulas(
+        reader, data.get("postconditions", {}), "postconditions", "atom").items()}
     designated = reader.formula(data["designated"], "designated") if "designated" in data \
         else None
     actual = _strings(reader, data["actual"], "actual") if "actual" in data else None
-    belief = _formulas(reader, data.get("beliefs", {}), "beliefs", "agent")
-    try:
+    belief = _relations(reader, data.get("beliefs", {}), "beliefs", agents)
+    if kind == "knowledge-transformer":
+        entries = reader.object(data[per_agent], per_agent, "an object (agent -> atoms)")
+        observables = {agent: _strings(reader, names, _child(per_agent, agent))
+                       for agent, names in entries.items()}
+    else:
+        relations = _relations(reader, data[per_agent], per_agent, agents)
+    try:  # what is left to check is the transformer's own: its messages begin with the place
         if kind == "knowledge-transformer":
-            entries = reader.object(data[per_agent], per_agent, "an object (agent -> atoms)")
-            observables = {agent: _strings(reader, names, _child(per_agent, agent))
-                           for agent, names in entries.items()}
             return KnowledgeTransformer(agents, events, law, observables=observables,
                                         postconditions=post, designated=designated,
                                         actual=actual, belief=belief)
-        relations = _formulas(reader, data[per_agent], per_agent, "agent")
         return BeliefTransformer(agents, events, law, relations=relations, postconditions=post,
                                  designated=designated, actual=actual, belief=belief)
     except DelError as error:

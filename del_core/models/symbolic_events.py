@@ -33,7 +33,7 @@ from itertools import product
 from types import MappingProxyType
 from typing import TYPE_CHECKING
 
-from del_core.errors import ModelError, UpdateError
+from del_core.errors import DelError, ModelError, UpdateError
 from del_core.syntax.formula import (
     And,
     AtomicFormula,
@@ -134,7 +134,13 @@ def _keys(atoms: Iterable[str], what: str) -> tuple[str, ...]:
     for atom in atoms:
         if not isinstance(atom, str):
             raise ModelError(f"{what}: {atom!r} is not a string")
-        key = atom_key(atom)
+        try:
+            key = atom_key(atom)
+        except DelError as error:
+            raise ModelError(f"{what}: {atom!r} is not an atom: {error}") from None
+        if key.endswith("__primed"):
+            raise ModelError(f"{what}: {key!r} ends in __primed, which is reserved (relations "
+                             "read x' as x__primed)")
         if key in keys:
             raise ModelError(f"{what}: {key!r} listed twice")
         keys.append(key)
@@ -162,10 +168,14 @@ def _over_events(value: Formula | str, events: frozenset[str], what: str, *,
                  primed: bool) -> Formula:
     """A Boolean formula over the event atoms (and, for relations, their primed copies)."""
     from del_core.syntax.analysis import atom_keys
-    from del_core.syntax.parser import parse
+    from del_core.syntax.primed import parse_primed
 
     text = value if isinstance(value, str) else str(value)
-    formula = parse(text.replace("'", "__primed")) if primed else as_formula(value)
+    try:
+        formula = parse_primed(text) if primed else as_formula(value)
+    except DelError as error:
+        raise ModelError(f"{what}: {text!r} does not parse (a primed copy x' follows a plain "
+                         f"name): {error}") from None
     for node in formula.walk():
         if not isinstance(node, (AtomicFormula, *_CONNECTIVES)):
             raise ModelError(f"{what}: {text} is not Boolean (atoms and connectives only)")
@@ -218,7 +228,7 @@ class SymbolicEventModel:
                       _over_events(designated, known, "designated", primed=False))
         for agent in belief or {}:
             if agent not in members:
-                raise ModelError(f"belief: unknown agent {agent!r}")
+                raise ModelError(f"beliefs: unknown agent {agent!r}")
         object.__setattr__(self, "agents", members)
         object.__setattr__(self, "event_vocabulary", events)
         object.__setattr__(self, "law", _event_formula(law, known, "law"))

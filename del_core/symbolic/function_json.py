@@ -86,7 +86,8 @@ class FunctionWriter:
             stack.pop()
             name = self._name(node)
             parts = (self._texts[low], self._texts[high])
-            if None in parts or not is_name(name.removesuffix("'")) or "'" in name:
+            plain = name[:-1] if name.endswith("'") else name  # a twin x' of a plain name
+            if None in parts or not is_name(plain) or "'" in plain:
                 self._texts[node] = None
                 continue
             text = _ite_text(name, high=parts[1], low=parts[0])  # type: ignore[arg-type]
@@ -198,11 +199,11 @@ def read_function(entry: object, nodes: Sequence[Function], variables: Mapping[s
     from del_core.errors import DelError
     from del_core.symbolic.boolean import boolean_function
     from del_core.syntax.analysis import atom_keys
-    from del_core.syntax.parser import parse
+    from del_core.syntax.primed import parse_primed
 
     plain = {name.replace("'", "__primed"): variable for name, variable in variables.items()}
     try:
-        formula = parse(entry.replace("'", "__primed"))
+        formula = parse_primed(entry)
     except DelError as error:
         raise ModelError(f"{where}: {entry!r} does not parse: {error}") from None
     for key in sorted(atom_keys(formula)):

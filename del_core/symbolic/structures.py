@@ -262,11 +262,11 @@ def _relation_function(value: Formula | str | Function, twins: tuple[str, ...],
                        what: str) -> Function:
     if not isinstance(value, (Formula, str)):
         return value
-    from del_core.syntax.parser import parse
+    from del_core.syntax.primed import parse_primed
 
     text = value if isinstance(value, str) else str(value)
     # primed atoms p' are not in the language: spell them as atoms first
-    formula = parse(text.replace("'", "__primed")) if "'" in text else as_formula(value)
+    formula = parse_primed(text) if "'" in text else as_formula(value)
     renamed = {name.replace("'", "__primed"): name for name in twins}
     try:
         return boolean_function(formula, frozenset(renamed), renamed)

@@ -100,3 +100,11 @@ def test_checking_and_updating_a_structure_file_imports_no_numpy():
                             prefixes=("numpy", "dd"))
     assert "del_core.symbolic.transformer_product" in loaded
     assert not any(name == "numpy" or name.startswith("numpy.") for name in loaded)
+
+
+def test_hidden_variables_count_toward_the_limit():
+    data = {"format": "knowledge-structure", "agents": ["a"], "vocabulary": ["p", "q"],
+            "hidden": ["h0", "h1"], "law": "true", "observables": {"a": []}}
+    with pytest.raises(ModelError, match=r"^s.json: hidden: 4 atoms and hidden variables, "
+                       r"more than the limit of 3"):
+        structure_file_from_dict(data, source="s.json", max_vocabulary=3)
