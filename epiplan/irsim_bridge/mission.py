@@ -45,6 +45,7 @@ from epiplan.missions.records import (
     StepRecord,
     planners_disagree,
     progress_bar,
+    show_progress,
     step_record,
 )
 from epiplan.planner import ParticleCache, RobotPlanner
@@ -236,10 +237,8 @@ def run_irsim_mission(config: TeamConfig, scenario: MissionScenario | None = Non
         if on_step is not None:
             on_step(step_record(later, team.poses, planners, connected, team.seen,
                                 team.done, events, tuple(team.graph().edges)))
-        if bar is not None:
-            bar.set_description_str(f"mission time {now:.0f} s, coverage "
-                                    f"{team.coverage:.0%}", refresh=False)
-            bar.update(min(100.0, 100.0 * team.coverage / config.coverage_goal) - bar.n)
+        if bar is not None:  # coverage toward the goal, which ends the mission
+            show_progress(bar, now, team.coverage, config.coverage_goal)
     if bar is not None:
         bar.close()
     return MissionResult(

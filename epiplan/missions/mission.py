@@ -29,6 +29,7 @@ from epiplan.missions.records import (
     StepRecord,
     planners_disagree,
     progress_bar,
+    show_progress,
     step_record,
 )
 from epiplan.planner.particles import ParticleCache
@@ -97,10 +98,8 @@ def run_mission(config: TeamConfig, scenario: MissionScenario | None = None,
         if on_step is not None:
             on_step(step_record(now + config.time_step, truth.poses, planners, team_connected,
                                 truth.seen, truth.done, events, tuple(truth.graph().edges)))
-        if bar is not None:  # coverage toward the goal, which ends the mission with the tasks
-            bar.set_description_str(f"mission time {now:.0f} s, coverage "
-                                    f"{truth.coverage:.0%}", refresh=False)
-            bar.update(min(100.0, 100.0 * truth.coverage / config.coverage_goal) - bar.n)
+        if bar is not None:  # coverage toward the goal, which ends the mission
+            show_progress(bar, now, truth.coverage, config.coverage_goal)
     if bar is not None:
         bar.close()
     truth = env.truth

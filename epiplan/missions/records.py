@@ -19,7 +19,8 @@ from del_core import KripkeModel
 from epiplan.geometry.grid import CellState
 from epiplan.planner.robot import RobotPlanner
 
-__all__ = ["MissionResult", "StepRecord", "planners_disagree", "progress_bar", "step_record"]
+__all__ = ["MissionResult", "StepRecord", "planners_disagree", "progress_bar", "show_progress",
+           "step_record"]
 
 _CONSENSUS_TOLERANCE = 1e-9
 
@@ -146,3 +147,10 @@ def progress_bar() -> Any:
     terminal = bool(getattr(sys.stderr, "isatty", None) and sys.stderr.isatty())
     return tqdm(total=100.0, leave=False, dynamic_ncols=True, disable=not terminal,
                 bar_format="{percentage:3.0f}% of the coverage goal |{bar}| {desc}")
+
+
+def show_progress(bar: Any, now: float, coverage: float, goal: float) -> None:
+    """Move the bar to the coverage reached toward the goal, the mission time beside it."""
+    bar.set_description_str(f"mission time {now:.0f} s, coverage {coverage:.0%}",
+                            refresh=False)
+    bar.update(min(100.0, 100.0 * coverage / goal) - bar.n)
