@@ -16,6 +16,7 @@ from del_core.io.sources import (
     Source,
     _collection_paused,
     _decode,
+    _read_json,
     _read_text,
     _source_name,
 )
@@ -69,8 +70,7 @@ def load_any_event_model(source: Source, *, name: str | None = None,
     """Read an event-model file (an ``EventModel``) or a symbolic event-model file (a
     ``SymbolicEventModel``: its ``format`` is ``knowledge-transformer`` or
     ``belief-transformer``), told apart by their content."""
-    display = _source_name(source, name)
-    data = _decode(_read_text(source, display, max_input_size), display)
+    display, data = _read_json(source, name, max_input_size)
     if isinstance(data, Mapping) and "format" in data:
         from del_core.io.symbolic_events import symbolic_event_model_from_dict
 

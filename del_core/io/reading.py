@@ -19,6 +19,7 @@ from del_core.io.sources import (
     Source,
     _collection_paused,
     _decode,
+    _read_json,
     _read_text,
     _source_name,
 )
@@ -381,9 +382,8 @@ def load_event_model(source: Source, *, name: str | None = None,
                      max_input_size: int = MAX_INPUT_SIZE) -> EventModel:
     """Read an event-model file (``docs/models.md``, "Event model"); errors and the size limit
     as for models."""
-    display = _source_name(source, name)
-    text = _read_text(source, display, max_input_size)
-    return _read_event_model(_Reader(display), _decode(text, display), "")
+    display, data = _read_json(source, name, max_input_size)
+    return _read_event_model(_Reader(display), data, "")
 
 
 def model_file_from_dict(data: Mapping[str, Any], *, source: str = "<dict>",

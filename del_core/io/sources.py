@@ -201,3 +201,9 @@ def _decode(text: str, display: str) -> object:
                          f"malformed JSON: {error.msg}") from None
     except RecursionError:
         raise ModelError(f"{display}: malformed JSON: nested too deeply") from None
+
+
+def _read_json(source: Source, name: str | None, limit: int) -> tuple[str, object]:
+    """How errors name the source, and its JSON decoded (within ``limit`` bytes)."""
+    display = _source_name(source, name)
+    return display, _decode(_read_text(source, display, limit), display)

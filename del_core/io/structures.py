@@ -360,12 +360,9 @@ def load_structure_file(source: Source, *, name: str | None = None,
                         max_vocabulary: int = MAX_VOCABULARY) -> StructureFile:
     """Read a structure file (a path, an open file or ``-``): the structure and its event
     models; errors as for ``structure_file_from_dict``, naming ``name`` or the path."""
-    from del_core.io.sources import _collection_paused, _decode, _read_text, _source_name
+    from del_core.io.sources import _read_json
 
-    display = _source_name(source, name)
-    text = _read_text(source, display, max_input_size)
-    with _collection_paused():
-        data = _decode(text, display)
+    display, data = _read_json(source, name, max_input_size)
     return structure_file_from_dict(data, source=display, max_vocabulary=max_vocabulary)
 
 

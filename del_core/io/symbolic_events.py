@@ -128,10 +128,9 @@ def symbolic_event_model_from_dict(data: Mapping[str, Any], *, source: str = "<d
 def load_symbolic_event_model(source: Source, *, name: str | None = None,
                               max_input_size: int = MAX_INPUT_SIZE) -> SymbolicEventModel:
     """Read a symbolic event-model file (a path, an open file or ``-``)."""
-    from del_core.io.sources import _decode, _read_text, _source_name
+    from del_core.io.sources import _read_json
 
-    display = _source_name(source, name)
-    data = _decode(_read_text(source, display, max_input_size), display)
+    display, data = _read_json(source, name, max_input_size)
     return symbolic_event_model_from_dict(data, source=display)
 
 
