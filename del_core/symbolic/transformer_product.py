@@ -86,27 +86,30 @@ def _event_belief(transformer: SymbolicEventModel, agent: str, events: Mapping[s
 def _anchors(structure: Structure, transformer: SymbolicEventModel) -> list[str | None]:
     """For each event atom, the structure's variable it is placed below: in the smallest part
     of the event law (or of an assignment q := post(q)) where it meets atoms of the structure,
-    the one lowest in the variable order; None where it meets none."""
+    the one lowest in the variable order; None where it meets none. The parts' atoms are
+    gathered bottom up, each sub-formula once."""
     from del_core.syntax.analysis import atom_keys
 
     bdd = manager()
     variables = set(structure.variables)
     events = set(transformer.event_vocabulary)
-    groups: list[frozenset[str]] = [atom_keys(node) for node in
-                                    boolean_skeleton(transformer.law)
-                                    if not isinstance(node, AtomicFormula)]
+    keys: dict[Formula, frozenset[str]] = {}
+    for node in boolean_skeleton(transformer.law):  # children before parents
+        children = [keys[child] for child in node.children() if child in keys]
+        keys[node] = (frozenset().union(*children) if len(children) == len(node.children())
+                      and not isinstance(node, AtomicFormula) else atom_keys(node))
+    groups = [group for node, group in keys.items() if not isinstance(node, AtomicFormula)]
     groups += [atom_keys(formula) | {atom} for atom, formula
                in transformer.postconditions.items()]
-    anchors: list[str | None] = []
-    for event in transformer.event_vocabulary:
-        meeting = [group - events for group in groups if event in group]
-        meeting = [group & variables for group in meeting if group & variables]
-        if not meeting:
-            anchors.append(None)
+    chosen: dict[str, str] = {}
+    for group in sorted(groups, key=len):  # the smallest part first
+        met = group & variables
+        if not met:
             continue
-        smallest = min(meeting, key=len)
-        anchors.append(max(smallest, key=bdd.level_of_var))
-    return anchors
+        for event in group & events:
+            if event not in chosen:
+                chosen[event] = max(met, key=bdd.level_of_var)
+    return [chosen.get(event) for event in transformer.event_vocabulary]
 
 
 def transform_symbolic(structure: Structure, transformer: SymbolicEventModel,
