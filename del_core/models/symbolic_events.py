@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from functools import reduce
 from itertools import product
 from types import MappingProxyType
 from typing import TYPE_CHECKING
@@ -51,8 +52,9 @@ if TYPE_CHECKING:  # the models load numpy: a structure's update does not need t
     from del_core.models.events import EventModel
     from del_core.models.relations import Relation
 
-__all__ = ["MAX_LISTED_EVENT_ATOMS", "BeliefTransformer", "KnowledgeTransformer",
-           "SymbolicEventModel", "boolean_skeleton", "literal", "substituted"]
+__all__ = ["MAX_LISTED_EVENT_ATOMS", "MAX_LISTED_PAIRS", "BeliefTransformer",
+           "KnowledgeTransformer", "SymbolicEventModel", "boolean_skeleton", "literal",
+           "pairs_where", "substituted"]
 
 MAX_LISTED_EVENT_ATOMS = 16
 """The most event atoms :meth:`SymbolicEventModel.to_event_model` lists the events of."""
@@ -251,33 +253,15 @@ class SymbolicEventModel:
         if difference:
             raise UpdateError(difference)
 
-    def event_relation(self, agent: str, values: Mapping[str, bool],
-                       other: Mapping[str, bool]) -> bool:
-        """Whether ``agent`` considers event ``other`` possible at event ``values``."""
-        raise NotImplementedError
-
     def knowledge_relation(self, agent: str, events: list[dict[str, bool]]) -> Relation:
         """The agent's relation over the listed events (the explicit event model's)."""
-        from del_core.models.relations import SparseRelation
-
-        return SparseRelation.from_edges([
-            (i, j) for i, x in enumerate(events) for j, y in enumerate(events)
-            if self.event_relation(agent, x, y)], len(events))
-
-    def belief_holds(self, agent: str, values: Mapping[str, bool],
-                     other: Mapping[str, bool]) -> bool:
-        """The belief relation between two events (the knowledge relation unless given)."""
-        relation = self.belief.get(agent)
-        if relation is None:
-            return self.event_relation(agent, values, other)
-        return _holds(relation, values, other)
+        raise NotImplementedError
 
     def to_event_model(self) -> EventModel:
         """The explicit event model: an event per valuation of the event atoms where the law
         can hold (precondition: the law with the event atoms fixed), named ``x`` and the
         bits; a ``ModelError`` beyond :data:`MAX_LISTED_EVENT_ATOMS` event atoms."""
         from del_core.models.events import EventModel
-        from del_core.models.relations import SparseRelation
 
         k = len(self.event_vocabulary)
         if k > MAX_LISTED_EVENT_ATOMS:
@@ -298,14 +282,9 @@ class SymbolicEventModel:
         if not events:
             raise ModelError("the event law holds for no event")
 
-        def edges(holds: object) -> SparseRelation:
-            return SparseRelation.from_edges([
-                (i, j) for i, x in enumerate(events) for j, y in enumerate(events)
-                if holds(x, y)], len(events))  # type: ignore[operator]
-
         knowledge = {agent: self.knowledge_relation(agent, events) for agent in self.agents}
-        belief = {agent: edges(lambda x, y, a=agent: self.belief_holds(a, x, y))
-                  for agent in self.belief}
+        belief = {agent: pairs_where(relation, events)
+                  for agent, relation in self.belief.items()}
         designated = [i for i, values in enumerate(events)
                       if substituted(self.designated, values) == Top()]
         if not designated:
@@ -322,9 +301,46 @@ def literal(key: str, value: bool) -> Formula:
     return atom if value else Not(atom)
 
 
-def _holds(relation: Formula, values: Mapping[str, bool], other: Mapping[str, bool]) -> bool:
-    both = dict(values) | {f"{key}__primed": value for key, value in other.items()}
-    return substituted(relation, both) == Top()
+MAX_LISTED_PAIRS = 1 << 24
+"""The most pairs of events a relation formula is evaluated on when events are listed (4,096
+events): each agent's relation is a matrix of them."""
+
+
+def pairs_where(relation: Formula, events: list[dict[str, bool]]) -> Relation:
+    """The relation over the listed events where a Boolean formula over event atoms (the event
+    at hand) and their primed copies (the event considered, ``x__primed``) holds: evaluated
+    once over every pair at a time, one boolean matrix per sub-formula."""
+    import numpy as np
+    import scipy.sparse as sp
+
+    from del_core.models.relations import SparseRelation
+
+    m = len(events)
+    if m * m > MAX_LISTED_PAIRS:
+        raise ModelError(f"a relation over {m:,} events has {m * m:,} pairs, more than this "
+                         f"lists ({MAX_LISTED_PAIRS:,}): apply the model to a structure "
+                         "(--backend symbolic)")
+    value: dict[Formula, np.ndarray] = {}
+    for node in boolean_skeleton(relation):
+        if isinstance(node, AtomicFormula):
+            plain = node.key.removesuffix("__primed")
+            bits = np.array([event[plain] for event in events], dtype=bool)
+            value[node] = bits[None, :] if node.key != plain else bits[:, None]
+            continue
+        match node:
+            case Top() | Bottom():
+                value[node] = np.full((1, 1), isinstance(node, Top))
+            case Not(operand=operand):
+                value[node] = ~value[operand]
+            case And(operands=operands):
+                value[node] = reduce(np.logical_and, [value[o] for o in operands])
+            case Or(operands=operands):
+                value[node] = reduce(np.logical_or, [value[o] for o in operands])
+            case Implies(left=left, right=right):
+                value[node] = ~value[left] | value[right]
+            case Iff(left=left, right=right):
+                value[node] = value[left] == value[right]
+    return SparseRelation(sp.csr_matrix(np.broadcast_to(value[relation], (m, m))))
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -360,10 +376,6 @@ class KnowledgeTransformer(SymbolicEventModel):
             if agent not in self.agents:
                 raise ModelError(f"observables: unknown agent {agent!r}")
         object.__setattr__(self, "observables", MappingProxyType(observed))
-
-    def event_relation(self, agent: str, values: Mapping[str, bool],
-                       other: Mapping[str, bool]) -> bool:
-        return all(values[name] == other[name] for name in self.observables[agent])
 
     def knowledge_relation(self, agent: str, events: list[dict[str, bool]]) -> Relation:
         """A partition: events that agree on what the agent observes form a block."""
@@ -407,6 +419,6 @@ class BeliefTransformer(SymbolicEventModel):
                 raise ModelError(f"relations: unknown agent {agent!r}")
         object.__setattr__(self, "relations", MappingProxyType(given))
 
-    def event_relation(self, agent: str, values: Mapping[str, bool],
-                       other: Mapping[str, bool]) -> bool:
-        return _holds(self.relations[agent], values, other)
+    def knowledge_relation(self, agent: str, events: list[dict[str, bool]]) -> Relation:
+        """The pairs of listed events where the agent's relation formula holds."""
+        return pairs_where(self.relations[agent], events)

@@ -128,3 +128,16 @@ def test_listing_refuses_too_many_event_atoms():
                                 observables={"a": []})
     with pytest.raises(ModelError, match="2\\^17 events"):
         wide.to_event_model()
+
+
+def test_relations_over_listed_events_pair_each_event_with_each():
+    from del_core.models.symbolic_events import MAX_LISTED_PAIRS, pairs_where
+    from del_core.syntax.primed import parse_primed
+
+    events = [{"x": False, "y": False}, {"x": True, "y": False}, {"x": True, "y": True}]
+    relation = pairs_where(parse_primed("x -> y' | !x'"), events)
+    assert relation.to_csr().toarray().tolist() == [[True, True, True], [True, False, True],
+                                                    [True, False, True]]
+    many = [{"x": bool(i % 2)} for i in range(int(MAX_LISTED_PAIRS ** 0.5) + 1)]
+    with pytest.raises(ModelError, match="pairs, more than this lists"):
+        pairs_where(parse_primed("x'"), many)
