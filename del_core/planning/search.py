@@ -285,7 +285,8 @@ def search(initial: KripkeModel, actions: Sequence[Action], goal: Formula | str,
     start = canonical_state(initial)
     run.seen[start.key] = 0
     try:
-        found = SEARCHES[search](run, start, max_depth, HEURISTICS[heuristic](run.goal))
+        estimate = HEURISTICS[heuristic](run.goal, run.actions)
+        found = SEARCHES[search](run, start, max_depth, estimate)
     except SearchBudgetError as error:
         return SearchResult(Status.EXHAUSTED, None, run.statistics(), error)
     if found is None:
