@@ -11,10 +11,8 @@ goal, computed with the state's checker.
   reaches each. 0 exactly at goal states (level 0 is a formula check of the conjunct), at
   least the goal-count elsewhere, and finite everywhere (no state is cut off), but not
   admissible: the levels of conjuncts one action reaches together are all counted, and the
-  relaxation ignores how an action that helps one literal may undo another.
-- ``planning-graph-max``: the largest of those levels, the graph's length: 0 exactly at goal
-  states, less informed than the sum, and not admissible either (the relaxation does not
-  credit every way to reach a literal, such as belief kept through a nested oblivious view).
+  relaxation ignores how an action that helps one literal may undo another (but for the
+  protected goal literals of :mod:`del_core.planning.relaxation`).
 - ``zero``: 0 everywhere; A* with it is uniform-cost search, shortest plans guaranteed.
 
 A heuristic is built once per search, from the goal and the actions (:data:`HEURISTICS`), and
@@ -41,8 +39,8 @@ from del_core.planning.planning_graph import PlanningGraph
 from del_core.semantics.checker import Checker
 from del_core.syntax.formula import And, Formula
 
-__all__ = ["HEURISTICS", "Heuristic", "HeuristicFactory", "goal_count", "planning_graph_max",
-           "planning_graph_sum", "zero"]
+__all__ = ["HEURISTICS", "Heuristic", "HeuristicFactory", "goal_count", "planning_graph",
+           "zero"]
 
 Heuristic = Callable[[Checker], int]
 """An estimate of the number of actions from the state a checker holds to the goal."""
@@ -61,16 +59,10 @@ def goal_count(goal: Formula, actions: Sequence[Action] = ()) -> Heuristic:
     return estimate
 
 
-def planning_graph_sum(goal: Formula, actions: Sequence[Action]) -> Heuristic:
+def planning_graph(goal: Formula, actions: Sequence[Action]) -> Heuristic:
     """The sum of the goal conjuncts' levels in the state's relaxed planning graph."""
     graph = PlanningGraph(goal, actions)
     return lambda checker: sum(graph.levels(checker))
-
-
-def planning_graph_max(goal: Formula, actions: Sequence[Action]) -> Heuristic:
-    """The largest goal conjunct's level in the state's relaxed planning graph."""
-    graph = PlanningGraph(goal, actions)
-    return lambda checker: max(graph.levels(checker))
 
 
 def zero(goal: Formula, actions: Sequence[Action] = ()) -> Heuristic:
@@ -80,8 +72,7 @@ def zero(goal: Formula, actions: Sequence[Action] = ()) -> Heuristic:
 
 HEURISTICS: dict[str, HeuristicFactory] = {
     "goal-count": goal_count,
-    "planning-graph": planning_graph_sum,
-    "planning-graph-max": planning_graph_max,
+    "planning-graph": planning_graph,
     "zero": zero,
 }
 """Each heuristic by name, built from the goal formula and the actions."""

@@ -7,7 +7,9 @@ designated world); layer k + 1 adds every literal of an operator whose needed li
 in layer k. A goal conjunct that holds at the state (checked as a whole) has level 0; another
 has the first layer where some conjunction of its disjunctive form is reached, at least 1. A
 conjunct the graph never reaches (its layers stop growing first) gets the last layer plus one,
-so that every estimate is finite and no state is cut off.
+so that every estimate is finite and no state is cut off. A protected goal literal that holds
+at the state (:mod:`del_core.planning.relaxation`) keeps the operators that would make it false
+out of the state's graph.
 
 The graph is built once per search (:class:`PlanningGraph`, from the actions and the goal);
 each state costs one check per literal and one sweep of the operators.
@@ -57,6 +59,7 @@ class PlanningGraph:
             for number in before:
                 self.needed_by[number].append(index)
         self.free = [index for index, need in enumerate(self.needs) if need == 0]
+        self.protected = relaxation.protected
 
     @property
     def size(self) -> tuple[int, int]:
@@ -72,7 +75,11 @@ class PlanningGraph:
         if not waiting:
             return tuple(result)
         needs = list(self.needs)
-        ready = list(self.free)
+        for number, spoilers in self.protected:
+            if level[number] == 0:
+                for index in spoilers:
+                    needs[index] = unreached  # never ready
+        ready = [index for index in self.free if needs[index] == 0]
         for number, value in enumerate(level):
             if value == 0:
                 for index in self.needed_by[number]:

@@ -15,6 +15,11 @@ only what every outcome it considers shares, and an oblivious one (whose events 
 ``skip``) nothing. An operator's conditions are read at the designated worlds (a state's
 literal holds when it holds at each of them).
 
+Deletions are ignored with one exception: a goal conjunct that is a single literal no operator
+adds (``!B_a sc`` in Grapevine: nobody forgets) is *protected* in a state where it holds,
+and the graph of that state leaves out every operator whose action event surely makes it
+false (one that makes a learn sc): such a step could never be undone on the way to the goal.
+
 >>> from del_core.models.event_builders import announcement_event
 >>> from del_core.planning.actions import Action
 >>> from del_core.syntax.parser import parse
@@ -61,12 +66,14 @@ __all__ = ["Relaxation", "holds_after", "relax"]
 @dataclass(frozen=True)
 class Relaxation:
     """The relaxed problem: ``literals`` (literal k is ``literals[k]``), the ``operators``
-    (the literals they need, the literal they add) and each top-level ``goal`` conjunct with
-    its disjunctive form."""
+    (the literals they need, the literal they add), each top-level ``goal`` conjunct with
+    its disjunctive form, and the ``protected`` goal literals: (literal, the operators that
+    make it false), for each goal conjunct that is a literal no operator adds."""
 
     literals: tuple[Formula, ...]
     operators: tuple[tuple[tuple[int, ...], int], ...]
     goal: tuple[tuple[Formula, DisjunctiveForm], ...]
+    protected: tuple[tuple[int, tuple[int, ...]], ...]
 
 
 class _EventAnalysis:
@@ -74,7 +81,8 @@ class _EventAnalysis:
 
     def __init__(self, model: EventModel) -> None:
         self.model = model
-        self.memo: dict[tuple[Formula, int, bool], bool] = {}
+        self.memo: dict[tuple[int, int, bool], bool] = {}  # by id: the formulas outlive it
+        self.steps: dict[tuple[tuple[str, ...], bool, bool, int], tuple[int, ...]] = {}
         self.known: list[dict[str, bool]] = [self._known(e) for e in range(model.n_events)]
 
     def _known(self, event: int) -> dict[str, bool]:
@@ -95,12 +103,21 @@ class _EventAnalysis:
     def successors(self, modality: Formula, event: int) -> tuple[int, ...]:
         """The events the modality's agents consider possible at ``event``: one step of its
         agent's (or group's) relation, or every step (``C_G``)."""
-        kind = "belief" if isinstance(modality, Believes | CommonBelief) else "knowledge"
+        belief = isinstance(modality, Believes | CommonBelief)
         group = (modality.agent,) if isinstance(modality, Knows | Believes) else modality.group
-        relations = [self.model.belief_relation(agent) if kind == "belief" else
+        closed = isinstance(modality, CommonKnowledge | CommonBelief)
+        key = (group, belief, closed, event)
+        found = self.steps.get(key)
+        if found is None:
+            found = self.steps[key] = self._successors(group, belief, closed, event)
+        return found
+
+    def _successors(self, group: tuple[str, ...], belief: bool, closed: bool,
+                    event: int) -> tuple[int, ...]:
+        relations = [self.model.belief_relation(agent) if belief else
                      self.model.knowledge_relation(agent) for agent in group]
-        step = {int(f) for relation in relations for f in relation.successors(event)}
-        if not isinstance(modality, CommonKnowledge | CommonBelief):
+        step = {f for relation in relations for f in relation.successors(event).tolist()}
+        if not closed:
             return tuple(sorted(step))
         reached, frontier = set(step), list(step)
         while frontier:
@@ -115,7 +132,7 @@ class _EventAnalysis:
     def holds(self, formula: Formula, event: int, positive: bool = True) -> bool:
         """Whether ``formula`` (its negation when not ``positive``) surely holds at every
         world after ``event``."""
-        key = (formula, event, positive)
+        key = (id(formula), event, positive)
         found = self.memo.get(key)
         if found is None:
             found = self.memo[key] = self._holds(formula, event, positive)
@@ -157,33 +174,63 @@ def holds_after(formula: Formula, model: EventModel, event: int) -> bool:
 def _adds(analysis: _EventAnalysis, literal: Formula, event: int,
           table: LiteralTable) -> DisjunctiveForm:
     """The condition before ``event`` under which ``literal`` holds at the worlds after it."""
-    if analysis.holds(literal, event):
-        return TRUE
     inner = literal.operand if isinstance(literal, Not) else literal
-    if isinstance(inner, AtomicFormula):
+    if isinstance(inner, AtomicFormula):  # unchanged, it held before: nothing new
         value = analysis.model.postconditions[event].get(inner.key)
-        if value is not None and not isinstance(value, Top | Bottom):
+        if value is None:
+            return FALSE
+        if not isinstance(value, Top | Bottom):
             return disjunctive_form(value, table, not isinstance(literal, Not))
-    return FALSE
+    return TRUE if analysis.holds(literal, event) else FALSE
 
 
 def _operators(action: Action, table: LiteralTable, literals: Sequence[int]
-               ) -> set[tuple[tuple[int, ...], int]]:
-    """The operators of one action, for each of ``literals`` it may add."""
+               ) -> dict[int, tuple[set[tuple[tuple[int, ...], int]], set[int]]]:
+    """The operators of one action, for each of ``literals`` it may add, by designated event,
+    with the literals the event adds whatever the state (whenever the action applies)."""
     model = action.event_model
     analysis = _EventAnalysis(model)
     executable = disjunctive_form(action.executable, table)
-    found = set()
+    found = {}
     for event in model.designated:
         before = conjoin(executable, disjunctive_form(model.preconditions[event], table))
         if not before:
             continue
+        operators, always = set(), set()
         for number in literals:
             condition = _adds(analysis, table.formulas[number], event, table)
+            if condition == TRUE:
+                always.add(number)
             for part in conjoin(before, condition) if condition else ():
                 if number not in part:
-                    found.add((tuple(sorted(part)), number))
+                    operators.add((tuple(sorted(part)), number))
+        found[event] = operators, always
     return found
+
+
+def _complement(literal: Formula) -> Formula:
+    return literal.operand if isinstance(literal, Not) else Not(literal)
+
+
+def _protection(table: LiteralTable, forms: Sequence[DisjunctiveForm],
+                sources: dict[tuple[tuple[int, ...], int], list[frozenset[int]]]
+                ) -> tuple[tuple[int, frozenset[tuple[tuple[int, ...], int]]], ...]:
+    """For each goal conjunct that is one literal no operator adds: the operators that make
+    it false (every action event they come from adds its complement whatever the state)."""
+    added = {number for _, number in sources}
+    found = []
+    for form in forms:
+        if len(form) != 1 or len(next(iter(form))) != 1:
+            continue
+        (number,), = form
+        complement = table.numbers.get(_complement(table.formulas[number]))
+        if number in added or complement is None:
+            continue
+        spoilers = frozenset(operator for operator, groups in sources.items()
+                             if all(complement in always for always in groups))
+        if spoilers:
+            found.append((number, spoilers))
+    return tuple(found)
 
 
 def relax(goal: Formula, actions: Sequence[Action]) -> Relaxation:
@@ -193,10 +240,21 @@ def relax(goal: Formula, actions: Sequence[Action]) -> Relaxation:
     forms = tuple((conjunct, disjunctive_form(conjunct, table)) for conjunct in conjuncts)
     for action in actions:
         disjunctive_form(action.precondition, table)
-    operators: set[tuple[tuple[int, ...], int]] = set()
+    sources: dict[tuple[tuple[int, ...], int], list[tuple[int, int]]] = {}
+    always: dict[tuple[int, int], set[int]] = {}
     done = 0
     while done < len(table.formulas):  # conditions of effects may bring new literals
         start, done = done, len(table.formulas)
-        for action in actions:
-            operators |= _operators(action, table, range(start, done))
-    return Relaxation(tuple(table.formulas), tuple(sorted(operators)), forms)
+        for index, action in enumerate(actions):
+            for event, (operators, adds) in _operators(action, table,
+                                                       range(start, done)).items():
+                always.setdefault((index, event), set()).update(adds)
+                for operator in operators:
+                    sources.setdefault(operator, []).append((index, event))
+    groups = {operator: [frozenset(always[group]) for group in found]
+              for operator, found in sources.items()}
+    operators = tuple(sorted(groups))
+    position = {operator: index for index, operator in enumerate(operators)}
+    protected = tuple((number, tuple(sorted(position[o] for o in spoilers)))
+                      for number, spoilers in _protection(table, [f for _, f in forms], groups))
+    return Relaxation(tuple(table.formulas), operators, forms, protected)
