@@ -238,6 +238,10 @@ def relax(goal: Formula, actions: Sequence[Action]) -> Relaxation:
     table = LiteralTable()
     conjuncts = goal.operands if isinstance(goal, And) else (goal,)
     forms = tuple((conjunct, disjunctive_form(conjunct, table)) for conjunct in conjuncts)
+    for _, form in forms:  # the complement of a goal literal: what may spoil it
+        if len(form) == 1 and len(next(iter(form))) == 1:
+            (number,), = form
+            table.number(_complement(table.formulas[number]))
     for action in actions:
         disjunctive_form(action.precondition, table)
     sources: dict[tuple[tuple[int, ...], int], list[tuple[int, int]]] = {}
