@@ -14,6 +14,11 @@ goal-count heuristic).
 
 Run: ``python benchmarks/bench_planning.py [--limit SECONDS] [CASE ...]`` where a case is
 ``grapevine:5:pl_5``, ``coin_in_the_box:pl_5``, ... (default: all of the above; limit 300 s).
+
+``--heuristics`` compares the heuristics instead, in this process: A* and greedy search with
+``goal-count`` and ``planning-graph`` on Coin in the Box ``pl_7``, Grapevine 3, 4, 5 ``pl_5``
+and Selective Communication ``pl_5`` (or the cases given), the median search time of
+``--runs`` runs (3; the planning graph's construction included), states expanded, plan length.
 """
 
 from __future__ import annotations
@@ -21,8 +26,10 @@ from __future__ import annotations
 import argparse
 import json
 import resource
+import statistics
 import subprocess
 import sys
+import time
 
 SEARCHES = ("bfs", "astar", "greedy")
 CASES = [
@@ -60,12 +67,48 @@ def run(case: str, search: str, limit: float) -> dict[str, object] | None:
     return json.loads(done.stdout)
 
 
+HEURISTIC_CASES = ["coin_in_the_box:pl_7", *(f"grapevine:{n}:pl_5" for n in (3, 4, 5)),
+                   "selective_communication:pl_5"]
+
+
+def compare_heuristics(cases: list[str], runs: int) -> None:
+    """A* and greedy with each heuristic on each case, in this process: median seconds."""
+    from del_core.examples.planning_domains import PROBLEMS
+    from del_core.planning import search
+
+    print(f"{'case':30} {'search':7} {'heuristic':15} {'length':>6} {'expanded':>9} "
+          f"{'generated':>9} {'median s':>9}")
+    for case in cases:
+        domain, *arguments = case.split(":")
+        problem = PROBLEMS[domain](*(int(a) if a.isdigit() else a for a in arguments))
+        for name in ("astar", "greedy"):
+            for heuristic in ("goal-count", "planning-graph"):
+                seconds = []
+                for _ in range(runs):
+                    started = time.perf_counter()
+                    result = search(problem.initial, problem.actions, problem.goal,
+                                    search=name, heuristic=heuristic)
+                    seconds.append(time.perf_counter() - started)
+                assert result.plan.replay(problem.initial).check(problem.goal)
+                figures = result.statistics
+                print(f"{case:30} {name:7} {heuristic:15} {len(result.plan):>6} "
+                      f"{figures.expanded:>9,} {figures.generated:>9,} "
+                      f"{statistics.median(seconds):>9.3f}", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("cases", nargs="*", default=CASES)
+    parser.add_argument("cases", nargs="*")
     parser.add_argument("--limit", type=float, default=300.0)
     parser.add_argument("--searches", nargs="+", default=list(SEARCHES))
+    parser.add_argument("--heuristics", action="store_true",
+                        help="compare the heuristics with A* and greedy search, in-process")
+    parser.add_argument("--runs", type=int, default=3)
     args = parser.parse_args()
+    if args.heuristics:
+        compare_heuristics(args.cases or HEURISTIC_CASES, args.runs)
+        return
+    args.cases = args.cases or CASES
     print(f"{'case':30} {'search':7} {'length':>6} {'stated':>6} {'expanded':>9} "
           f"{'states':>8} {'seconds':>9} {'peak MB':>8}")
     for case in args.cases:

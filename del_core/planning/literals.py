@@ -19,6 +19,7 @@ weaker formula, so only a coarser estimate, never a wrong plan).
 
 from __future__ import annotations
 
+from del_core.syntax.analysis import atom_keys
 from del_core.syntax.formula import (
     And,
     Bottom,
@@ -46,18 +47,27 @@ FALSE: DisjunctiveForm = frozenset()
 
 
 class LiteralTable:
-    """The literals met so far, each numbered once: ``formulas[k]`` is literal k."""
+    """The literals met so far, each numbered once: ``formulas[k]`` is literal k, and
+    ``atoms[k]`` the keys of the atoms it mentions."""
 
     def __init__(self) -> None:
         self.formulas: list[Formula] = []
+        self.atoms: list[frozenset[str]] = []
         self.numbers: dict[Formula, int] = {}
+        self._by_identity: dict[int, tuple[Formula, int]] = {}  # holds the object: ids stay
 
     def number(self, literal: Formula) -> int:
-        """The number of ``literal``, a new one the first time it is met."""
+        """The number of ``literal``, a new one the first time it is met (an object met
+        before is found by identity, without comparing formulas)."""
+        known = self._by_identity.get(id(literal))
+        if known is not None:
+            return known[1]
         found = self.numbers.get(literal)
         if found is None:
             found = self.numbers[literal] = len(self.formulas)
             self.formulas.append(literal)
+            self.atoms.append(atom_keys(literal))
+        self._by_identity[id(literal)] = (literal, found)
         return found
 
 

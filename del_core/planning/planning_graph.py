@@ -34,6 +34,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+import scipy.sparse as sp
+
 from del_core.planning.actions import Action
 from del_core.planning.relaxation import relax
 from del_core.planning.sharing import shared
@@ -44,22 +47,24 @@ __all__ = ["PlanningGraph"]
 
 
 class PlanningGraph:
-    """The relaxed operators of ``actions`` towards ``goal``, indexed for the sweep."""
+    """The relaxed operators of ``actions`` towards ``goal``, as a matrix (operators x the
+    literals they need) for the sweep."""
 
     def __init__(self, goal: Formula, actions: Sequence[Action]) -> None:
         relaxation = relax(goal, actions)
-        count = len(relaxation.literals)
         *self.literals, = shared(relaxation.literals)
         self.conjuncts = shared(conjunct for conjunct, _ in relaxation.goal)
-        self.forms = [tuple(tuple(part) for part in form) for _, form in relaxation.goal]
-        self.needs = [len(before) for before, _ in relaxation.operators]
-        self.adds = [added for _, added in relaxation.operators]
-        self.needed_by: list[list[int]] = [[] for _ in range(count)]
-        for index, (before, _) in enumerate(relaxation.operators):
-            for number in before:
-                self.needed_by[number].append(index)
-        self.free = [index for index, need in enumerate(self.needs) if need == 0]
-        self.protected = relaxation.protected
+        self.forms = [[np.array(sorted(part), dtype=np.intp) for part in form]
+                      for _, form in relaxation.goal]
+        operators = relaxation.operators
+        rows = [index for index, (before, _) in enumerate(operators) for _ in before]
+        columns = [number for before, _ in operators for number in before]
+        self.needs = sp.csr_matrix((np.ones(len(rows), dtype=np.int32), (rows, columns)),
+                                   shape=(len(operators), len(self.literals)))
+        self.counts = np.array([len(before) for before, _ in operators], dtype=np.int32)
+        self.adds = np.array([added for _, added in operators], dtype=np.intp)
+        self.protected = [(number, np.array(spoilers, dtype=np.intp))
+                          for number, spoilers in relaxation.protected]
 
     @property
     def size(self) -> tuple[int, int]:
@@ -68,45 +73,29 @@ class PlanningGraph:
 
     def levels(self, checker: Checker) -> tuple[int, ...]:
         """Each goal conjunct's level in the graph of the state ``checker`` holds."""
-        unreached = len(self.literals) + 1
-        level = [0 if checker.check(literal) else unreached for literal in self.literals]
         result = [0 if checker.check(conjunct) else None for conjunct in self.conjuncts]
         waiting = [i for i, value in enumerate(result) if value is None]
         if not waiting:
             return tuple(result)
-        needs = list(self.needs)
+        reached = np.fromiter(map(checker.check, self.literals), dtype=bool,
+                              count=len(self.literals))
+        allowed = np.ones(len(self.adds), dtype=bool)
         for number, spoilers in self.protected:
-            if level[number] == 0:
-                for index in spoilers:
-                    needs[index] = unreached  # never ready
-        ready = [index for index in self.free if needs[index] == 0]
-        for number, value in enumerate(level):
-            if value == 0:
-                for index in self.needed_by[number]:
-                    needs[index] -= 1
-                    if needs[index] == 0:
-                        ready.append(index)
+            if reached[number]:
+                allowed[spoilers] = False
         layer = 0
-        while waiting and ready:
+        while waiting:
+            ready = allowed & (self.needs @ reached.astype(np.int32) == self.counts)
+            added = self.adds[ready]
+            added = added[~reached[added]]
+            if not added.size:
+                break
             layer += 1
-            added = {self.adds[index] for index in ready if level[self.adds[index]] > layer}
-            ready = []
-            for number in added:
-                level[number] = layer
-                for index in self.needed_by[number]:
-                    needs[index] -= 1
-                    if needs[index] == 0:
-                        ready.append(index)
-            waiting = [i for i in waiting if not self._reached(i, level, layer, result)]
+            reached[added] = True
+            for i in waiting:
+                if any(reached[part].all() for part in self.forms[i]):
+                    result[i] = layer
+            waiting = [i for i in waiting if result[i] is None]
         for i in waiting:
             result[i] = layer + 1
         return tuple(result)
-
-    def _reached(self, conjunct: int, level: list[int], layer: int,
-                 result: list[int | None]) -> bool:
-        """Whether goal conjunct ``conjunct`` is reached by ``layer`` (then recorded)."""
-        if any(all(level[number] <= layer for number in part)
-               for part in self.forms[conjunct]):
-            result[conjunct] = layer
-            return True
-        return False

@@ -84,6 +84,16 @@ class _EventAnalysis:
         self.memo: dict[tuple[int, int, bool], bool] = {}  # by id: the formulas outlive it
         self.steps: dict[tuple[tuple[str, ...], bool, bool, int], tuple[int, ...]] = {}
         self.known: list[dict[str, bool]] = [self._known(e) for e in range(model.n_events)]
+        inert = {e for e in range(model.n_events) if isinstance(model.preconditions[e], Top)
+                 and not model.postconditions[e]}
+        relations = [(agent, relation) for agent in model.agents for relation in
+                     {id(r): r for r in (model.knowledge_relation(agent),
+                                         model.belief_relation(agent))}.values()]
+        self.blind = {e: {agent for agent, relation in relations
+                          if inert.intersection(relation.successors(e).tolist())}
+                      for e in model.designated}
+        """For each designated event, the agents who consider possible at it an event that
+        changes nothing and reveals nothing (``skip``): they learn nothing from it."""
 
     def _known(self, event: int) -> dict[str, bool]:
         """The atoms' values at every world after ``event``: set by its postconditions to a
@@ -175,7 +185,13 @@ def _adds(analysis: _EventAnalysis, literal: Formula, event: int,
           table: LiteralTable) -> DisjunctiveForm:
     """The condition before ``event`` under which ``literal`` holds at the worlds after it."""
     inner = literal.operand if isinstance(literal, Not) else literal
-    if isinstance(inner, AtomicFormula):  # unchanged, it held before: nothing new
+    if isinstance(inner, Knows | Believes):
+        if inner.agent in analysis.blind[event]:
+            return FALSE
+    elif isinstance(inner, EverybodyKnows | CommonKnowledge | CommonBelief):
+        if analysis.blind[event].intersection(inner.group):
+            return FALSE
+    elif isinstance(inner, AtomicFormula):  # unchanged, it held before: nothing new
         value = analysis.model.postconditions[event].get(inner.key)
         if value is None:
             return FALSE
@@ -191,6 +207,9 @@ def _operators(action: Action, table: LiteralTable, literals: Sequence[int]
     model = action.event_model
     analysis = _EventAnalysis(model)
     executable = disjunctive_form(action.executable, table)
+    touched = set().union(*analysis.known, *model.postconditions)
+    literals = [number for number in literals  # an event tells nothing of the other atoms
+                if not table.atoms[number] or touched.intersection(table.atoms[number])]
     found = {}
     for event in model.designated:
         before = conjoin(executable, disjunctive_form(model.preconditions[event], table))
