@@ -48,13 +48,17 @@ FALSE: DisjunctiveForm = frozenset()
 
 class LiteralTable:
     """The literals met so far, each numbered once: ``formulas[k]`` is literal k, and
-    ``atoms[k]`` the keys of the atoms it mentions."""
+    ``atoms[k]`` the keys of the atoms it mentions; and the forms of the formulas met."""
 
     def __init__(self) -> None:
         self.formulas: list[Formula] = []
         self.atoms: list[frozenset[str]] = []
         self.numbers: dict[Formula, int] = {}
+        self.mentioning: dict[str, list[int]] = {}
+        """The literals that mention each atom ("" for those that mention none)."""
         self._by_identity: dict[int, tuple[Formula, int]] = {}  # holds the object: ids stay
+        self.forms: dict[tuple[int, bool], tuple[Formula, DisjunctiveForm]] = {}
+        """The forms found so far, by the identity of the formula (held, so ids stay)."""
 
     def number(self, literal: Formula) -> int:
         """The number of ``literal``, a new one the first time it is met (an object met
@@ -67,6 +71,8 @@ class LiteralTable:
             found = self.numbers[literal] = len(self.formulas)
             self.formulas.append(literal)
             self.atoms.append(atom_keys(literal))
+            for key in self.atoms[found] or ("",):
+                self.mentioning.setdefault(key, []).append(found)
         self._by_identity[id(literal)] = (literal, found)
         return found
 
@@ -97,7 +103,14 @@ def _rewritten(formula: Formula) -> Formula:
 def disjunctive_form(formula: Formula, table: LiteralTable,
                      positive: bool = True) -> DisjunctiveForm:
     """``formula`` (its negation when not ``positive``) as a disjunction of conjunctions of
-    literals numbered in ``table``."""
+    literals numbered in ``table`` (each formula object's form computed once)."""
+    known = table.forms.get((id(formula), positive))
+    if known is None:
+        known = table.forms[id(formula), positive] = (formula, _form(formula, table, positive))
+    return known[1]
+
+
+def _form(formula: Formula, table: LiteralTable, positive: bool) -> DisjunctiveForm:
     formula = _rewritten(formula)
     if isinstance(formula, Not):
         return disjunctive_form(formula.operand, table, not positive)

@@ -207,9 +207,10 @@ def _operators(action: Action, table: LiteralTable, literals: Sequence[int]
     model = action.event_model
     analysis = _EventAnalysis(model)
     executable = disjunctive_form(action.executable, table)
-    touched = set().union(*analysis.known, *model.postconditions)
-    literals = [number for number in literals  # an event tells nothing of the other atoms
-                if not table.atoms[number] or touched.intersection(table.atoms[number])]
+    touched = set().union(*analysis.known, *model.postconditions, ("",))
+    candidates = {number for key in touched  # an event tells nothing of the other atoms
+                  for number in table.mentioning.get(key, ())}
+    literals = sorted(candidates.intersection(literals))
     found = {}
     for event in model.designated:
         before = conjoin(executable, disjunctive_form(model.preconditions[event], table))
@@ -274,8 +275,8 @@ def relax(goal: Formula, actions: Sequence[Action]) -> Relaxation:
                 always.setdefault((index, event), set()).update(adds)
                 for operator in operators:
                     sources.setdefault(operator, []).append((index, event))
-    groups = {operator: [frozenset(always[group]) for group in found]
-              for operator, found in sources.items()}
+    frozen = {group: frozenset(adds) for group, adds in always.items()}
+    groups = {operator: [frozen[group] for group in found] for operator, found in sources.items()}
     operators = tuple(sorted(groups))
     position = {operator: index for index, operator in enumerate(operators)}
     protected = tuple((number, tuple(sorted(position[o] for o in spoilers)))
