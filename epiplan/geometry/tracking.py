@@ -9,7 +9,10 @@ target, plus a soft penalty for coming within the clearance of a known obstacle 
 when the whole swept path of the sequence (checked continuously, not only at its sampled poses)
 enters a known obstacle, and applies the first command of the best sequence whose first step is
 admissible. The discount favours progress now over the same progress later, so the controller
-does not keep postponing a move that its coarse later commands can only make in full.
+does not keep postponing a move that its coarse later commands can only make in full; where
+standing now and moving later still scores best (beside an obstacle, where every move now
+overshoots toward it, a fixed point of the receding horizon), a robot farther than
+``arrival_tolerance`` from its target turns in place to face it instead.
 
 Known obstacles are occupied-cell centres ``(N, 2)``; each blocks the disc of radius
 ``obstacle_radius`` around it (by default half a 0.5 m cell's diagonal, so the disc covers the
@@ -41,9 +44,9 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from epiplan.errors import EpiplanError
+from epiplan.geometry.arcs import swept_distances
 from epiplan.geometry.conventions import as_points, as_pose
 from epiplan.geometry.kinematics import unicycle_step
-from epiplan.geometry.segments import segment_distances
 
 __all__ = [
     "TrackingCommand",
@@ -55,9 +58,7 @@ __all__ = [
 ]
 
 _HARD_PENALTY = 1e3  # added to a sequence whose swept path enters an obstacle disc
-_STRAIGHT_TURN = 1e-6  # rad: below this turn an arc is bounded by its chord (sagitta < 1e-7 L)
-_ROUNDING = 1e-9  # m taken off the exact arc distances, so rounding never makes them too large
-_TIE = 1e-8  # m: an arc that starts at the current clearance ties with it (rounding, _ROUNDING)
+_TIE = 1e-8  # m: an arc that starts at the current clearance ties with it (arcs.ROUNDING)
 
 
 class TrackingError(EpiplanError):
@@ -81,6 +82,8 @@ class TrackingSettings:
     - ``clearance`` 0.3 m: desired margin beyond that disc, enforced softly over the horizon
       with weight ``clearance_weight`` 10.0 (per m^2 of intrusion, per pose).
     - ``discount`` 0.8: weight gamma^h of the distance after step h + 1 in the tracking cost.
+    - ``arrival_tolerance`` 0.25 m: farther than this from the target the robot never stands
+      still (it turns in place instead; see :func:`track_particle`).
 
     >>> TrackingSettings(max_speed=1.0).max_speed
     1.0
@@ -98,13 +101,14 @@ class TrackingSettings:
     clearance: float = 0.3
     clearance_weight: float = 10.0
     discount: float = 0.8
+    arrival_tolerance: float = 0.25
 
     def __post_init__(self) -> None:
         for name in ("time_step", "max_speed", "obstacle_radius"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
                 raise TrackingError(f"TrackingSettings.{name}: must be finite and > 0, got {value}")
-        for name in ("max_turn_rate", "clearance", "clearance_weight"):
+        for name in ("max_turn_rate", "clearance", "clearance_weight", "arrival_tolerance"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0):
                 raise TrackingError(f"TrackingSettings.{name}: must be finite and >= 0, "
@@ -171,7 +175,7 @@ def first_step_clearance(
     if nearby.shape[0] == 0:
         return np.full(speed_array.shape, np.inf)
     starts = np.broadcast_to(start, (speed_array.size, 3))
-    return _swept_distances(starts, speed_array, rate_array, dt, nearby).min(axis=1)
+    return swept_distances(starts, speed_array, rate_array, dt, nearby).min(axis=1)
 
 
 def filter_command(
@@ -261,7 +265,7 @@ def track_particle(
     threshold = min(config.obstacle_radius, current - _TIE)
     if nearby.shape[0]:
         starts = np.broadcast_to(start, (first_count, 3))
-        clearances = _swept_distances(starts, first_speeds, first_rates, dt, nearby).min(axis=1)
+        clearances = swept_distances(starts, first_speeds, first_rates, dt, nearby).min(axis=1)
     else:
         clearances = np.full(first_count, np.inf)
     costs = _sequence_costs(poses, follow_speeds, follow_rates, goals, tree, nearby, threshold,
@@ -278,13 +282,30 @@ def track_particle(
             least = np.min(np.where(admissible, violation, np.inf))
             admissible &= violation <= least
     chosen = int(np.argmin(np.where(admissible, best_costs, np.inf)))
-    return TrackingCommand(
-        linear_speed=float(first_speeds[chosen]),
-        turn_rate=float(first_rates[chosen]),
-        predicted_poses=poses[chosen, best_follow[chosen]].copy(),
-        cost=float(best_costs[chosen]),
-        filtered=bool(best_costs[chosen] > best_costs.min()),
-    )
+    filtered = bool(best_costs[chosen] > best_costs.min())
+    if first_speeds[chosen] == 0 and first_rates[chosen] == 0 and (
+            facing := _facing(start, goals[0], float(best_costs[chosen]), filtered, config)):
+        return facing
+    return TrackingCommand(float(first_speeds[chosen]), float(first_rates[chosen]),
+                           poses[chosen, best_follow[chosen]].copy(), float(best_costs[chosen]),
+                           filtered)
+
+
+def _facing(start: np.ndarray, goal: np.ndarray, cost: float, filtered: bool,
+            settings: TrackingSettings) -> TrackingCommand | None:
+    """A turn in place toward ``goal`` for a robot whose best command is to stand, unless it
+    is within the arrival tolerance: standing is a fixed point of the receding horizon (beside
+    an obstacle each step would postpone the move its later commands make)."""
+    offset = goal - start[:2]
+    if np.hypot(*offset) <= settings.arrival_tolerance:
+        return None
+    error = np.angle(np.exp(1j * (np.arctan2(offset[1], offset[0]) - start[2])))
+    rate = float(np.clip(error / settings.time_step, -settings.max_turn_rate,
+                         settings.max_turn_rate))
+    steps = settings.horizon_steps
+    turned = unicycle_step(np.broadcast_to(start, (steps, 3)), np.zeros(steps),
+                           np.full(steps, rate), settings.time_step * np.arange(1, steps + 1))
+    return TrackingCommand(0.0, rate, turned, cost, filtered)
 
 
 def _command_grid(
@@ -338,56 +359,10 @@ def _sequence_costs(
     if uncertain.any():
         first, follow = np.nonzero(uncertain)
         duration = settings.time_step * (positions.shape[-2] - 1)
-        swept = _swept_distances(poses[first, follow, 0], follow_speeds[follow],
+        swept = swept_distances(poses[first, follow, 0], follow_speeds[follow],
                                  follow_rates[follow], duration, nearby).min(axis=1)
         entering[first, follow] = swept < threshold
     return costs + _HARD_PENALTY * entering
-
-
-def _swept_distances(
-    starts: np.ndarray, speeds: np.ndarray, rates: np.ndarray, duration: float, points: np.ndarray
-) -> np.ndarray:
-    """Lower bounds ``(K, M)`` on the distance from each arc to each point (module docstring).
-
-    Arc k starts at pose ``starts[k]`` and holds ``(speeds[k], rates[k])`` for ``duration``.
-    """
-    origins = starts[:, :2]
-    ends = unicycle_step(starts, speeds, rates, duration)[:, :2]
-    chords = ends - origins
-    lengths = np.hypot(chords[:, 0], chords[:, 1])
-    turns = rates * duration
-    curved = (np.abs(turns) > _STRAIGHT_TURN) & (speeds != 0)
-    distances = np.empty((speeds.size, points.shape[0]))
-    straight = ~curved
-    if straight.any():
-        sagitta = 0.5 * lengths[straight] * np.tan(0.25 * np.abs(turns[straight]))
-        distances[straight] = (
-            segment_distances(origins[straight], ends[straight], points) - sagitta[:, None]
-        )
-    if curved.any():
-        headings = starts[curved, 2]
-        radii = speeds[curved] / rates[curved]  # signed: the centre lies to the left when > 0
-        centres = origins[curved] + radii[:, None] * np.stack(
-            [-np.sin(headings), np.cos(headings)], axis=1
-        )
-        from_centre = origins[curved] - centres
-        to_points = points[None, :, :] - centres[:, None, :]
-        cross = from_centre[:, None, 0] * to_points[..., 1] - from_centre[:, None, 1] * to_points[
-            ..., 0
-        ]
-        dot = from_centre[:, None, 0] * to_points[..., 0] + from_centre[:, None, 1] * to_points[
-            ..., 1
-        ]
-        # bearing of each point from the centre, measured from the start in the turning direction
-        bearing = np.arctan2(np.sign(rates[curved])[:, None] * cross, dot) % (2 * np.pi)
-        within = bearing <= np.abs(turns[curved])[:, None]
-        to_circle = np.abs(np.hypot(to_points[..., 0], to_points[..., 1]) - np.abs(radii)[:, None])
-        to_ends = np.minimum(
-            np.linalg.norm(points[None, :, :] - origins[curved, None, :], axis=2),
-            np.linalg.norm(points[None, :, :] - ends[curved, None, :], axis=2),
-        )
-        distances[curved] = np.where(within, to_circle, to_ends) - _ROUNDING
-    return distances
 
 
 def _points_near(tree: cKDTree, centre: np.ndarray, radius: float) -> np.ndarray:

@@ -1,5 +1,6 @@
 """Unicycle kinematics, the receding-horizon tracker and its safety filter."""
 
+import dataclasses
 
 import numpy as np
 import pytest
@@ -349,3 +350,30 @@ def test_robot_inside_a_disc_drives_straight_out_toward_its_target(depth, angle,
     command = track_particle(pose, pose[:2] + 3.0 * heading, obstacle)
     assert command.linear_speed > 0
 
+
+
+# A robot 1.2 m from an A* waypoint, an obstacle's edge in front of it (map 106 with tau = 26.67
+# s): every move now overshoots toward the obstacle, so "stand now, move later" scored best at
+# every step and the robot stood for the rest of the mission.
+_EDGE = np.array([[27.25, 39.75], [27.25, 40.25], [27.75, 40.25], [28.25, 40.25], [28.75, 40.25],
+                  [28.75, 40.75], [25.25, 41.25]])
+_NEAR_EDGE = TrackingSettings(horizon_steps=6, follow_turn_samples=3,
+                              obstacle_radius=0.6535533905932738)
+
+
+@pytest.mark.parametrize("tolerance", [0.25, 0.5])
+def test_a_robot_near_an_obstacle_edge_reaches_its_target_instead_of_standing(tolerance):
+    settings = dataclasses.replace(_NEAR_EDGE, arrival_tolerance=tolerance)
+    pose, target = np.array([27.17, 41.47, -1.89]), np.array([26.25, 40.75])
+    for _ in range(40):
+        command = track_particle(pose, target, _EDGE, settings)
+        pose = unicycle_step(pose, np.array(command.linear_speed),
+                             np.array(command.turn_rate), settings.time_step)
+    assert np.hypot(*(pose[:2] - target)) <= tolerance
+
+
+def test_a_robot_that_would_stand_far_from_its_target_turns_in_place_to_face_it():
+    pose = np.array([27.17, 41.47, -1.89])
+    command = track_particle(pose, np.array([26.25, 40.75]), _EDGE,
+                             dataclasses.replace(_NEAR_EDGE, speed_samples=2, turn_samples=1))
+    assert command.linear_speed == 0.0 and command.turn_rate < 0.0  # the target is clockwise
