@@ -47,10 +47,10 @@ import numpy as np
 
 from del_core.errors import ModelError
 from del_core.examples import robots
-from del_core.models.events import EventModel
 from del_core.models.kripke import KripkeModel
-from del_core.models.relations import Partition, SparseRelation
+from del_core.models.relations import Partition
 from del_core.planning.actions import Action
+from del_core.planning.observed import FULL, PARTIAL, observed_action
 from del_core.syntax.formula import And, Formula, Not, Top
 from del_core.syntax.parser import parse
 
@@ -75,43 +75,9 @@ class Problem:
 
 # -- mA* actions as event models ---------------------------------------------------------------
 
-FULL, PARTIAL = "full", "partial"
-
-
 def _conjunction(parts: Sequence[Formula]) -> Formula:
     kept = [part for part in parts if not isinstance(part, Top)]
     return Top() if not kept else kept[0] if len(kept) == 1 else And(tuple(kept))
-
-
-def observed_action(agents: Sequence[str], outcomes: Sequence[tuple[str, Formula,
-                                                                     Mapping[str, Formula]]],
-                    roles: Mapping[str, str]) -> EventModel:
-    """The event model of an mA* action under one frame: ``outcomes`` are its (name,
-    precondition, postconditions) events, all designated; ``roles[a]`` is ``"full"`` (a tells
-    the outcomes apart) or ``"partial"`` (a sees that the action happens, not which outcome);
-    an agent not listed is oblivious (it relates every event to ``skip``).
-
-    >>> from del_core.syntax.formula import Atom
-    >>> peek = observed_action(("a", "b", "c"), [("t", Atom("t"), {}), ("f", ~Atom("t"), {})],
-    ...                        {"a": "full", "b": "partial"})
-    >>> peek.event_names, [peek.knowledge[x].successors(0).tolist() for x in "abc"]
-    (('t', 'f', 'skip'), [[0], [0, 1], [2]])
-    """
-    skip = len(outcomes)
-    relations = {}
-    for agent in agents:
-        role = roles.get(agent)
-        if role == FULL:
-            edges = [(e, e) for e in range(skip)]
-        elif role == PARTIAL:
-            edges = [(e, f) for e in range(skip) for f in range(skip)]
-        else:
-            edges = [(e, skip) for e in range(skip)]
-        relations[agent] = SparseRelation.from_edges([*edges, (skip, skip)], skip + 1)
-    return EventModel(tuple(agents), (*(name for name, _, _ in outcomes), "skip"),
-                      (*(pre for _, pre, _ in outcomes), Top()),
-                      (*(dict(post) for _, _, post in outcomes), {}), relations,
-                      tuple(range(skip)))
 
 
 def framed_actions(name: str, agents: Sequence[str],

@@ -23,11 +23,13 @@ del_core.errors.PlanningError: invalid action name 'share p': a non-empty text w
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from del_core.errors import PlanningError
 from del_core.messages import listed, quoted
 from del_core.models.events import EventModel
+from del_core.semantics.checker import Checker
 from del_core.syntax.formula import And, Formula, Or, Top, as_formula
 
 __all__ = ["Action"]
@@ -73,6 +75,16 @@ class Action:
         preconditions: the action is applicable where this holds at every designated world
         (built once: the checkers' memos find it again by identity)."""
         return self._precondition
+
+    def event_model_at(self, checker: Checker) -> EventModel:
+        """The event model executed in the state ``checker`` holds: always the same one (an
+        :class:`~del_core.planning.observed.ObservedAction` builds its own per state)."""
+        return self.event_model
+
+    def agents_difference(self, agents: Sequence[str]) -> str:
+        """How the event model's agents differ from a model's, in words ("" when they
+        agree)."""
+        return self.event_model.agents_difference(agents)
 
     def __repr__(self) -> str:
         by = f", agent={self.agent!r}" if self.agent is not None else ""

@@ -117,14 +117,19 @@ def replay(initial: KripkeModel, actions: Sequence[Action], *, coordinated: bool
     for index, action in enumerate(actions, start=1):
         step = f"step {index} ({action.name})"
         model = _executed_on(model, action, step, coordinated)
-        if not Checker(model, budget=budget).check(action.precondition):
+        checker = Checker(model, budget=budget)
+        if not checker.check(action.precondition):
             who = (f"{action.agent} cannot know it is applicable" if coordinated
                    else "not applicable")
             where = (f"at a world {action.agent} considers possible" if coordinated
                      else "at a designated world")
             raise UpdateError(f"{step}: {who}: its precondition "
                               f"{shortened(str(action.precondition))} is false {where}")
-        model = product_update(model, action.event_model, budget=budget)
+        event_model = action.event_model_at(checker)
+        if event_model is None:
+            raise UpdateError(f"{step}: not applicable: a condition of its observers or "
+                              "effects holds at some designated worlds and not at others")
+        model = product_update(model, event_model, budget=budget)
     return model
 
 
@@ -136,7 +141,7 @@ def check_actions(actions: Sequence[Action], agents: Sequence[str], coordinated:
         if action.name in seen:
             raise PlanningError(f"two actions are named {quoted(action.name)}")
         seen.add(action.name)
-        difference = action.event_model.agents_difference(agents)
+        difference = action.agents_difference(agents)
         if difference:
             raise PlanningError(f"action {quoted(action.name)}: {difference}")
         if coordinated and action.agent is None:

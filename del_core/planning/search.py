@@ -183,9 +183,12 @@ class _Search:
             view = views[agent]
             if view is None or not all(map(view[1].check, self.conditions[index])):
                 continue
+            event_model = action.event_model_at(view[1])
+            if event_model is None:
+                continue  # observers or effects not determined at the designated worlds
             self._check_time()
             self.generated += 1
-            product, _, _ = product_with_origins(view[0], action.event_model, checker=view[1],
+            product, _, _ = product_with_origins(view[0], event_model, checker=view[1],
                                                  budget=self.budget.models)
             yield index, canonical_state(product)
 
