@@ -64,18 +64,20 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROGRAM,
         usage="%(prog)s INITIAL --actions FILE [FILE ...] --goal FORMULA [--validate PLAN] "
-              "[options]",
+              "[options]\n       %(prog)s PROBLEM.txt [--validate PLAN] [options]",
         description="Search for a sequence of actions (event models) after which a goal "
-                    "formula holds, from the initial model in INITIAL (JSON). Prints the plan, "
+                    "formula holds, from the initial model in INITIAL (JSON), or for the mA* "
+                    "problem in PROBLEM.txt (its actions and goal in the file). Prints the plan, "
                     "one action a line, and the search statistics. Exit status 0: plan found; "
                     "1: no plan within the bounds; 2: error.",
         epilog="Formulas stand in single quotes in the shell: --goal 'B_a sb & !B_a sc'.",
     )
-    parser.add_argument("initial", metavar="INITIAL", help="initial model file (JSON), or -")
-    parser.add_argument("--actions", metavar="FILE", nargs="+", action="extend", required=True,
+    parser.add_argument("initial", metavar="INITIAL",
+                        help="initial model file (JSON), or -; or an mA* problem (.txt)")
+    parser.add_argument("--actions", metavar="FILE", nargs="+", action="extend",
                         help="action files (an event model with 'agent', or {\"actions\": "
                         "{...}}); repeatable")
-    parser.add_argument("--goal", metavar="FORMULA", required=True, help="the goal formula")
+    parser.add_argument("--goal", metavar="FORMULA", help="the goal formula")
     parser.add_argument("--search", choices=sorted(SEARCHES), default="bfs",
                         help="bfs (shortest plans, default), astar or greedy")
     parser.add_argument("--heuristic", choices=sorted(HEURISTICS), default="goal-count",
@@ -129,6 +131,13 @@ def _load(args: argparse.Namespace
     from del_core.io import load_actions, load_model
 
     budget = Budget(max_worlds=args.max_worlds)
+    if args.initial.endswith(".txt"):
+        return (*_load_mastar(args, budget), budget)
+    missing = [option for option, value in (("--actions", args.actions), ("--goal", args.goal))
+               if value is None]
+    if missing:
+        raise UsageError(f"{' and '.join(missing)} needed: INITIAL is a model file (JSON); "
+                         "only an mA* problem (.txt) states its own actions and goal")
     initial = load_model(args.initial, name=None if args.initial == "-" else
                          shown_path(args.initial), max_input_size=args.max_input_size,
                          budget=budget)
@@ -137,6 +146,21 @@ def _load(args: argparse.Namespace
         actions += load_actions(path, name=shown_path(path), max_input_size=args.max_input_size)
     goal = parse_formula(args.goal, "--goal {}")
     return initial, tuple(actions), goal, budget
+
+
+def _load_mastar(args: argparse.Namespace, budget: Budget
+                 ) -> tuple[KripkeModel, tuple[Action, ...], Formula]:
+    """The initial state, actions and goal of the mA* problem in ``args.initial``."""
+    from del_core.mastar import load_problem
+
+    given = [option for option, value in (("--actions", args.actions), ("--goal", args.goal))
+             if value is not None]
+    if given:
+        raise UsageError(f"{given[0]} does not apply: {shown_path(args.initial)} is an mA* "
+                         "problem, whose actions and goal are in the file")
+    problem = load_problem(args.initial, name=shown_path(args.initial),
+                           max_input_size=args.max_input_size, budget=budget)
+    return problem.initial, problem.actions, problem.goal
 
 
 def _report(result: SearchResult, args: argparse.Namespace) -> str:

@@ -21,7 +21,7 @@ del_core.errors.ModelError: t.txt: line 2: expected ',' or ';' after 'p', found 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from del_core.errors import ModelError
 from del_core.syntax.formula import (
@@ -61,7 +61,7 @@ class Statement:
     line: int
     names: tuple[str, ...] = ()
     literals: tuple[tuple[str, bool], ...] = ()
-    formula: Formula = Top()
+    formula: Formula = field(default_factory=Top)
 
 
 @dataclass(frozen=True)
