@@ -92,6 +92,7 @@ nav:
       - del_core.io: api/del_core.io.md
       - del_core.symbolic: api/del_core.symbolic.md
       - del_core.planning: api/del_core.planning.md
+      - del_core.mastar: api/del_core.mastar.md
       - del_core.cli: api/del_core.cli.md
       - del_core.examples: api/del_core.examples.md
       - del_core.testing: api/del_core.testing.md

@@ -51,8 +51,16 @@ from del_core.syntax.formula import And, Atom, Bottom, Formula, Not, Top, as_for
 __all__ = ["ANNOUNCEMENT", "FULL", "KINDS", "ONTIC", "PARTIAL", "SENSING", "Effect",
            "ObservedAction", "observed_action"]
 
-FULL, PARTIAL = "full", "partial"
-ONTIC, SENSING, ANNOUNCEMENT = "ontic", "sensing", "announcement"
+FULL = "full"
+"""The role of an agent who sees which event happens."""
+PARTIAL = "partial"
+"""The role of an agent who sees that the action happens, not which of its events."""
+ONTIC = "ontic"
+"""An action that changes fluents (mA*'s ``causes``)."""
+SENSING = "sensing"
+"""An action by which the full observers learn a formula's truth value (``determines``)."""
+ANNOUNCEMENT = "announcement"
+"""An announcement (``announces``), which deep executes as a sensing action."""
 KINDS = (ONTIC, SENSING, ANNOUNCEMENT)
 """The kinds of action: mA*'s ``causes``, ``determines`` and ``announces``."""
 
