@@ -42,24 +42,17 @@ def _at(source: str, statement: Statement) -> str:
 
 
 def declarations(statements: Sequence[Statement], source: str) -> Declarations:
-    """The names the statements declare; a name declared twice, or as two kinds, and a file
-    without fluents or agents are errors."""
-    declared: dict[str, tuple[str, Statement]] = {}
+    """The names the statements declare, each kind in its own namespace as in deep (a fluent
+    and an action may share a name; a name declared again as the same kind counts once); a
+    file without fluents or agents is an error."""
+    found: dict[str, dict[str, None]] = {kind: {} for kind in DECLARATIONS}
     for statement in statements:
-        if statement.kind not in DECLARATIONS:
-            continue
-        for name in statement.names:
-            if name in declared:
-                kind, first = declared[name]
-                raise ModelError(f"{_at(source, statement)}: {quoted(name)} is declared again "
-                                 f"(as {kind} on line {first.line})")
-            declared[name] = (statement.kind, statement)
-    found = {kind: tuple(name for name, (k, _) in declared.items() if k == kind)
-             for kind in DECLARATIONS}
+        if statement.kind in DECLARATIONS:
+            found[statement.kind].update(dict.fromkeys(statement.names))
     for kind in ("fluent", "agent"):
         if not found[kind]:
             raise ModelError(f"{source}: no {kind} is declared (a '{kind} ...;' statement)")
-    return Declarations(found["fluent"], found["action"], found["agent"])
+    return Declarations(tuple(found["fluent"]), tuple(found["action"]), tuple(found["agent"]))
 
 
 def check_formula(formula: Formula, known: Declarations, where: str) -> None:
@@ -124,18 +117,20 @@ class _Parts:
             self.observers[statement.kind].setdefault(agent, []).append(statement.formula)
 
     def action(self, name: str, agents: tuple[str, ...]) -> ObservedAction:
-        assert self.kind is not None
+        """The action; one with no causes, determines or announces statement changes nothing
+        (deep loads it but refuses to execute it, so it is in none of deep's plans either)."""
         full, partial = ({agent: _disjunction(conditions)
                           for agent, conditions in self.observers[kind].items()}
                          for kind in ("observes", "aware_of"))
-        return ObservedAction(name, agents, _KINDS[self.kind[0]], tuple(self.effects), full,
+        kind = "causes" if self.kind is None else self.kind[0]
+        return ObservedAction(name, agents, _KINDS[kind], tuple(self.effects), full,
                               partial, executable=_conjunction(self.executable))
 
 
 def compile_actions(statements: Sequence[Statement], known: Declarations, source: str
                     ) -> tuple[ObservedAction, ...]:
     """One action per declared action, in the order declared; a statement about an undeclared
-    name, and an action without ``causes``, ``determines`` or ``announces``, are errors."""
+    name is an error."""
     parts = {name: _Parts() for name in known.actions}
     for statement in statements:
         if statement.kind in (*DECLARATIONS, "initially", "goal"):
@@ -143,11 +138,6 @@ def compile_actions(statements: Sequence[Statement], known: Declarations, source
         where = _at(source, statement)
         _check_names(statement, known, where)
         parts[statement.names[-1]].add(statement, where)
-    for name, part in parts.items():
-        if part.kind is None:
-            line = next(s.line for s in statements if s.kind == "action" and name in s.names)
-            raise ModelError(f"{source}: line {line}: action {quoted(name)} has no causes, "
-                             "determines or announces statement")
     return tuple(part.action(name, known.agents) for name, part in parts.items())
 
 

@@ -8,8 +8,9 @@ and ``InitialStateInformation`` in its repository): a finitary S5 model.
   knows whether φ) separates, for agent i, the worlds where φ holds from those where it does
   not; ``C(G, -B(i, φ), -B(i, -φ))`` leaves the worlds as they are (deep reads neither kind's
   group G). Each agent's relation is thus a partition;
-- the actual world, the one designated, is the world where the fluent formulas hold: there
-  must be exactly one.
+- the actual world, the one designated, is a world where the fluent formulas hold; where they
+  leave fluents open it is the one deep points at, the last it generates: in the alphabetical
+  order of the fluents, false at the first fluent where the candidates differ.
 
 A statement of any other form is an error naming its line, as in deep.
 """
@@ -159,21 +160,21 @@ def initial_model(statements: Sequence[Statement], known: Declarations, source: 
     """The initial pointed model the ``initially`` statements describe (module docstring)."""
     statements = [statement for statement in statements if statement.kind == "initially"]
     actual, everywhere, whether = _classify(statements, known, source)
-    if not actual:
-        raise ModelError(f"{source}: no initially statement describes the actual world (a "
-                         "fluent formula such as 'initially p, -q;')")
     budget = budget or Budget()
     valuation = _valuations(known.fluents, everywhere, budget)
     count = valuation.shape[0]
     columns = {fluent: valuation[:, k] for k, fluent in enumerate(known.fluents)}
     pointed = np.flatnonzero(np.logical_and.reduce(
-        [_truth(statement.formula, columns, count) for statement in actual]))
-    if len(pointed) != 1:
+        [_truth(statement.formula, columns, count) for statement in actual])) if actual else (
+        np.arange(count))
+    if len(pointed) == 0:
         lines = ", ".join(str(line) for line in dict.fromkeys(s.line for s in actual))
-        raise ModelError(f"{source}: line {lines}: the actual world's fluents hold at "
-                         f"{len(pointed)} of the {count} initial worlds, not one: state the "
-                         "value of every fluent the C(...) statements leave open")
+        raise ModelError(f"{source}: line {lines}: the actual world's fluents hold at none of "
+                         f"the {count} initial worlds the C(...) statements allow")
+    order = sorted(range(len(known.fluents)), key=lambda k: known.fluents[k])
+    candidates = valuation[pointed][:, order]
+    first = np.lexsort(candidates.T[::-1])[0]  # false before true, alphabetical fluents
     knowledge = {agent: _partition(agent, whether, columns, count) for agent in known.agents}
     names = tuple(f"w{k}" for k in range(count))
     return KripkeModel(known.agents, names, known.fluents, valuation, knowledge,
-                       (int(pointed[0]),))
+                       (int(pointed[first]),))

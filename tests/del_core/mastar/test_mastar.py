@@ -11,7 +11,7 @@ import pytest
 
 from del_core import load_actions, load_model
 from del_core.cli_plan import main
-from del_core.errors import ModelError, PlanningError
+from del_core.errors import PlanningError
 from del_core.mastar import load_problem, problem_from_text
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition
@@ -87,8 +87,8 @@ def run(capsys, *argv):
      "line 6: expected ';' after 'p', found 'a'"),
     (SMALL.replace("a observes tell;", "c observes tell;"), "line 6: 'c' is not a declared agent"),
     (SMALL + "goal B(a, r);\n", "line 10: 'r' is not a declared fluent"),
-    (SMALL.replace("initially p, q;", "initially q;"),
-     "line 7: the actual world's fluents hold at 2 of the 2 initial worlds, not one"),
+    (SMALL.replace("initially p, q;", "initially -q;"),
+     "line 7: the actual world's fluents hold at none of the 2 initial worlds"),
     (SMALL + "initially B(a, p);\n", "line 10: deep builds no initial state from B_a p"),
     (SMALL.replace("tell announces p;", "tell announces p;\ntell causes q;"),
      "line 6: 'tell' causes, but line 5 says it announces"),
@@ -123,6 +123,22 @@ def test_budgets_apply_and_plans_validate(capsys):
     assert status == 0 and out.startswith("valid: 2 actions")
 
 
-def test_an_initially_statement_must_fix_the_actual_world():
-    with pytest.raises(ModelError, match="no initially statement describes the actual world"):
-        problem_from_text(SMALL.replace("initially p, q;\n", ""))
+@pytest.mark.parametrize("actual", ["initially q;\n", "initially -p;\n", ""])
+def test_fluents_the_initially_statements_leave_open_are_false_in_the_actual_world(actual):
+    # deep points at the last world it generates: false first, in the fluents' alphabetical order
+    problem = problem_from_text(SMALL.replace("initially p, q;\n", actual))
+    model = problem.initial
+    world = model.designated[0]
+    assert len(model.designated) == 1 and model.world_names == ("w0", "w1")
+    assert not model.valuation[world, model.atoms.index("p")]
+    assert model.valuation[world, model.atoms.index("q")]
+
+
+def test_a_name_declared_twice_counts_once_and_an_action_without_effects_changes_nothing():
+    text = SMALL.replace("fluent p, q;", "fluent p, q;\nfluent q;").replace(
+        "action tell;", "action tell, wait, q;")  # an action may share a fluent's name
+    problem = problem_from_text(text)
+    assert problem.initial.atoms == ("p", "q")
+    assert [action.name for action in problem.actions] == ["tell", "wait", "q"]
+    wait = next(action for action in problem.actions if action.name == "wait")
+    assert wait.kind == ONTIC and wait.effects == ()
