@@ -76,6 +76,11 @@ class Action:
         (built once: the checkers' memos find it again by identity)."""
         return self._precondition
 
+    def frames(self) -> tuple[tuple[Formula, EventModel], ...]:
+        """Every event model the action may execute, with the condition at the designated
+        worlds under which it does: here the one event model, always."""
+        return ((Top(), self.event_model),)
+
     def event_model_at(self, checker: Checker) -> EventModel:
         """The event model executed in the state ``checker`` holds: always the same one (an
         :class:`~del_core.planning.observed.ObservedAction` builds its own per state)."""

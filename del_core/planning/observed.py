@@ -40,6 +40,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from itertools import product
 
 from del_core.errors import PlanningError
 from del_core.messages import agents_difference, listed, quoted
@@ -178,6 +179,31 @@ class ObservedAction:
                      in zip(self._conditions, key, strict=True)}
             model = self._cache[key] = self._event_model(truth)
         return model
+
+    def frames(self) -> tuple[tuple[Formula, EventModel], ...]:
+        """Every event model the action may execute, with the condition at the designated
+        worlds under which it does (the conjunction of its conditions, each or its negation);
+        combinations whose effects contradict each other are left out. One per combination
+        of the conditions' values (at most 2^10, PlanningError beyond), built once and kept
+        for :meth:`event_model_at`."""
+        if len(self._conditions) > 10:
+            raise PlanningError(f"action {quoted(self.name)}: {len(self._conditions)} "
+                                "conditions are too many to list its event models")
+        found = []
+        for values in product((True, False), repeat=len(self._conditions)):
+            parts = [pair[0] if value else pair[1]
+                     for pair, value in zip(self._conditions, values, strict=True)]
+            model = self._cache.get(values)  # shared with event_model_at
+            if model is None:
+                truth = {pair[0]: value for pair, value in zip(self._conditions, values,
+                                                               strict=True)}
+                try:
+                    model = self._cache[values] = self._event_model(truth)
+                except PlanningError:
+                    continue  # the effects contradict each other: an error if executed
+            found.append((Top() if not parts else parts[0] if len(parts) == 1
+                          else And(tuple(parts)), model))
+        return tuple(found)
 
     def _event_model(self, truth: Mapping[Formula, bool]) -> EventModel:
         """The event model for the conditions' values ``truth`` (true when not listed)."""

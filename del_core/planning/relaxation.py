@@ -13,7 +13,9 @@ to false, ``B_i φ`` (``K_i φ``) when φ holds after every event i cannot tell 
 fully observant agent learns what the event announces or sets, a partially observant one
 only what every outcome it considers shares, and an oblivious one (whose events lead only to
 ``skip``) nothing. An operator's conditions are read at the designated worlds (a state's
-literal holds when it holds at each of them).
+literal holds when it holds at each of them). An action whose observers or effects depend on
+the state (:class:`~del_core.planning.observed.ObservedAction`) is read as each of its event
+models, executable where the conditions that select it hold (:meth:`frames`).
 
 Deletions are ignored with one exception: a goal conjunct that is a single literal no operator
 adds (``!B_a sc`` in Grapevine: nobody forgets) is *protected* in a state where it holds,
@@ -200,13 +202,14 @@ def _adds(analysis: _EventAnalysis, literal: Formula, event: int,
     return TRUE if analysis.holds(literal, event) else FALSE
 
 
-def _operators(action: Action, table: LiteralTable, literals: Sequence[int]
+def _operators(executable: Formula, model: EventModel, table: LiteralTable,
+               literals: Sequence[int]
                ) -> dict[int, tuple[set[tuple[tuple[int, ...], int]], set[int]]]:
-    """The operators of one action, for each of ``literals`` it may add, by designated event,
-    with the literals the event adds whatever the state (whenever the action applies)."""
-    model = action.event_model
+    """The operators of event model ``model`` executed where ``executable`` holds, for each
+    of ``literals`` it may add, by designated event, with the literals the event adds
+    whatever the state (whenever it is executed)."""
     analysis = _EventAnalysis(model)
-    executable = disjunctive_form(action.executable, table)
+    executable = disjunctive_form(executable, table)
     touched = set().union(*analysis.known, *model.postconditions, ("",))
     candidates = {number for key in touched  # an event tells nothing of the other atoms
                   for number in table.mentioning.get(key, ())}
@@ -264,13 +267,15 @@ def relax(goal: Formula, actions: Sequence[Action]) -> Relaxation:
             table.number(_complement(table.formulas[number]))
     for action in actions:
         disjunctive_form(action.precondition, table)
-    sources: dict[tuple[tuple[int, ...], int], list[tuple[int, int]]] = {}
+    sources: dict[tuple[tuple[int, ...], int], list[tuple[int, int]]] = {}  # by frame, event
     always: dict[tuple[int, int], set[int]] = {}
+    frames = [(And((action.executable, condition)), model)
+              for action in actions for condition, model in action.frames()]
     done = 0
     while done < len(table.formulas):  # conditions of effects may bring new literals
         start, done = done, len(table.formulas)
-        for index, action in enumerate(actions):
-            for event, (operators, adds) in _operators(action, table,
+        for index, (executable, model) in enumerate(frames):
+            for event, (operators, adds) in _operators(executable, model, table,
                                                        range(start, done)).items():
                 always.setdefault((index, event), set()).update(adds)
                 for operator in operators:

@@ -182,3 +182,14 @@ def test_del_plan_takes_the_heuristic_by_name(capsys):
                    "planning-graph", "--json"])
     record = json.loads(capsys.readouterr().out)
     assert status == 0 and record["length"] == 5 and record["statistics"]["expanded"] <= 15
+
+
+@pytest.mark.parametrize("problem", ["coin_in_the_box", "selective_communication"])
+def test_mastar_problems_with_observer_conditions(capsys, problem):
+    """Actions whose observers and effects depend on the state are read frame by frame."""
+    folder = Path(__file__).resolve().parents[3] / "examples" / "planning" / problem
+    status = main([str(folder / "problem.txt"), "--search", "greedy", "--heuristic",
+                   "planning-graph", "--json"])
+    record = json.loads(capsys.readouterr().out)
+    assert status == 0 and record["status"] == "found"
+    assert record["statistics"]["expanded"] <= record["length"]
