@@ -28,6 +28,7 @@ from del_core.mastar.domain import Declarations, check_formula
 from del_core.mastar.parser import Statement
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition
+from del_core.semantics.operators import boolean_connective
 from del_core.syntax.formula import (
     And,
     Atom,
@@ -94,16 +95,14 @@ def _conjuncts(formula: Formula) -> tuple[Formula, ...]:
 
 
 def _truth(formula: Formula, columns: dict[str, np.ndarray], count: int) -> np.ndarray:
-    """Where a fluent formula holds, over ``count`` valuations given column by column."""
+    """Where a fluent formula holds, over ``count`` valuations given column by column (the
+    checker's own connectives, before any model exists)."""
     if isinstance(formula, Atom):
         return columns[formula.name]
-    if isinstance(formula, (Top, Bottom)):
-        return np.full(count, isinstance(formula, Top))
-    if isinstance(formula, Not):
-        return ~_truth(formula.operand, columns, count)
-    values = [_truth(operand, columns, count) for operand in formula.operands]
-    return np.logical_and.reduce(values) if isinstance(formula, And) else \
-        np.logical_or.reduce(values)
+    memo = {part: _truth(part, columns, count) for part in formula.children()}
+    extension = boolean_connective(formula, memo, count)
+    assert extension is not None, formula  # fluent formulas only (checked by _classify)
+    return extension
 
 
 def _valuations(fluents: Sequence[str], everywhere: Sequence[Formula], budget: Budget
