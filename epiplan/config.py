@@ -30,8 +30,7 @@ __all__ = ["LIMITS", "MAX_STEPS", "METHODS", "RESOLUTION_RANGE", "ConfigError", 
 
 METHODS = ("epistemic", "connected", "ideal")
 _CHOICES = {"gap_reading": ("paper", "behaviour"), "frontier_pull": ("geodesic", "straight"),
-            "group_events": ("auto", "on", "off"), "rendezvous_pull": ("geodesic", "straight"),
-            "rendezvous_scaling": ("none", "fastest")}
+            "group_events": ("auto", "on", "off"), "rendezvous_pull": ("geodesic", "straight")}
 _RANGES = {"meeting_grace": (0.0, 10.0)}  # fields with a closed range of their own
 GROUP_EVENTS_UP_TO = 5  # robots: "auto" applies group events in teams this small
 
@@ -88,10 +87,6 @@ class PlannerConfig:
     ramp_step: float = 0.1  # authors: their step, 0.1 s, in which k counts
     task_weight: float = 3.0  # ours: beta_4 while a task is queued (beta_1 = 0 then), as beta_1
     rendezvous_threshold: float = 40.0  # ours: tau; the authors' 5 s suits their 15 m maps only
-    rendezvous_scaling: str = "fastest"  # ours: tau grows as nominal / fastest speed cap at
-    # the contact, so a team all of whose robots failed has as much ground apart as a nominal
-    # one ("none": tau fixed); one failure in a team leaves tau as it was. Calibrated on seeds
-    # 100-109, 2 failures: paired median -11.6 s (-52 s with the failures known from the start)
     # -- particles and consensus ------------------------------------------------------------------
     particle_speed_factor: float = 1.0  # ours: kappa; calibrated (1.0 beat 0.9 and 0.8)
     meeting_distance_factor: float = 1.5  # authors: anchor particles meet within 1.5 x lidar
@@ -155,21 +150,6 @@ class TeamConfig(PlannerConfig, WorldConfig):
         most 3/4 of the communication range."""
         return min(self.meeting_distance_factor * self.lidar_range,
                    self.meeting_range_fraction * self.communication_range)
-
-    def rendezvous_threshold_at(self, speed_caps: tuple[float, ...]) -> float:
-        """tau after a contact at which the robots' speed caps were ``speed_caps`` (shared at
-        the contact, so every robot times the rendezvous alike): ``rendezvous_threshold``
-        scaled by the nominal speed over the fastest cap when ``rendezvous_scaling`` is
-        "fastest", so robots that all run slower keep the ground a nominal team covers in tau.
-
-        >>> config = TeamConfig()
-        >>> config.rendezvous_threshold_at((2.0, 0.5)), config.rendezvous_threshold_at((1.0, 0.5))
-        (40.0, 80.0)
-        """
-        if self.rendezvous_scaling == "none" or not speed_caps:
-            return self.rendezvous_threshold
-        fastest = min(max(speed_caps), self.max_speed)
-        return self.rendezvous_threshold * self.max_speed / max(fastest, 1e-9)
 
     @property
     def presence_distance(self) -> float:

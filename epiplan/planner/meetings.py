@@ -53,7 +53,6 @@ def meeting_opens(particles: Particles, anchor: int, time: float, earliest: floa
     range and twice the presence distance: robots present at them could be in contact."""
     beliefs = particles.common_beliefs(anchor)
     gaps = np.linalg.norm(beliefs[:, None, :] - beliefs[None, :, :], axis=2)
-    too_soon = time < max(earliest, particles.contact.time
-                   + config.rendezvous_threshold_at(particles.contact.speed_caps))
+    too_soon = time < max(earliest, particles.contact.time + config.rendezvous_threshold)
     limit = config.meeting_distance if distance is None else distance
     return bool(gaps.max() <= limit and not too_soon)

@@ -142,14 +142,12 @@ def reset(contact: Contact, behaviours: int) -> Particles:
     return Particles(positions, seen, shares, fields, contact, contact.digest)
 
 
-def rendezvous_weights(time_since_contact: float, config: TeamConfig,
-                       threshold: float | None = None) -> tuple[float, float]:
+def rendezvous_weights(time_since_contact: float, config: TeamConfig) -> tuple[float, float]:
     """(frontier weight beta_1, teammates' weight beta_2) at t_r = ``time_since_contact``:
     before tau, (3, -1): frontier pull and repulsion from C_i; after it the authors' ramp."""
-    tau = config.rendezvous_threshold if threshold is None else threshold
-    if time_since_contact < tau:
+    if time_since_contact < config.rendezvous_threshold:
         return config.frontier_weight, -config.teammate_weight
-    ramp = (time_since_contact - tau) / config.ramp_step
+    ramp = (time_since_contact - config.rendezvous_threshold) / config.ramp_step
     growth = min(ramp * config.rendezvous_growth ** min(ramp, 1e4), config.rendezvous_weight_max)
     return config.frontier_weight * config.frontier_decay ** ramp, growth
 
@@ -362,8 +360,7 @@ def _advanced(particles: Particles, anchor: int, time: float, tick: int, speeds:
         flat = frontier.reshape(-1)
         shares = tuple(tuple(share[flat[share]] for share in row) for row in particles.shares)
         fields = particles.fields
-    frontier_weight, teammate_weight = rendezvous_weights(
-        time - contact.time, config, config.rendezvous_threshold_at(contact.speed_caps))
+    frontier_weight, teammate_weight = rendezvous_weights(time - contact.time, config)
     positions = particles.positions[[j for j, _ in moving], [b for _, b in moving]]
     beliefs = particles.common_beliefs(anchor)
     shape = particles.seen.shape

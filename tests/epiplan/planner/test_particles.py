@@ -7,12 +7,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from epiplan.config import ConfigError
 from epiplan.contract import Message
 from epiplan.geometry.occupancy import log_odds
 from epiplan.planner import TeamConfig
 from epiplan.planner.contact import Contact
-from epiplan.planner.meetings import meeting_opens
 from epiplan.planner.particles import (
     ParticleCache,
     advance,
@@ -190,36 +188,3 @@ def test_held_particles_of_the_anchor_stand_still_and_the_others_move(anchor):
     others = [b for b in range(3) if b != a]
     assert np.array_equal(held.positions[:, others], free.positions[:, others])
     assert held.digest != free.digest
-
-
-def slow_contact(caps, config: TeamConfig = CONFIG) -> Contact:
-    """Two robots 2 m apart (within the meeting distance) whose speed caps are ``caps``."""
-    grid = np.zeros((100, 100))
-    hits = np.zeros((100, 100), dtype=bool)
-    messages = [Message(j + 1, 0.0, np.array([10.0 + 2 * j, 10.0, 0.0]), cap, 1, None, False,
-                        grid, hits, (), frozenset()) for j, cap in enumerate(caps)]
-    return Contact.from_messages(config, 0.0, messages)
-
-
-@pytest.mark.parametrize(("caps", "scaling", "tau"), [
-    ((2.0, 2.0), "fastest", 40.0),  # a nominal team
-    ((2.0, 0.5), "fastest", 40.0),  # one robot failed: its teammate still runs at 2 m/s
-    ((1.0, 0.5), "fastest", 80.0),  # every robot failed: the fastest runs at half speed
-    ((1.0, 0.5), "none", 40.0),
-])
-def test_tau_scales_with_the_fastest_speed_cap_of_the_contact(caps, scaling, tau):
-    config = dataclasses.replace(CONFIG, rendezvous_scaling=scaling)
-    contact = slow_contact(caps, config)
-    assert config.rendezvous_threshold_at(contact.speed_caps) == tau
-    particles = reset(contact, 3)
-    # the anchor particles are within the meeting distance: the meeting waits for tau only
-    assert not meeting_opens(particles, 1, tau - 0.25, 0.0, config)
-    assert meeting_opens(particles, 1, tau, 0.0, config)
-    # and the particles are repelled from each other until tau, drawn together after it
-    assert rendezvous_weights(tau - 0.25, config, tau)[1] < 0 < rendezvous_weights(
-        tau + 0.25, config, tau)[1]
-
-
-def test_a_config_file_names_an_unknown_rendezvous_scaling():
-    with pytest.raises(ConfigError, match="rendezvous_scaling: 'none' or 'fastest'"):
-        TeamConfig(rendezvous_scaling="slowest")
