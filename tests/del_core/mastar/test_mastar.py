@@ -1,6 +1,6 @@
-"""mA* problem files: the plans found from them agree in length with the compiled encodings of
-the same domains, and bad files or options are errors naming the line, exit status 2, with
-nothing written to standard output."""
+"""mA* problem files: the initial state is deep's, observers and effects are decided per state,
+and bad files or options are errors naming the line, exit status 2, with nothing written to
+standard output. The plan lengths against the compiled encodings: test_standard_domains.py."""
 
 from __future__ import annotations
 
@@ -9,13 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from del_core import load_actions, load_model
 from del_core.cli_plan import main
 from del_core.errors import PlanningError
 from del_core.mastar import load_problem, problem_from_text
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition
-from del_core.planning import plan
 from del_core.planning.observed import ONTIC, Effect, ObservedAction
 from del_core.semantics.checker import Checker
 from del_core.syntax.formula import Atom
@@ -32,22 +30,6 @@ initially p, q;
 initially C([a, b], q);
 goal B(b, p);
 """
-
-
-@pytest.mark.parametrize(("domain", "goal", "length"), [
-    ("coin_in_the_box", None, 2),
-    ("coin_in_the_box", "B_b tail", 3),
-    ("grapevine_3", None, 3),
-    ("selective_communication", None, 5),
-    ("selective_communication", "B_a q & B_c B_b q", 3),
-])
-def test_plan_lengths_agree_with_the_compiled_encodings(domain, goal, length):
-    problem = load_problem(PLANNING / domain / "problem.txt")
-    target = goal or problem.goal
-    from_text = plan(problem.initial, problem.actions, target)
-    compiled = plan(load_model(PLANNING / domain / "initial.json"),
-                    load_actions(PLANNING / domain / "actions.json"), str(target))
-    assert len(from_text) == len(compiled) == length
 
 
 def test_the_initial_state_is_deeps_finitary_s5_model():
