@@ -91,17 +91,28 @@ def report_sizes() -> None:
     print("base distributions: " + ", ".join(f"{n} {b / 1e6:.1f} MB" for b, n in heaviest))
 
 
+def _command(name: str) -> str:
+    """The console script beside this interpreter (the one this environment installed)."""
+    beside = Path(sys.executable).with_name(name)
+    found = str(beside) if beside.exists() else shutil.which(name)
+    if found is None:
+        sys.exit(f"{name} is not installed")
+    return found
+
+
 def report_startup(rounds: int) -> None:
-    # The del-check beside this interpreter: the one this environment installed.
-    beside = Path(sys.executable).with_name("del-check")
-    del_check = str(beside) if beside.exists() else shutil.which("del-check")
-    if del_check is None:
-        sys.exit("del-check is not installed")
+    del_check, del_plan = _command("del-check"), _command("del-plan")
     muddy = str(ROOT / "examples" / "muddy3.json")
+    coin = ROOT / "examples" / "planning" / "coin_in_the_box"
+    coin_json = [str(coin / "initial.json"), "--actions", str(coin / "actions.json"), "--goal"]
     commands = {
         "python -c 'import numpy'": [sys.executable, "-c", "import numpy"],
         "del-check --help": [del_check, "--help"],
         "del-check muddy3.json 'K_c0 m0'": [del_check, muddy, "K_c0 m0"],
+        "del-plan --help": [del_plan, "--help"],
+        "del-plan coin problem.txt (mA*)": [del_plan, str(coin / "problem.txt")],
+        "del-plan coin JSON --goal 'B_a tail'": [del_plan, *coin_json, "B_a tail"],
+        "del-plan coin JSON, goal true at once": [del_plan, *coin_json, "has_key_a"],
         "python -c 'import del_core'": [sys.executable, "-c", "import del_core"],
         "python -c 'import epiplan.tasks'": [sys.executable, "-c", "import epiplan.tasks"],
     }
@@ -114,9 +125,9 @@ def report_startup(rounds: int) -> None:
     medians = {label: statistics.median(values) for label, values in times.items()}
     floor = medians["python -c 'import numpy'"]
     print(f"\nstart-up, median of {rounds} interleaved rounds ({del_check})")
-    print(f"{'command':<36} {'median s':>9} {'min s':>7} {'x numpy':>8}")
+    print(f"{'command':<40} {'median s':>9} {'min s':>7} {'x numpy':>8}")
     for label, values in times.items():
-        print(f"{label:<36} {medians[label]:>9.3f} {min(values):>7.3f} "
+        print(f"{label:<40} {medians[label]:>9.3f} {min(values):>7.3f} "
               f"{medians[label] / floor:>8.2f}")
 
 

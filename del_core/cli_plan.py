@@ -37,6 +37,12 @@ PROGRAM = "del-plan"
 #: Seconds of searching before progress is first shown, and between two reports.
 PROGRESS_INTERVAL = 2.0
 
+#: The names of ``del_core.planning.search.SEARCHES`` and ``del_core.planning.HEURISTICS``,
+#: sorted, written out so that building the parser (and ``--help``) loads no planner and no
+#: numpy; a test checks that they are the planner's.
+SEARCH_NAMES = ("astar", "bfs", "greedy")
+HEURISTIC_NAMES = ("goal-count", "planning-graph", "zero")
+
 
 def _positive(kind: type) -> object:
     def value(text: str) -> object:
@@ -58,9 +64,6 @@ def _depth(text: str) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``del-plan`` (see docs/cli.md)."""
-    from del_core.planning.heuristics import HEURISTICS
-    from del_core.planning.search import SEARCHES
-
     parser = argparse.ArgumentParser(
         prog=PROGRAM,
         usage="%(prog)s INITIAL --actions FILE [FILE ...] --goal FORMULA [--validate PLAN] "
@@ -78,9 +81,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="action files (an event model with 'agent', or {\"actions\": "
                         "{...}}); repeatable")
     parser.add_argument("--goal", metavar="FORMULA", help="the goal formula")
-    parser.add_argument("--search", choices=sorted(SEARCHES), default="bfs",
+    parser.add_argument("--search", choices=SEARCH_NAMES, default="bfs",
                         help="bfs (shortest plans, default), astar or greedy")
-    parser.add_argument("--heuristic", choices=sorted(HEURISTICS), default="goal-count",
+    parser.add_argument("--heuristic", choices=HEURISTIC_NAMES, default="goal-count",
                         help="the estimate of astar and greedy (default goal-count)")
     parser.add_argument("--max-depth", metavar="N", type=_depth,
                         help="look for plans of at most N actions")
@@ -128,11 +131,12 @@ def _shows_progress(args: argparse.Namespace) -> bool:
 def _load(args: argparse.Namespace
           ) -> tuple[KripkeModel, tuple[Action, ...], Formula, Budget]:
     """The initial model, every action file's actions and the goal, all validated."""
-    from del_core.io import load_actions, load_model
-
     budget = Budget(max_worlds=args.max_worlds)
     if args.initial.endswith(".txt"):
         return (*_load_mastar(args, budget), budget)
+    from del_core.io.actions import load_actions
+    from del_core.io.reading import load_model
+
     missing = [option for option, value in (("--actions", args.actions), ("--goal", args.goal))
                if value is None]
     if missing:

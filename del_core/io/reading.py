@@ -172,8 +172,6 @@ def _read_partition(reader: _Reader, value: object, path: str, index: Mapping[st
 
 def _read_edges(reader: _Reader, value: object, path: str, index: Mapping[str, int],
                 kind: str) -> SparseRelation:
-    import scipy.sparse as sp
-
     edges = reader.array(value, path, f"an array of edges (pairs of {kind} names)")
     pair = f"a pair [from, to] of {kind} names"
     flat = _flatten(reader, edges, lambda edge: _item(path, edge), pair)
@@ -190,9 +188,7 @@ def _read_edges(reader: _Reader, value: object, path: str, index: Mapping[str, i
         later, earlier = repeat
         raise reader.error(_item(path, later), f"edge {json.dumps(list(edges[later]))} listed "
                            f"twice (also at {_item(path, earlier)})")
-    matrix = sp.csr_matrix((np.ones(len(ends), dtype=bool), (ends[:, 0], ends[:, 1])),
-                           shape=(n, n))
-    return SparseRelation(matrix)
+    return SparseRelation.from_pairs(ends[:, 0], ends[:, 1], n)
 
 
 def _read_relation(reader: _Reader, value: object, path: str, index: Mapping[str, int],

@@ -157,11 +157,11 @@ def semi_private_announcement_event(
 
 def _with_skip(relation: Relation) -> Relation:
     """The relation over one more event (``skip``, last) that relates skip only to itself."""
-    import scipy.sparse as sp
-
     if isinstance(relation, Partition):
         return Partition(np.append(relation.labels, relation.n_blocks))
-    return SparseRelation(sp.block_diag([relation.matrix, sp.eye(1, dtype=bool)], format="csr"))
+    n = relation.n_worlds
+    return SparseRelation.from_rows(np.append(relation.indptr, relation.indices.size + 1),
+                                    np.append(relation.indices, n), n + 1)
 
 
 def observed_action_event(action: EventModel, observers: Iterable[str] | str) -> EventModel:

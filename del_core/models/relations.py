@@ -2,11 +2,10 @@
 
 Both kinds answer the same questions without a Python loop over worlds: the box of an extension
 (``box(ext)[w]`` iff ext holds at every successor of w), its diamond, restriction to a subset of
-worlds, and conversion to a scipy CSR matrix.
+worlds, and conversion to a scipy CSR matrix. Sparse relations are compressed rows of plain
+numpy arrays; scipy is loaded only when a scipy matrix is asked for.
 
 >>> import numpy as np
-
-from del_core.errors import ModelError
 >>> part = Partition.from_blocks([[0, 1], [2]], 3)
 >>> part.box(np.array([True, False, True])).tolist()
 [False, False, True]
@@ -18,31 +17,26 @@ from del_core.errors import ModelError
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import FrozenInstanceError, dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from del_core.errors import ModelError
+from del_core.models.compressed import (
+    DENSE_WORLDS,
+    check_range,
+    check_square,
+    compressed_rows,
+    readonly,
+    truth,
+)
 
 if TYPE_CHECKING:
     import scipy.sparse as sp
 
 __all__ = ["Partition", "SparseRelation", "Relation", "as_relation", "check_relations",
            "readonly"]
-
-
-def readonly(array: np.ndarray) -> np.ndarray:
-    """``array`` itself, made read-only: the one contract for every array del_core hands out
-    (labels, valuations, extensions, origins). Pass an array no caller can still write: a new
-    one or a private copy; it is not copied here.
-
-    >>> readonly(np.zeros(2)).flags.writeable
-    False
-    """
-    array.setflags(write=False)
-    return array
-
 
 
 def _canonical_labels(labels: np.ndarray) -> np.ndarray:
@@ -80,6 +74,15 @@ class Partition:
         if labels.ndim != 1:
             raise ModelError("Partition: the labels must be one-dimensional")
         object.__setattr__(self, "labels", readonly(_canonical_labels(labels)))
+
+    @classmethod
+    def from_canonical_labels(cls, labels: np.ndarray) -> Partition:
+        """The partition of ``labels`` already numbered 0..k-1 in order of first appearance
+        (int64, one-dimensional): nothing is checked and the array, which no one else may
+        hold, is kept."""
+        partition = object.__new__(cls)
+        object.__setattr__(partition, "labels", readonly(labels))
+        return partition
 
     @classmethod
     def from_blocks(cls, blocks: Iterable[Iterable[int]], n_worlds: int) -> Partition:
@@ -123,13 +126,27 @@ class Partition:
 
     def box(self, extension: np.ndarray) -> np.ndarray:
         """``box(ext)[w]``: ext holds at every world of w's block."""
+        if self.n_worlds <= DENSE_WORLDS:
+            return ~(self.to_dense() @ ~truth(extension))
         failing = np.bincount(self.labels, weights=~extension, minlength=self.n_blocks)
         return (failing == 0)[self.labels]
 
     def diamond(self, extension: np.ndarray) -> np.ndarray:
         """``diamond(ext)[w]``: ext holds at some world of w's block."""
+        if self.n_worlds <= DENSE_WORLDS:
+            return self.to_dense() @ truth(extension)
         holding = np.bincount(self.labels, weights=extension, minlength=self.n_blocks)
         return (holding > 0)[self.labels]
+
+    def to_dense(self) -> np.ndarray:
+        """The relation as a read-only n x n boolean matrix (kept for a partition of at most
+        :data:`DENSE_WORLDS` worlds)."""
+        dense = self.__dict__.get("_dense")
+        if dense is None:
+            dense = readonly(self.labels[:, None] == self.labels[None, :])
+            if self.n_worlds <= DENSE_WORLDS:
+                object.__setattr__(self, "_dense", dense)
+        return dense
 
     def successors(self, world: int) -> np.ndarray:
         """The worlds in ``world``'s block, sorted."""
@@ -139,15 +156,26 @@ class Partition:
         """The partition induced on the worlds ``keep`` (indices, in the order given)."""
         return Partition(self.labels[np.asarray(keep, dtype=np.int64)])
 
+    def compressed(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(indptr, indices)``: each world's successors (its block), sorted, laid end to end
+        (world w's are ``indices[indptr[w]:indptr[w + 1]]``)."""
+        members = np.argsort(self.labels, kind="stable")
+        sizes = np.bincount(self.labels)
+        row_sizes = sizes[self.labels]
+        indptr = np.zeros(self.n_worlds + 1, dtype=np.int64)
+        np.cumsum(row_sizes, out=indptr[1:])
+        starts = np.repeat((np.cumsum(sizes) - sizes)[self.labels] - indptr[:-1], row_sizes)
+        return indptr, members[starts + np.arange(indptr[-1])]
+
     def to_csr(self) -> sp.csr_matrix:
-        """The relation as a boolean n x n CSR matrix."""
+        """The relation as a boolean n x n scipy CSR matrix."""
         import scipy.sparse as sp
 
-        n = self.n_worlds
-        membership = sp.csr_matrix(
-            (np.ones(n, dtype=bool), (np.arange(n), self.labels)), shape=(n, self.n_blocks)
-        )
-        return (membership @ membership.T).astype(bool).tocsr()
+        indptr, indices = self.compressed()
+        matrix = sp.csr_matrix((np.ones(indices.size, dtype=bool), indices, indptr),
+                               shape=(self.n_worlds, self.n_worlds))
+        matrix.has_sorted_indices = True
+        return matrix
 
     def edge_count(self) -> int:
         """Number of pairs (w, v) in the relation."""
@@ -168,98 +196,213 @@ class Partition:
         return f"Partition(blocks={[block.tolist() for block in self.blocks()]})"
 
 
-@dataclass(frozen=True, eq=False)
 class SparseRelation:
-    """Any binary relation as a boolean n x n CSR matrix: ``matrix[w, v]`` iff w R v."""
+    """Any binary relation in compressed rows: world w's successors are
+    ``indices[indptr[w]:indptr[w + 1]]``, sorted, without repeats (``matrix[w, v]`` iff w R v).
 
-    matrix: sp.csr_matrix
+    Built from a scipy sparse matrix, a dense boolean matrix, edges (:meth:`from_edges`) or
+    compressed rows (:meth:`from_rows`). Everything but :attr:`matrix` is plain numpy, so a
+    relation costs no scipy import until someone asks for its scipy CSR form. Immutable: the
+    arrays are read-only and attributes cannot be set."""
 
-    def __post_init__(self) -> None:
-        import scipy.sparse as sp
+    __slots__ = ("_dense", "_hash", "_matrix", "indices", "indptr", "n_worlds")
 
-        matrix = sp.csr_matrix(self.matrix, dtype=bool)
-        if matrix.shape[0] != matrix.shape[1]:
-            raise ModelError(f"SparseRelation: the matrix must be square, not "
-                             f"{matrix.shape[0]} x {matrix.shape[1]}")
-        matrix.eliminate_zeros()
-        matrix.sum_duplicates()
-        matrix.sort_indices()
-        for part in (matrix.data, matrix.indices, matrix.indptr):
-            readonly(part)
-        object.__setattr__(self, "matrix", matrix)
+    n_worlds: int
+    indptr: np.ndarray
+    indices: np.ndarray
+
+    def __init__(self, matrix: sp.spmatrix | np.ndarray) -> None:
+        if hasattr(matrix, "tocsr"):  # a scipy sparse matrix (scipy is loaded already)
+            import scipy.sparse as sp
+
+            csr = sp.csr_matrix(matrix, dtype=bool, copy=True)
+            check_square(*csr.shape)
+            csr.eliminate_zeros()
+            csr.sum_duplicates()
+            csr.sort_indices()
+            self._set(csr.shape[0], csr.indptr, csr.indices, copy=False)
+            return
+        dense = np.atleast_2d(np.asarray(matrix))
+        if dense.ndim != 2:
+            raise ModelError(f"SparseRelation: a relation matrix is two-dimensional, not "
+                             f"{dense.ndim}-dimensional")
+        check_square(*dense.shape)
+        rows, columns = np.nonzero(dense)
+        self._set(dense.shape[0], *compressed_rows(rows, columns, dense.shape[0]), copy=False)
+
+    def _set(self, n_worlds: int, indptr: np.ndarray, indices: np.ndarray,
+             copy: bool = True) -> None:
+        """Store canonical rows (sorted, no repeats) in the index type their size needs; a
+        private copy of the arrays unless ``copy`` is false (arrays no caller still holds)."""
+        kind = np.int32 if max(n_worlds, indices.size) < 2**31 else np.int64
+        store = np.array if copy else np.asarray
+        for name, value in (("n_worlds", int(n_worlds)),
+                            ("indptr", readonly(store(indptr, dtype=kind))),
+                            ("indices", readonly(store(indices, dtype=kind))),
+                            ("_matrix", None), ("_hash", None), ("_dense", None)):
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise FrozenInstanceError(f"cannot delete field {name!r}")
+
+    def __reduce__(self) -> tuple:
+        return _rebuilt, (self.n_worlds, self.indptr, self.indices)
 
     @classmethod
     def from_edges(cls, edges: Iterable[tuple[int, int]], n_worlds: int) -> SparseRelation:
         """The relation holding exactly the given pairs (w, v)."""
-        import scipy.sparse as sp
-
         pairs = np.array(list(edges), dtype=np.int64).reshape(-1, 2)
-        data = np.ones(len(pairs), dtype=bool)
-        return cls(sp.csr_matrix((data, (pairs[:, 0], pairs[:, 1])), shape=(n_worlds, n_worlds)))
+        return cls.from_pairs(pairs[:, 0], pairs[:, 1], n_worlds)
+
+    @classmethod
+    def from_pairs(cls, rows: np.ndarray, columns: np.ndarray, n_worlds: int
+                   ) -> SparseRelation:
+        """The relation holding the pairs (``rows[k]``, ``columns[k]``), repeats allowed."""
+        return _rebuilt(n_worlds, *compressed_rows(np.asarray(rows), np.asarray(columns), n_worlds))
+
+    @classmethod
+    def from_rows(cls, indptr: np.ndarray, indices: np.ndarray, n_worlds: int
+                  ) -> SparseRelation:
+        """The relation whose world w has the successors ``indices[indptr[w]:indptr[w + 1]]``
+        (sorted here when they are not, repeats dropped)."""
+        indptr, indices = np.asarray(indptr), np.asarray(indices)
+        if indptr.shape != (n_worlds + 1,) or indptr[0] != 0 or indptr[-1] != indices.size \
+                or np.any(np.diff(indptr) < 0):
+            raise ModelError(f"SparseRelation.from_rows: {indptr.size} row bounds do not "
+                             f"describe {n_worlds} rows of {indices.size} entries")
+        check_range(indices, n_worlds)
+        if indices.size > 1:
+            increasing = indices[1:] > indices[:-1]
+            increasing[indptr[1:-1][(indptr[1:-1] > 0) & (indptr[1:-1] < indices.size)] - 1] \
+                = True
+            if not increasing.all():
+                rows = np.repeat(np.arange(n_worlds), np.diff(indptr))
+                return cls.from_pairs(rows, indices, n_worlds)
+        return _rebuilt(n_worlds, indptr, indices, copy=True)
+
+    @classmethod
+    def from_canonical_rows(cls, indptr: np.ndarray, indices: np.ndarray, n_worlds: int
+                            ) -> SparseRelation:
+        """:meth:`from_rows` for rows their maker knows canonical (sorted, no repeats, within
+        range): nothing is checked and the arrays, which no one else may hold, are kept."""
+        return _rebuilt(n_worlds, indptr, indices)
 
     @property
-    def n_worlds(self) -> int:
-        return int(self.matrix.shape[0])
+    def matrix(self) -> sp.csr_matrix:
+        """The relation as a boolean n x n scipy CSR matrix (built on first use, read-only)."""
+        if self._matrix is None:
+            import scipy.sparse as sp
+
+            matrix = sp.csr_matrix((np.ones(self.indices.size, dtype=bool), self.indices,
+                                    self.indptr), shape=(self.n_worlds, self.n_worlds))
+            matrix.has_sorted_indices = True
+            matrix.has_canonical_format = True
+            for part in (matrix.data, matrix.indices, matrix.indptr):
+                readonly(part)
+            object.__setattr__(self, "_matrix", matrix)
+        return self._matrix
+
+    def compressed(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(indptr, indices)``: each world's successors, sorted (see the class)."""
+        return self.indptr, self.indices
+
+    def _per_row(self, marks: np.ndarray) -> np.ndarray:
+        """How many of each world's successors are marked (``marks``, one per entry)."""
+        running = np.zeros(marks.size + 1, dtype=np.int64)
+        np.cumsum(marks, out=running[1:])
+        return running[self.indptr[1:]] - running[self.indptr[:-1]]
 
     def box(self, extension: np.ndarray) -> np.ndarray:
         """``box(ext)[w]``: ext holds at every successor of w (vacuously at dead ends)."""
-        return (self.matrix @ (~extension).astype(np.int32)) == 0
+        if self.n_worlds <= DENSE_WORLDS:
+            return ~(self.to_dense() @ ~truth(extension))
+        return self._per_row(~extension[self.indices]) == 0
 
     def diamond(self, extension: np.ndarray) -> np.ndarray:
         """``diamond(ext)[w]``: ext holds at some successor of w."""
-        return (self.matrix @ extension.astype(np.int32)) > 0
+        if self.n_worlds <= DENSE_WORLDS:
+            return self.to_dense() @ truth(extension)
+        return self._per_row(extension[self.indices]) > 0
+
+    def to_dense(self) -> np.ndarray:
+        """The relation as a read-only n x n boolean matrix (kept for a relation of at most
+        :data:`DENSE_WORLDS` worlds)."""
+        dense = self._dense
+        if dense is None:
+            dense = np.zeros((self.n_worlds, self.n_worlds), dtype=bool)
+            dense[self.sources(), self.indices] = True
+            readonly(dense)
+            if self.n_worlds <= DENSE_WORLDS:
+                object.__setattr__(self, "_dense", dense)
+        return dense
 
     def successors(self, world: int) -> np.ndarray:
         """The successors of ``world``, sorted."""
-        start, stop = self.matrix.indptr[world], self.matrix.indptr[world + 1]
-        return np.asarray(self.matrix.indices[start:stop], dtype=np.int64)
+        return np.asarray(self.indices[self.indptr[world]:self.indptr[world + 1]],
+                          dtype=np.int64)
+
+    def sources(self) -> np.ndarray:
+        """The world each entry of :attr:`indices` belongs to (the rows of the edges)."""
+        return np.repeat(np.arange(self.n_worlds, dtype=np.int64), np.diff(self.indptr))
 
     def restrict(self, keep: np.ndarray) -> SparseRelation:
         """The relation induced on the worlds ``keep`` (distinct indices, in the order given):
-        the edges between kept worlds, renumbered, built as a sorted CSR matrix directly (no
-        sparse fancy indexing, whose overhead dominates on the small models of a search)."""
-        import scipy.sparse as sp
-
+        the edges between kept worlds, renumbered, rows sorted."""
         index = np.asarray(keep, dtype=np.int64)
-        matrix = self.matrix
         position = np.full(self.n_worlds, -1, dtype=np.int64)
         position[index] = np.arange(index.size)
-        rows = position[np.repeat(np.arange(self.n_worlds), np.diff(matrix.indptr))]
-        columns = position[matrix.indices]
+        rows, columns = position[self.sources()], position[self.indices]
         kept = (rows >= 0) & (columns >= 0)
         rows, columns = rows[kept], columns[kept]
         order = np.lexsort((columns, rows))
         indptr = np.zeros(index.size + 1, dtype=np.int64)
         np.cumsum(np.bincount(rows, minlength=index.size), out=indptr[1:])
-        restricted = sp.csr_matrix((np.ones(rows.size, dtype=bool), columns[order], indptr),
-                                   shape=(index.size, index.size))
-        restricted.has_sorted_indices = True
-        return SparseRelation(restricted)
+        return _rebuilt(index.size, indptr, columns[order])
 
     def to_csr(self) -> sp.csr_matrix:
-        """The relation as a boolean n x n CSR matrix."""
+        """The relation as a boolean n x n scipy CSR matrix (:attr:`matrix`)."""
         return self.matrix
 
     def edge_count(self) -> int:
         """Number of pairs (w, v) in the relation."""
-        return int(self.matrix.nnz)
+        return int(self.indices.size)
 
     def edges(self) -> np.ndarray:
         """The pairs (w, v) as an (m, 2) array, sorted."""
-        coo = self.matrix.tocoo()
-        return np.column_stack([coo.row, coo.col]).astype(np.int64)
+        return np.column_stack([self.sources(), self.indices.astype(np.int64)])
 
     def __eq__(self, other: object) -> bool:
-        if isinstance(other, (Partition, SparseRelation)):
-            mine, theirs = self.matrix, other.to_csr()
-            return mine.shape == theirs.shape and (mine != theirs).nnz == 0
+        if isinstance(other, SparseRelation):
+            return (self.n_worlds == other.n_worlds
+                    and np.array_equal(self.indptr, other.indptr)
+                    and np.array_equal(self.indices, other.indices))
+        if isinstance(other, Partition):
+            if self.n_worlds != other.n_worlds:
+                return False
+            indptr, indices = other.compressed()
+            return (np.array_equal(self.indptr, indptr)
+                    and np.array_equal(self.indices, indices))
         return NotImplemented
 
     def __hash__(self) -> int:
-        return hash((self.matrix.shape, self.matrix.indices.tobytes()))
+        if self._hash is None:
+            object.__setattr__(self, "_hash", hash((self.n_worlds, self.indices.tobytes())))
+        return self._hash
 
     def __repr__(self) -> str:
         return f"SparseRelation(n_worlds={self.n_worlds}, edges={self.edges().tolist()})"
+
+
+def _rebuilt(n_worlds: int, indptr: np.ndarray, indices: np.ndarray, copy: bool = False
+             ) -> SparseRelation:
+    """A relation from rows already canonical (sorted, no repeats; nothing is checked), kept
+    without a copy unless ``copy``: for arrays no caller holds any more."""
+    relation = SparseRelation.__new__(SparseRelation)
+    relation._set(n_worlds, indptr, indices, copy)
+    return relation
 
 
 Relation = Partition | SparseRelation
@@ -269,9 +412,7 @@ def as_relation(value: Relation | sp.spmatrix | np.ndarray) -> Relation:
     """Accept a relation, a scipy sparse matrix or a dense boolean matrix."""
     if isinstance(value, (Partition, SparseRelation)):
         return value
-    import scipy.sparse as sp
-
-    return SparseRelation(sp.csr_matrix(value))
+    return SparseRelation(value)
 
 
 def check_relations(agents: tuple[str, ...], knowledge: Mapping[str, Relation],
@@ -280,8 +421,6 @@ def check_relations(agents: tuple[str, ...], knowledge: Mapping[str, Relation],
     "events", ``size`` of them): exactly one knowledge relation per agent, belief relations
     only for agents, every relation over all ``size`` worlds or events. ``ModelError`` if not.
     """
-    from del_core.errors import ModelError
-
     owner = "the model" if unit == "worlds" else "the event model"
     if set(knowledge) != set(agents):
         missing = [agent for agent in agents if agent not in knowledge]

@@ -36,7 +36,9 @@ def successors_of(relation: Relation, worlds: np.ndarray) -> np.ndarray:
         blocks = np.zeros(relation.n_blocks, dtype=bool)
         blocks[relation.labels[worlds]] = True
         return blocks[relation.labels]
-    return (relation.to_csr().T @ worlds.astype(np.int32)) > 0
+    reached = np.zeros(relation.n_worlds, dtype=bool)
+    reached[relation.indices[np.repeat(worlds.astype(bool), np.diff(relation.indptr))]] = True
+    return reached
 
 
 def reachable_worlds(model: KripkeModel) -> np.ndarray:

@@ -35,7 +35,6 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 from del_core.planning.actions import Action
-from del_core.planning.planning_graph import PlanningGraph
 from del_core.semantics.checker import Checker
 from del_core.syntax.formula import And, Formula
 
@@ -61,6 +60,8 @@ def goal_count(goal: Formula, actions: Sequence[Action] = ()) -> Heuristic:
 
 def planning_graph(goal: Formula, actions: Sequence[Action]) -> Heuristic:
     """The sum of the goal conjuncts' levels in the state's relaxed planning graph."""
+    from del_core.planning.planning_graph import PlanningGraph
+
     graph = PlanningGraph(goal, actions)
     return lambda checker: sum(graph.levels(checker))
 

@@ -19,6 +19,7 @@ weaker formula, so only a coarser estimate, never a wrong plan).
 
 from __future__ import annotations
 
+from del_core.planning.sharing import ValueNumbers
 from del_core.syntax.analysis import atom_keys
 from del_core.syntax.formula import (
     And,
@@ -56,24 +57,25 @@ class LiteralTable:
         self.numbers: dict[Formula, int] = {}
         self.mentioning: dict[str, list[int]] = {}
         """The literals that mention each atom ("" for those that mention none)."""
-        self._by_identity: dict[int, tuple[Formula, int]] = {}  # holds the object: ids stay
-        self.forms: dict[tuple[int, bool], tuple[Formula, DisjunctiveForm]] = {}
-        """The forms found so far, by the identity of the formula (held, so ids stay)."""
+        self.values = ValueNumbers()
+        """A number per formula value: literals and forms are found by it, so an equal
+        formula of another object (each frame of an action builds its own) finds them
+        without a comparison of the two trees."""
+        self._by_value: dict[int, int] = {}  # the literal of each value number
+        self.forms: dict[tuple[int, bool], DisjunctiveForm] = {}
+        """The forms found so far, by the formula's value number."""
 
     def number(self, literal: Formula) -> int:
         """The number of ``literal``, a new one the first time it is met (an object met
         before is found by identity, without comparing formulas)."""
-        known = self._by_identity.get(id(literal))
-        if known is not None:
-            return known[1]
-        found = self.numbers.get(literal)
+        value = self.values.number(literal)
+        found = self._by_value.get(value)
         if found is None:
-            found = self.numbers[literal] = len(self.formulas)
+            found = self._by_value[value] = self.numbers[literal] = len(self.formulas)
             self.formulas.append(literal)
             self.atoms.append(atom_keys(literal))
             for key in self.atoms[found] or ("",):
                 self.mentioning.setdefault(key, []).append(found)
-        self._by_identity[id(literal)] = (literal, found)
         return found
 
 
@@ -104,10 +106,11 @@ def disjunctive_form(formula: Formula, table: LiteralTable,
                      positive: bool = True) -> DisjunctiveForm:
     """``formula`` (its negation when not ``positive``) as a disjunction of conjunctions of
     literals numbered in ``table`` (each formula object's form computed once)."""
-    known = table.forms.get((id(formula), positive))
+    key = (table.values.number(formula), positive)
+    known = table.forms.get(key)
     if known is None:
-        known = table.forms[id(formula), positive] = (formula, _form(formula, table, positive))
-    return known[1]
+        known = table.forms[key] = _form(formula, table, positive)
+    return known
 
 
 def _form(formula: Formula, table: LiteralTable, positive: bool) -> DisjunctiveForm:

@@ -35,7 +35,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import scipy.sparse as sp
 
 from del_core.planning.actions import Action
 from del_core.planning.relaxation import relax
@@ -47,8 +46,9 @@ __all__ = ["PlanningGraph"]
 
 
 class PlanningGraph:
-    """The relaxed operators of ``actions`` towards ``goal``, as a matrix (operators x the
-    literals they need) for the sweep."""
+    """The relaxed operators of ``actions`` towards ``goal``, with the literals each needs laid
+    end to end (``needs``, operator by operator, ``bounds`` where each one's begin) for the
+    sweep."""
 
     def __init__(self, goal: Formula, actions: Sequence[Action]) -> None:
         relaxation = relax(goal, actions)
@@ -57,11 +57,11 @@ class PlanningGraph:
         self.forms = [[np.array(sorted(part), dtype=np.intp) for part in form]
                       for _, form in relaxation.goal]
         operators = relaxation.operators
-        rows = [index for index, (before, _) in enumerate(operators) for _ in before]
-        columns = [number for before, _ in operators for number in before]
-        self.needs = sp.csr_matrix((np.ones(len(rows), dtype=np.int32), (rows, columns)),
-                                   shape=(len(operators), len(self.literals)))
-        self.counts = np.array([len(before) for before, _ in operators], dtype=np.int32)
+        self.needs = np.array([number for before, _ in operators for number in before],
+                              dtype=np.intp)
+        self.counts = np.array([len(before) for before, _ in operators], dtype=np.intp)
+        self.bounds = np.zeros(len(operators) + 1, dtype=np.intp)
+        np.cumsum(self.counts, out=self.bounds[1:])
         self.adds = np.array([added for _, added in operators], dtype=np.intp)
         self.protected = [(number, np.array(spoilers, dtype=np.intp))
                           for number, spoilers in relaxation.protected]
@@ -70,6 +70,12 @@ class PlanningGraph:
     def size(self) -> tuple[int, int]:
         """(literals, operators)."""
         return len(self.literals), len(self.adds)
+
+    def _reached_needs(self, reached: np.ndarray) -> np.ndarray:
+        """How many of each operator's needed literals are ``reached``."""
+        running = np.zeros(self.needs.size + 1, dtype=np.intp)
+        np.cumsum(reached[self.needs], out=running[1:])
+        return running[self.bounds[1:]] - running[self.bounds[:-1]]
 
     def levels(self, checker: Checker) -> tuple[int, ...]:
         """Each goal conjunct's level in the graph of the state ``checker`` holds."""
@@ -85,7 +91,7 @@ class PlanningGraph:
                 allowed[spoilers] = False
         layer = 0
         while waiting:
-            ready = allowed & (self.needs @ reached.astype(np.int32) == self.counts)
+            ready = allowed & (self._reached_needs(reached) == self.counts)
             added = self.adds[ready]
             added = added[~reached[added]]
             if not added.size:

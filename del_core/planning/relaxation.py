@@ -38,6 +38,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from del_core.models.events import EventModel
+from del_core.models.relations import Relation
 from del_core.planning.actions import Action
 from del_core.planning.literals import (
     FALSE,
@@ -85,6 +86,7 @@ class _EventAnalysis:
         self.model = model
         self.memo: dict[tuple[int, int, bool], bool] = {}  # by id: the formulas outlive it
         self.steps: dict[tuple[tuple[str, ...], bool, bool, int], tuple[int, ...]] = {}
+        self.lists: dict[int, list[list[int]]] = {}  # successor lists, by relation id
         self.known: list[dict[str, bool]] = [self._known(e) for e in range(model.n_events)]
         inert = {e for e in range(model.n_events) if isinstance(model.preconditions[e], Top)
                  and not model.postconditions[e]}
@@ -92,10 +94,20 @@ class _EventAnalysis:
                      {id(r): r for r in (model.knowledge_relation(agent),
                                          model.belief_relation(agent))}.values()]
         self.blind = {e: {agent for agent, relation in relations
-                          if inert.intersection(relation.successors(e).tolist())}
+                          if inert.intersection(self.successor_lists(relation)[e])}
                       for e in model.designated}
         """For each designated event, the agents who consider possible at it an event that
         changes nothing and reveals nothing (``skip``): they learn nothing from it."""
+
+    def successor_lists(self, relation: Relation) -> list[list[int]]:
+        """Each event's successors under one of the model's relations (made once)."""
+        found = self.lists.get(id(relation))
+        if found is None:
+            indptr, indices = relation.compressed()
+            bounds, targets = indptr.tolist(), indices.tolist()
+            found = self.lists[id(relation)] = [targets[bounds[e]:bounds[e + 1]]
+                                                for e in range(len(bounds) - 1)]
+        return found
 
     def _known(self, event: int) -> dict[str, bool]:
         """The atoms' values at every world after ``event``: set by its postconditions to a
@@ -128,14 +140,15 @@ class _EventAnalysis:
                     event: int) -> tuple[int, ...]:
         relations = [self.model.belief_relation(agent) if belief else
                      self.model.knowledge_relation(agent) for agent in group]
-        step = {f for relation in relations for f in relation.successors(event).tolist()}
+        lists = [self.successor_lists(relation) for relation in relations]
+        step = {f for successors in lists for f in successors[event]}
         if not closed:
             return tuple(sorted(step))
         reached, frontier = set(step), list(step)
         while frontier:
             current = frontier.pop()
-            for relation in relations:
-                for f in relation.successors(current).tolist():
+            for successors in lists:
+                for f in successors[current]:
                     if f not in reached:
                         reached.add(f)
                         frontier.append(f)
@@ -202,13 +215,13 @@ def _adds(analysis: _EventAnalysis, literal: Formula, event: int,
     return TRUE if analysis.holds(literal, event) else FALSE
 
 
-def _operators(executable: Formula, model: EventModel, table: LiteralTable,
+def _operators(executable: Formula, analysis: _EventAnalysis, table: LiteralTable,
                literals: Sequence[int]
                ) -> dict[int, tuple[set[tuple[tuple[int, ...], int]], set[int]]]:
-    """The operators of event model ``model`` executed where ``executable`` holds, for each
-    of ``literals`` it may add, by designated event, with the literals the event adds
+    """The operators of the event model of ``analysis`` executed where ``executable`` holds,
+    for each of ``literals`` it may add, by designated event, with the literals the event adds
     whatever the state (whenever it is executed)."""
-    analysis = _EventAnalysis(model)
+    model = analysis.model
     executable = disjunctive_form(executable, table)
     touched = set().union(*analysis.known, *model.postconditions, ("",))
     candidates = {number for key in touched  # an event tells nothing of the other atoms
@@ -271,11 +284,15 @@ def relax(goal: Formula, actions: Sequence[Action]) -> Relaxation:
     always: dict[tuple[int, int], set[int]] = {}
     frames = [(And((action.executable, condition)), model)
               for action in actions for condition, model in action.frames()]
+    analyses: dict[int, _EventAnalysis] = {}  # by the event model's id (the frames hold it)
     done = 0
     while done < len(table.formulas):  # conditions of effects may bring new literals
         start, done = done, len(table.formulas)
         for index, (executable, model) in enumerate(frames):
-            for event, (operators, adds) in _operators(executable, model, table,
+            analysis = analyses.get(id(model))
+            if analysis is None:
+                analysis = analyses[id(model)] = _EventAnalysis(model)
+            for event, (operators, adds) in _operators(executable, analysis, table,
                                                        range(start, done)).items():
                 always.setdefault((index, event), set()).update(adds)
                 for operator in operators:

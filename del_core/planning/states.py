@@ -37,8 +37,7 @@ import numpy as np
 
 from del_core.models.kripke import KripkeModel
 from del_core.models.relations import Partition, Relation
-from del_core.models.submodels import generated_submodel
-from del_core.semantics.bisimulation import contract
+from del_core.planning.reduction import Reduction, reduction
 
 __all__ = ["State", "canonical_state", "perspective"]
 
@@ -51,18 +50,11 @@ class State:
     key: tuple
 
 
-def _successor_lists(relation: Relation) -> list[list[int]]:
-    """Each world's successors, sorted."""
-    matrix = relation.to_csr()
-    bounds, targets = matrix.indptr.tolist(), matrix.indices.tolist()
-    return [targets[bounds[w]:bounds[w + 1]] for w in range(len(bounds) - 1)]
-
-
-def _relations(model: KripkeModel) -> list[tuple[str, str, Relation]]:
+def _relations(agents: tuple[str, ...], parts: Reduction) -> list[tuple[str, str, Relation]]:
     """(agent, kind, relation) for every knowledge relation and every separate belief one."""
-    found = [(agent, "knowledge", model.knowledge[agent]) for agent in model.agents]
-    found += [(agent, "belief", model.belief[agent]) for agent in model.agents
-              if agent in model.belief]
+    found = [(agent, "knowledge", parts.knowledge[agent]) for agent in agents]
+    found += [(agent, "belief", parts.belief[agent]) for agent in agents
+              if agent in parts.belief]
     return found
 
 
@@ -95,22 +87,24 @@ def canonical_state(model: KripkeModel) -> State:
     """The state of a pointed model: its generated submodel, contracted, each world named
     ``s{k}`` after its place k in the canonical order; the key lists the atoms true somewhere,
     sorted, and the worlds in that order."""
-    reduced = contract(generated_submodel(model))
-    used = np.flatnonzero(reduced.valuation.any(axis=0))
-    atom_order = sorted(used.tolist(), key=reduced.atoms.__getitem__)
-    atoms = tuple(reduced.atoms[k] for k in atom_order)
-    relations = _relations(reduced)
-    successors = [_successor_lists(relation) for _, _, relation in relations]
-    order = _canonical_order(reduced.valuation[:, atom_order], reduced.designated_mask,
-                             successors)
+    parts = reduction(model)
+    valuation = parts.valuation
+    used = np.flatnonzero(valuation.any(axis=0))
+    atom_order = sorted(used.tolist(), key=model.atoms.__getitem__)
+    atoms = tuple(model.atoms[k] for k in atom_order)
+    relations = _relations(model.agents, parts)
+    successors = [parts.successors[id(relation)] for _, _, relation in relations]
+    designated = np.zeros(valuation.shape[0], dtype=bool)
+    designated[list(parts.designated)] = True
+    order = _canonical_order(valuation[:, atom_order], designated, successors)
     position = {world: index for index, world in enumerate(order)}
-    canonical = KripkeModel(reduced.agents, tuple(f"s{position[w]}" for w in range(len(order))),
-                            reduced.atoms, reduced.valuation, reduced.knowledge,
-                            reduced.designated, reduced.belief)
+    canonical = KripkeModel(model.agents, tuple(f"s{position[w]}" for w in range(len(order))),
+                            model.atoms, valuation, parts.knowledge, parts.designated,
+                            parts.belief)
     key = (
         atoms,
-        np.packbits(reduced.valuation[np.ix_(order, atom_order)]).tobytes(),
-        tuple(sorted(position[w] for w in reduced.designated)),
+        np.packbits(valuation[order][:, atom_order]).tobytes(),
+        tuple(sorted(position[w] for w in parts.designated)),
         tuple((agent, kind, isinstance(relation, Partition),
                tuple(tuple(sorted(position[v] for v in lists[w])) for w in order))
               for (agent, kind, relation), lists in zip(relations, successors, strict=True)),
@@ -127,6 +121,6 @@ def perspective(model: KripkeModel, agent: str) -> KripkeModel:
         blocks = np.unique(relation.labels[list(model.designated)])
         seen = np.flatnonzero(np.isin(relation.labels, blocks))
     else:
-        rows = relation.to_csr()[list(model.designated)]
-        seen = np.unique(rows.indices)
+        seen = np.unique(np.concatenate([np.zeros(0, dtype=np.int64),
+                                         *(relation.successors(w) for w in model.designated)]))
     return model.with_designated(seen.tolist())

@@ -143,25 +143,18 @@ def _quotient_relation(relation: Relation, classes: np.ndarray, representative: 
     meeting the block of its representative. Classes of bounded depth may meet blocks that meet
     different classes: the quotient is then the union of the blocks' squares, a partition only
     where those sets of classes are equal or disjoint."""
-    import scipy.sparse as sp
-
     if isinstance(relation, Partition):
         if stable:
             smallest_class_in_block = np.full(relation.n_blocks, n_classes, dtype=np.int64)
             np.minimum.at(smallest_class_in_block, relation.labels, classes)
             return Partition(smallest_class_in_block[relation.labels[representative]])
         return block_quotient(relation, classes, n_classes)
-    coo = relation.matrix.tocoo()
-    data = np.ones(coo.nnz, dtype=bool)
-    quotient = sp.csr_matrix((data, (classes[coo.row], classes[coo.col])),
-                             shape=(n_classes, n_classes))
-    return SparseRelation(quotient)
+    return SparseRelation.from_pairs(classes[relation.sources()], classes[relation.indices],
+                                     n_classes)
 
 
 def block_quotient(relation: Partition, classes: np.ndarray, n_classes: int) -> Relation:
     """The quotient of a partition by classes that need not be stable for it."""
-    import scipy.sparse as sp
-
     pairs = distinct(relation.labels * n_classes + classes)
     block, member = np.divmod(pairs, n_classes)
     weights = pseudo_random_weights(n_classes)
@@ -177,10 +170,7 @@ def block_quotient(relation: Partition, classes: np.ndarray, n_classes: int) -> 
         square = member[starts[b]:starts[b + 1]]
         rows.append(np.repeat(square, square.size))
         cols.append(np.tile(square, square.size))
-    row, col = np.concatenate(rows), np.concatenate(cols)
-    quotient = sp.csr_matrix((np.ones(row.size, dtype=bool), (row, col)),
-                             shape=(n_classes, n_classes))
-    return SparseRelation(quotient)
+    return SparseRelation.from_pairs(np.concatenate(rows), np.concatenate(cols), n_classes)
 
 
 def smallest_names(names: tuple[str, ...], classes: np.ndarray, n_classes: int) -> list[str]:

@@ -103,9 +103,8 @@ class TransitiveClosure:
                 targets += [block_nodes, worlds]
                 offset += relation.n_blocks
             else:
-                pairs = relation.matrix.tocoo()
-                sources.append(pairs.row.astype(np.int64))
-                targets.append(pairs.col.astype(np.int64))
+                sources.append(relation.sources())
+                targets.append(relation.indices.astype(np.int64))
         rows = np.concatenate(sources) if sources else np.zeros(0, dtype=np.int64)
         columns = np.concatenate(targets) if targets else np.zeros(0, dtype=np.int64)
         graph = sp.csr_matrix((np.ones(len(rows), dtype=np.int32), (rows, columns)),

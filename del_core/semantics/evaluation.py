@@ -62,9 +62,13 @@ def prerequisites(node: Formula) -> tuple[Formula, ...]:
 def evaluate(checker: Evaluation[Value], formula: Formula) -> Value:
     """The value of ``formula`` in ``checker``: post-order over the distinct sub-formulas not
     yet in the memos, so each is computed once per checker."""
-    known = checker._memo.get(formula)
+    memo = checker._memo
+    known = memo.get(formula)
     if known is not None:
         return known
+    if not isinstance(formula, DYNAMIC) and all(child in memo for child in formula.children()):
+        checker._store(formula, None)  # the common case: one node over evaluated operands
+        return memo[formula]
     stack: list[tuple[Evaluation[Value], Formula, bool]] = [(checker, formula, False)]
     while stack:
         context, node, expanded = stack.pop()

@@ -156,10 +156,16 @@ class Checker:
 
     def check(self, formula: Formula | str) -> bool:
         """Whether the formula holds at every designated world (a ``ModelError`` if none)."""
-        if not self._model.designated:
+        designated = self._model.designated
+        if not designated:
             raise ModelError("the model has no designated world: check a formula at a world "
                              "(holds_at) or get its extension instead")
-        return bool(self.extension(formula)[list(self._model.designated)].all())
+        extension = self._memo.get(formula) if isinstance(formula, Formula) else None
+        if extension is None:
+            extension = self.extension(formula)
+        if len(designated) == 1:
+            return bool(extension[designated[0]])
+        return bool(extension[list(designated)].all())
 
     def holds_at(self, world: int | str, formula: Formula | str) -> bool:
         """Whether the formula holds at one world, given by index or by name."""

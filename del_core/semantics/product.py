@@ -109,6 +109,11 @@ def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
 #: memory stays near 50 MB however large the product's relations are.
 _CHUNK = 2**21
 
+#: Products whose relations (of the model, of the event model and of the product) have at most
+#: this many pairs of worlds are made as one dense boolean matrix: on the small models of a
+#: plan search the batches' bookkeeping costs more than the whole matrix.
+_DENSE = 2**16
+
 
 def _chunks(items: np.ndarray, weights: np.ndarray) -> list[np.ndarray]:
     """``items`` cut into consecutive runs of about ``_CHUNK`` total weight each."""
@@ -143,9 +148,9 @@ class _SuccessorRuns:
             runs = cls._runs(members, starts, sizes)
             return cls(runs.low[relation.labels], runs.high[relation.labels], runs.first,
                        runs.size)
-        matrix = relation.to_csr()
-        return cls._runs(matrix.indices, matrix.indptr[:-1].astype(np.int64),
-                         np.diff(matrix.indptr).astype(np.int64))
+        indptr, indices = relation.compressed()
+        return cls._runs(indices, indptr[:-1].astype(np.int64),
+                         np.diff(indptr).astype(np.int64))
 
     @classmethod
     def _runs(cls, indices: np.ndarray, starts: np.ndarray, counts: np.ndarray
@@ -218,6 +223,13 @@ class _RelationProduct:
             self.entries = len(self._world_of)
             return
         self._keys = None
+        self._dense: np.ndarray | None = None
+        if max(world_relation.n_worlds, event_relation.n_worlds, len(self._world_of)) ** 2 \
+                <= min(_CHUNK, _DENSE):  # a few kilobytes: one matrix, no batches
+            self._dense = (_dense_between(world_relation, self._world_of)
+                           & _dense_between(event_relation, self._event_of))
+            self.entries = int(np.count_nonzero(self._dense))
+            return
         self._n_old = world_relation.n_worlds
         runs = {} if runs is None else runs
         if id(world_relation) not in runs:
@@ -253,9 +265,9 @@ class _RelationProduct:
         if partition:  # a block's targets are its own new worlds
             target_sizes = per_group
         else:
-            matrix = relation.to_csr()
-            degrees = np.diff(matrix.indptr)
-            target_sizes = _segment_sums(per_group[matrix.indices], degrees)
+            indptr, indices = relation.compressed()
+            degrees = np.diff(indptr)
+            target_sizes = _segment_sums(per_group[indices], degrees)
         active = np.flatnonzero(per_group)
         for groups in _chunks(active, per_group[active] + target_sizes[active]):
             counts = per_group[groups]
@@ -264,7 +276,7 @@ class _RelationProduct:
             if partition:
                 targets, owner = sources, group
             else:
-                successor = matrix.indices[_ranges(matrix.indptr[groups], degrees[groups])]
+                successor = indices[_ranges(indptr[groups], degrees[groups])]
                 found = by_group[_ranges(group_start[successor], per_group[successor])]
                 pair_group = np.repeat(np.arange(groups.size), degrees[groups])
                 merged = np.repeat(pair_group, per_group[successor]) * n_new + found
@@ -299,8 +311,11 @@ class _RelationProduct:
     def build(self) -> Relation:
         if self._keys is not None:
             return Partition(self._keys)
-        import scipy.sparse as sp
-
+        if self._dense is not None:
+            indptr = np.zeros(len(self._world_of) + 1, dtype=np.int64)
+            np.cumsum(np.count_nonzero(self._dense, axis=1), out=indptr[1:])
+            return SparseRelation.from_canonical_rows(indptr, np.nonzero(self._dense)[1],
+                                                      len(self._world_of))
         n_new = len(self._world_of)
         rows = self._row_counts
         indptr = np.zeros(n_new + 1, dtype=np.int64)
@@ -319,9 +334,15 @@ class _RelationProduct:
                     columns[indptr[sources[0]]:indptr[sources[-1] + 1]] = picked
                 else:
                     columns[_ranges(indptr[sources], rows[sources])] = picked
-        matrix = sp.csr_matrix((np.ones(self.entries, dtype=bool), columns,
-                                indptr.astype(index_type)), shape=(n_new, n_new))
-        return SparseRelation(matrix)
+        return SparseRelation.from_rows(indptr, columns, n_new)
+
+
+def _dense_between(relation: Relation, index: np.ndarray) -> np.ndarray:
+    """The boolean matrix ``M[k, j]``: ``index[k]`` relates to ``index[j]``."""
+    if isinstance(relation, Partition):
+        labels = relation.labels[index]
+        return labels[:, None] == labels[None, :]
+    return relation.to_dense()[index[:, None], index]  # (np.ix_ costs more on small arrays)
 
 
 def _segment_sums(values: np.ndarray, lengths: np.ndarray) -> np.ndarray:

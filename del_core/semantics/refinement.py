@@ -154,10 +154,8 @@ def successor_class_ids(relation: Relation, classes: np.ndarray, n_classes: int,
         n_owners = relation.n_blocks
         pairs = distinct(owner_of_world * n_classes + classes)
     else:
-        matrix = relation.matrix
-        n_owners = matrix.shape[0]
-        rows = np.repeat(np.arange(n_owners, dtype=np.int64), np.diff(matrix.indptr))
-        pairs = distinct(rows * n_classes + classes[matrix.indices])
+        n_owners = relation.n_worlds
+        pairs = distinct(relation.sources() * n_classes + classes[relation.indices])
         owner_of_world = None
     owner, element = np.divmod(pairs, n_classes)
     ids = rank_sets(owner, element, n_owners, weights)

@@ -1,6 +1,7 @@
 """Parse formula text into formula nodes (the grammar is ``grammar/del.lark``).
 
-One LALR parser with the contextual lexer is made per process, on first use, from the tables
+One LALR parser with the contextual lexer is made per process, on first use (Lark itself loads
+then, not when this module is imported), from the tables
 prebuilt from the grammar (:mod:`del_core.syntax.tables`; from the grammar itself when they do
 not fit the installed Lark), and builds the
 nodes while it parses (an inline transformer): no parse tree is kept and nothing recurses, so
@@ -21,40 +22,13 @@ from __future__ import annotations
 import functools
 import importlib.resources
 from pathlib import Path
-
-from lark import Lark, Token, Transformer
-from lark.exceptions import LarkError
+from typing import TYPE_CHECKING
 
 from del_core.errors import FormulaSyntaxError, FormulaTypeError, NotAnAtomError
-from del_core.syntax.formula import (
-    KEYWORDS,
-    And,
-    Announcement,
-    AnnouncementDual,
-    Atom,
-    AtomicFormula,
-    Believes,
-    Bottom,
-    CommonBelief,
-    CommonKnowledge,
-    DistributedKnowledge,
-    EventUpdate,
-    EventUpdateDual,
-    EverybodyKnows,
-    Formula,
-    Iff,
-    Implies,
-    Knows,
-    KnowsWhether,
-    Not,
-    Observes,
-    Or,
-    Predicate,
-    Top,
-    is_name,
-)
-from del_core.syntax.names import AGENT_PREFIXES, MODAL_PREFIX
-from del_core.syntax.parse_errors import explain
+from del_core.syntax.formula import AtomicFormula, Formula, is_name
+
+if TYPE_CHECKING:
+    from lark import Lark
 
 __all__ = ["atom_key", "build_parser", "grammar_text", "parse", "parse_atom"]
 
@@ -62,15 +36,6 @@ _GRAMMAR_FILE = "del.lark"
 
 PARSER_OPTIONS = {"parser": "lalr", "lexer": "contextual", "maybe_placeholders": False}
 """How the grammar is turned into a parser, for :func:`build_parser` and the prebuilt tables."""
-
-_AGENT_MODALITIES = dict(zip(AGENT_PREFIXES, (Knows, Believes, KnowsWhether), strict=True))
-_GROUP_MODALITIES = {
-    "E": EverybodyKnows,
-    "C": CommonKnowledge,
-    "D": DistributedKnowledge,
-    "CB": CommonBelief,
-}
-
 
 def grammar_text() -> str:
     """The text of the grammar file ``del.lark``.
@@ -87,121 +52,17 @@ def grammar_text() -> str:
         return source.read_text(encoding="utf-8")
 
 
-class _InvalidName(Exception):
-    """Raised while building nodes: a name at ``offset`` is a keyword or has a modal prefix."""
-
-    def __init__(self, reason: str, offset: int) -> None:
-        super().__init__(reason)
-        self.reason = reason
-        self.offset = offset
-
-
-def _checked_name(text: str, offset: int, kind: str) -> str:
-    """``text`` as a name of the given kind, or :class:`_InvalidName` saying why it is not one."""
-    if text in KEYWORDS:
-        raise _InvalidName(f"'{text}' is a keyword and cannot be {kind}", offset)
-    prefix = MODAL_PREFIX.match(text)
-    if prefix:
-        raise _InvalidName(
-            f"'{text}' cannot be {kind}: names may not begin with the modal prefix "
-            f"'{prefix.group()}'",
-            offset,
-        )
-    return text
-
-
-def _name(token: Token, kind: str) -> str:
-    return _checked_name(str(token), token.start_pos, kind)
-
-
-def _modal_agent(token: Token) -> tuple[str, str]:
-    """Split a modal token such as ``Kw_robot_2`` into its prefix and its checked agent."""
-    prefix, agent = str(token).split("_", 1)
-    return prefix, _checked_name(agent, token.start_pos + len(prefix) + 1, "an agent name")
-
-
-class _FormulaBuilder(Transformer):
-    """Builds formula nodes during the LALR parse (one method per named grammar alternative)."""
-
-    def equivalence(self, children: list[Formula]) -> Formula:
-        return Iff(children[0], children[1])
-
-    def implication(self, children: list[Formula]) -> Formula:
-        return Implies(children[0], children[1])
-
-    def disjunction(self, children: list[Formula]) -> Formula:
-        return Or(tuple(children))
-
-    def conjunction(self, children: list[Formula]) -> Formula:
-        return And(tuple(children))
-
-    def negation(self, children: list[Formula]) -> Formula:
-        return Not(children[0])
-
-    def agent_modality(self, children: list) -> Formula:
-        token, operand = children
-        prefix, agent = _modal_agent(token)
-        return _AGENT_MODALITIES[prefix](agent, operand)
-
-    def group_modality(self, children: list) -> Formula:
-        token, *members, operand = children
-        if members:
-            prefix = str(token)[:-2]
-            group = tuple(_name(member, "an agent name") for member in members)
-        else:
-            prefix, agent = _modal_agent(token)
-            group = (agent,)
-        return _GROUP_MODALITIES[prefix](group, operand)
-
-    def announcement(self, children: list[Formula]) -> Formula:
-        return Announcement(children[0], children[1])
-
-    def announcement_dual(self, children: list[Formula]) -> Formula:
-        return AnnouncementDual(children[0], children[1])
-
-    def event_update(self, children: list) -> Formula:
-        return EventUpdate(*_event_fields(children))
-
-    def event_update_dual(self, children: list) -> Formula:
-        return EventUpdateDual(*_event_fields(children))
-
-    def top(self, children: list) -> Formula:
-        return Top()
-
-    def bottom(self, children: list) -> Formula:
-        return Bottom()
-
-    def atom(self, children: list[Token]) -> Formula:
-        return Atom(_name(children[0], "an atom name"))
-
-    def predicate(self, children: list[Token]) -> Formula:
-        name, *arguments = children
-        return Predicate(
-            _name(name, "a predicate name"),
-            tuple(
-                str(argument) if argument.type == "INTEGER" else _name(argument, "an argument")
-                for argument in arguments
-            ),
-        )
-
-    def observes(self, children: list[Token]) -> Formula:
-        return Observes(_name(children[0], "a name"), _name(children[1], "a name"))
-
-
-def _event_fields(children: list) -> tuple[str, str | None, Formula]:
-    *names, operand = children
-    model = _name(names[0], "an event model name")
-    event = _name(names[1], "an event name") if len(names) == 2 else None
-    return model, event, operand
-
-
 def build_parser(*, strict: bool = False) -> Lark:
     """A new LALR parser of the grammar that builds formula nodes as it parses.
 
     ``strict=True`` makes Lark reject any shift/reduce conflict or terminal collision (it needs
     the optional ``interegular`` package); :func:`parse` uses a cached non-strict build.
     """
-    return Lark(grammar_text(), transformer=_FormulaBuilder(), strict=strict, **PARSER_OPTIONS)
+    from lark import Lark
+
+    from del_core.syntax.builder import FormulaBuilder
+
+    return Lark(grammar_text(), transformer=FormulaBuilder(), strict=strict, **PARSER_OPTIONS)
 
 
 @functools.cache
@@ -215,12 +76,13 @@ def _prebuilt_parser() -> Lark | None:
     import lark
 
     from del_core.syntax import _parser_tables as tables
+    from del_core.syntax.builder import FormulaBuilder
 
     if lark.__version__ != tables.LARK_VERSION:
         return None
     try:
         data, memo = _decode_tables(tables.TABLES)
-        return Lark._load_from_dict(data, memo, transformer=_FormulaBuilder())
+        return lark.Lark._load_from_dict(data, memo, transformer=FormulaBuilder())
     except Exception:  # a format this Lark does not read: the grammar gives the same parser
         return None
 
@@ -260,15 +122,22 @@ def parse(text: str) -> Formula:
 def _parse_text(text: str) -> Formula:
     """:func:`parse`, remembering the most recent texts: formulas are immutable values, and a
     command line that announces one text a hundred times parses it once."""
+    parser = _parser()  # (Lark and the builder load with the first formula)
+    from lark.exceptions import LarkError
+
+    from del_core.syntax.builder import InvalidName
+
     try:
-        return _parser().parse(text)
-    except _InvalidName as error:
+        return parser.parse(text)
+    except InvalidName as error:
         raise FormulaSyntaxError.at_offset(error.reason, text, error.offset) from None
     except LarkError as error:
         original = getattr(error, "orig_exc", None)  # a VisitError wraps the builder's error
-        if isinstance(original, _InvalidName):
+        if isinstance(original, InvalidName):
             raise FormulaSyntaxError.at_offset(original.reason, text, original.offset) from None
-        reason, offset = explain(_parser(), error, text)
+        from del_core.syntax.parse_errors import explain
+
+        reason, offset = explain(parser, error, text)
     raise FormulaSyntaxError.at_offset(reason, text, offset) from None
 
 

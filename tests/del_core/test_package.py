@@ -101,11 +101,14 @@ def test_help_loads_neither_lark_nor_numpy_nor_scipy():
     assert not {"lark", "numpy", "scipy"} & _loaded_after(code)
 
 
-def test_a_sparse_relation_loads_scipy_when_it_is_built():
+def test_a_sparse_relation_loads_scipy_only_for_its_scipy_matrix():
     code = ("from del_core.models.relations import SparseRelation\n"
-            "import sys\nassert 'scipy.sparse' not in sys.modules\n"
-            "SparseRelation.from_edges([(0, 1)], 2)")
-    assert "scipy.sparse" in _loaded_after(code)
+            "import numpy as np, sys\n"
+            "relation = SparseRelation.from_edges([(0, 1)], 2).restrict([1, 0])\n"
+            "assert relation.diamond(np.array([True, False])).tolist() == [False, True]\n"
+            "assert 'scipy.sparse' not in sys.modules")
+    assert "scipy.sparse" not in _loaded_after(code)
+    assert "scipy.sparse" in _loaded_after(code + "\nrelation.matrix")
 
 
 def test_reading_a_model_loads_no_writer():

@@ -159,3 +159,33 @@ def test_validate_refuses_search_options_and_missing_files(capsys, tmp_path):
     plan.write_text("open_a@none\n")
     status, _, err = run(capsys, *COIN, "--validate", plan, "--max-depth", "3")
     assert status == 2 and "--max-depth does not apply" in err
+
+
+def test_the_parser_s_names_are_the_planner_s():
+    from del_core.cli_plan import HEURISTIC_NAMES, SEARCH_NAMES
+    from del_core.planning import HEURISTICS, SEARCHES
+
+    assert tuple(sorted(SEARCHES)) == SEARCH_NAMES
+    assert tuple(sorted(HEURISTICS)) == HEURISTIC_NAMES
+
+
+def _loaded_by(*argv: str) -> set[str]:
+    """The modules in sys.modules after ``del-plan argv`` in a fresh interpreter."""
+    probe = ("import contextlib, io, sys\nfrom del_core.cli_plan import main\n"
+             "with contextlib.redirect_stdout(io.StringIO()):\n"
+             f"    status = main({list(argv)!r})\n"
+             "print(status, ' '.join(sorted(sys.modules)))")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          check=True, cwd=ROOT)
+    status, modules = done.stdout.split(" ", 1)
+    assert status in ("0", "1"), done.stdout
+    return set(modules.split())
+
+
+def test_help_loads_no_numpy_and_a_plan_without_common_knowledge_no_scipy():
+    assert not {"numpy", "scipy", "lark"} & _loaded_by("--help")
+    coin = PLANNING / "coin_in_the_box"
+    for argv in ([str(coin / "problem.txt")],
+                 [str(coin / "initial.json"), "--actions", str(coin / "actions.json"), "--goal",
+                  "B_a tail", "--search", "astar", "--heuristic", "planning-graph"]):
+        assert "scipy" not in _loaded_by(*argv)
